@@ -1,0 +1,131 @@
+//! Function bodies from expressions: shared subexpressions become `let` temporaries, single-use
+//! ones are written inline, and the roots are assigned to their destinations.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::expr::{Binary, Graph, Id, Node, Unary};
+
+/// Inline nesting beyond this depth is bound to a temporary, to keep lines readable.
+const MAX_INLINE_DEPTH: usize = 6;
+
+/// Precedence classes for parenthesizing inline operands.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Prec {
+    Sum,
+    Product,
+    Unary,
+    Atom,
+}
+
+/// Statements computing `roots` and assigning root `k` to `dest[k]` (tokens of an lvalue or a
+/// `let` pattern prefix); `var` renders a variable.
+pub fn statements(graph: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let order = graph.reachable(roots);
+    let mut uses = vec![0usize; graph.len()];
+    for &id in &order {
+        for o in Graph::operands(graph.node(id)) {
+            uses[o.index()] += 1;
+        }
+    }
+    for r in roots {
+        uses[r.index()] += 2;
+    }
+    let mut rendered: Vec<Option<(TokenStream, Prec, usize)>> = vec![None; graph.len()];
+    let mut stmts = Vec::new();
+    let mut next = 0usize;
+    for &id in &order {
+        let node = graph.node(id);
+        let (tokens, prec, depth) = render(graph, node, var, &rendered);
+        let leaf = matches!(node, Node::Const(_) | Node::Var(_));
+        if !leaf && (uses[id.index()] > 1 || depth > MAX_INLINE_DEPTH) {
+            let name = format_ident!("v{}", next);
+            next += 1;
+            stmts.push(quote! { let #name = #tokens; });
+            rendered[id.index()] = Some((quote! { #name }, Prec::Atom, 0));
+        } else {
+            rendered[id.index()] = Some((tokens, prec, depth));
+        }
+    }
+    let values = roots.iter().map(|r| rendered[r.index()].as_ref().map(|x| x.0.clone()).unwrap_or_default()).collect();
+    (stmts, values)
+}
+
+/// A float literal (non-finite values as `f64` constants).
+pub fn float(v: f64) -> TokenStream {
+    if v.is_nan() {
+        quote! { f64::NAN }
+    } else if v.is_infinite() {
+        if v > 0.0 { quote! { f64::INFINITY } } else { quote! { f64::NEG_INFINITY } }
+    } else if v < 0.0 {
+        let l = Literal::f64_unsuffixed(-v);
+        quote! { -#l }
+    } else {
+        let l = Literal::f64_unsuffixed(v);
+        quote! { #l }
+    }
+}
+
+fn render(
+    graph: &Graph,
+    node: Node,
+    var: &dyn Fn(u32) -> TokenStream,
+    done: &[Option<(TokenStream, Prec, usize)>],
+) -> (TokenStream, Prec, usize) {
+    let get = |id: Id| done[id.index()].clone().expect("operands come first");
+    // An operand at least as tight as `min`, else parenthesized.
+    let wrap = |id: Id, min: Prec| {
+        let (t, p, d) = get(id);
+        if p >= min { (t, d) } else { (quote! { (#t) }, d) }
+    };
+    match node {
+        Node::Const(bits) => {
+            let v = f64::from_bits(bits);
+            (float(v), if v < 0.0 { Prec::Unary } else { Prec::Atom }, 0)
+        }
+        Node::Var(v) => (var(v), Prec::Atom, 0),
+        Node::Add(a, b) | Node::Sub(a, b) => {
+            let (ta, da) = wrap(a, Prec::Sum);
+            let (tb, db) = wrap(b, if matches!(node, Node::Sub(..)) { Prec::Product } else { Prec::Sum });
+            let t = if matches!(node, Node::Add(..)) { quote! { #ta + #tb } } else { quote! { #ta - #tb } };
+            (t, Prec::Sum, 1 + da.max(db))
+        }
+        Node::Mul(a, b) | Node::Div(a, b) => {
+            let (ta, da) = wrap(a, Prec::Product);
+            let (tb, db) = wrap(b, if matches!(node, Node::Div(..)) { Prec::Unary } else { Prec::Product });
+            let t = if matches!(node, Node::Mul(..)) { quote! { #ta * #tb } } else { quote! { #ta / #tb } };
+            (t, Prec::Product, 1 + da.max(db))
+        }
+        Node::Neg(a) => {
+            let (ta, da) = wrap(a, Prec::Unary);
+            (quote! { -#ta }, Prec::Unary, 1 + da)
+        }
+        Node::Powi(a, n) => {
+            let (ta, da) = wrap(a, Prec::Atom);
+            let n = Literal::i32_unsuffixed(n);
+            (quote! { #ta.powi(#n) }, Prec::Atom, 1 + da)
+        }
+        Node::Unary(f, a) => {
+            let (ta, da) = wrap(a, Prec::Atom);
+            let t = if f == Unary::Sign {
+                // sign(0) = 0, unlike f64::signum: a helper the file emits when it is used
+                let (tb, _) = get(a);
+                quote! { sign(#tb) }
+            } else {
+                let m = format_ident!("{}", f.method());
+                quote! { #ta.#m() }
+            };
+            (t, Prec::Atom, 1 + da)
+        }
+        Node::Binary(f, a, b) => {
+            let (ta, da) = wrap(a, Prec::Atom);
+            let (tb, db) = get(b);
+            let m = match f {
+                Binary::Atan2 => format_ident!("atan2"),
+                Binary::Min => format_ident!("min"),
+                Binary::Max => format_ident!("max"),
+            };
+            (quote! { #ta.#m(#tb) }, Prec::Atom, 1 + da.max(db))
+        }
+    }
+}

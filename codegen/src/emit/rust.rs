@@ -1,0 +1,352 @@
+//! The Rust printer: a [`DerivedModel`] becomes one formatted, documented module — constants,
+//! `Params`, `rhs`, `mass_matrix`, `forcing`, `outputs`, `energy`, and the runtime's `Model`
+//! trait on `System`. Built with `quote` into a `syn::File`, printed by `prettyplease`.
+
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+
+use super::body::{float, statements};
+use crate::error::CodegenError;
+use crate::expr::{Graph, Id, Node, OpCount, Unary};
+use crate::model::{DerivedModel, VarKind};
+
+/// Options of the printer.
+#[derive(Debug, Clone)]
+pub struct EmitOptions {
+    /// The spec file the module comes from, named in its header.
+    pub source: String,
+    /// Implement `gimbalgen_runtime::Model` for `System` (needs the runtime crate).
+    pub runtime_impl: bool,
+}
+
+impl Default for EmitOptions {
+    fn default() -> Self {
+        EmitOptions { source: String::new(), runtime_impl: true }
+    }
+}
+
+/// Rust keywords that cannot be field names as they are.
+const KEYWORDS: &[&str] = &[
+    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
+    "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct",
+    "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
+    "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+    "gen",
+];
+
+/// The Rust identifier of a spec name.
+pub fn ident(name: &str) -> Ident {
+    if KEYWORDS.contains(&name) { format_ident!("r#{}", name) } else { format_ident!("{}", name) }
+}
+
+/// Emits the module of a model as formatted Rust source.
+pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
+    let tokens = module_tokens(model, opts);
+    let file: syn::File = syn::parse2(tokens)
+        .map_err(|e| CodegenError::Emit { model: model.name.clone(), message: e.to_string() })?;
+    Ok(prettyplease::unparse(&file))
+}
+
+fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
+    let l = &m.layout;
+    let g = &m.graph;
+    let (ns, ni, no, np, nq) = (l.states.len(), l.inputs.len(), m.outputs.len(), l.params.len(), l.n_speeds);
+    let name = &m.name;
+    let strs = |v: Vec<&str>| quote! { [#(#v),*] };
+    let state_names = strs(l.states.iter().map(|s| s.name.as_str()).collect());
+    let state_units = strs(l.states.iter().map(|s| s.unit.as_str()).collect());
+    let input_names = strs(l.inputs.iter().map(|s| s.name.as_str()).collect());
+    let input_units = strs(l.inputs.iter().map(|s| s.unit.as_str()).collect());
+    let output_names = strs(m.outputs.iter().map(|s| s.name.as_str()).collect());
+    let output_units = strs(m.outputs.iter().map(|s| s.unit.as_str()).collect());
+    let param_names = strs(l.params.iter().map(|s| s.name.as_str()).collect());
+    let param_units = strs(l.params.iter().map(|s| s.unit.as_str()).collect());
+    let initial: Vec<TokenStream> = l.initial.iter().map(|&v| float(v)).collect();
+
+    let var = |v: u32| -> TokenStream {
+        match l.classify(v) {
+            VarKind::Time => quote! { t },
+            VarKind::State(i) => quote! { x[#i] },
+            VarKind::Input(i) => quote! { u[#i] },
+            VarKind::Param(i) => {
+                let f = ident(&l.params[i].name);
+                quote! { p.#f }
+            }
+        }
+    };
+
+    let rhs_ops = OpCount::of(g, &m.rhs);
+    let mass_flat = m.mass_matrix_flat();
+    let mass_ops = OpCount::of(g, &mass_flat);
+    let forcing_ops = OpCount::of(g, &m.forcing);
+    let output_ops = OpCount::of(g, &m.output_exprs);
+    let energy_ops = OpCount::of(g, &[m.energy]);
+
+    let rhs_body = assign(g, &m.rhs, &var, |i| quote! { xdot[#i] });
+    let mass_body = assign(g, &mass_flat, &var, |k| {
+        let (i, j) = (k / nq.max(1), k % nq.max(1));
+        quote! { m[#i][#j] }
+    });
+    let forcing_body = assign(g, &m.forcing, &var, |i| quote! { f[#i] });
+    let outputs_body = assign(g, &m.output_exprs, &var, |i| quote! { y[#i] });
+    let (estmts, evals) = statements(g, &[m.energy], &var);
+    let evalue = &evals[0];
+
+    let fields: Vec<TokenStream> = l
+        .params
+        .iter()
+        .map(|p| {
+            let f = ident(&p.name);
+            let doc = format!(" {}{}", if p.doc.is_empty() { &p.name } else { &p.doc }, unit_suffix(&p.unit));
+            quote! { #[doc = #doc] pub #f: f64 }
+        })
+        .collect();
+    let field_idents: Vec<Ident> = l.params.iter().map(|p| ident(&p.name)).collect();
+    let defaults: Vec<TokenStream> = l.params.iter().map(|p| float(p.default)).collect();
+    let field_strs: Vec<&str> = l.params.iter().map(|p| p.name.as_str()).collect();
+    let idx: Vec<usize> = (0..np).collect();
+
+    let docs = module_doc(m, opts, [rhs_ops, mass_ops, forcing_ops, output_ops, energy_ops]);
+    let (rhs_total, mass_total) = (rhs_ops.total(), mass_ops.total());
+    let rhs_doc = format!(
+        " The right-hand side `xdot = f(t, x, u, p)`: the free coordinates' rates, then their\n accelerations by the articulated-body recursion.\n\n Cost: {rhs_ops}."
+    );
+    let mass_doc = format!(" The mass matrix `M(q)` of `M q̈ = f` over the free coordinates (symmetric).\n\n Cost: {mass_ops}.");
+    let forcing_doc = format!(
+        " The generalized forcing `f(t, x, u, p)` of `M q̈ = f`: applied forces minus velocity,\n gravity and base-motion terms.\n\n Cost: {forcing_ops}."
+    );
+    let outputs_doc = format!(" The outputs `y = h(t, x, u, p)`, in [`OUTPUT_NAMES`] order.\n\n Cost: {output_ops}.");
+    let energy_doc = format!(
+        " Total energy: kinetic (relative to the base frame) + gravitational + springs.\n\n Cost: {energy_ops}."
+    );
+
+    let uses_sign = [&m.rhs[..], &mass_flat, &m.forcing, &m.output_exprs, &[m.energy]]
+        .iter()
+        .any(|roots| g.reachable(roots).iter().any(|&id| matches!(g.node(id), Node::Unary(Unary::Sign, _))));
+    let sign_fn = if uses_sign {
+        quote! {
+            /// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`).
+            fn sign(x: f64) -> f64 {
+                if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { x }
+            }
+        }
+    } else {
+        quote! {}
+    };
+
+    let runtime = if opts.runtime_impl {
+        quote! {
+            impl gimbalgen_runtime::Model for System {
+                fn name(&self) -> &str { NAME }
+                fn n_states(&self) -> usize { N_STATES }
+                fn n_inputs(&self) -> usize { N_INPUTS }
+                fn n_outputs(&self) -> usize { N_OUTPUTS }
+                fn state_name(&self, i: usize) -> &str { STATE_NAMES[i] }
+                fn input_name(&self, i: usize) -> &str { INPUT_NAMES[i] }
+                fn output_name(&self, i: usize) -> &str { OUTPUT_NAMES[i] }
+                fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
+                    rhs(t, sized(x), sized(u), &self.params, sized_mut(xdot));
+                }
+                fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
+                    outputs(t, sized(x), sized(u), &self.params, sized_mut(y));
+                }
+                fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
+                    energy(t, sized(x), sized(u), &self.params)
+                }
+                fn initial_state(&self) -> Vec<f64> { INITIAL_STATE.to_vec() }
+            }
+
+            /// A slice of the length the model declares, as an array (the runtime guarantees it).
+            fn sized<const N: usize>(s: &[f64]) -> &[f64; N] {
+                s.try_into().expect("the runtime passes slices of the model's sizes")
+            }
+
+            /// A mutable slice of the length the model declares, as an array.
+            fn sized_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
+                s.try_into().expect("the runtime passes slices of the model's sizes")
+            }
+        }
+    } else {
+        quote! {}
+    };
+
+    quote! {
+        #(#![doc = #docs])*
+
+        /// Model name.
+        pub const NAME: &str = #name;
+        /// Number of states.
+        pub const N_STATES: usize = #ns;
+        /// Number of inputs.
+        pub const N_INPUTS: usize = #ni;
+        /// Number of outputs.
+        pub const N_OUTPUTS: usize = #no;
+        /// Number of numeric parameters (fields of [`Params`]).
+        pub const N_PARAMS: usize = #np;
+        /// Number of generalized speeds (rows of the mass matrix).
+        pub const N_SPEEDS: usize = #nq;
+        /// State names, in state-vector order.
+        pub const STATE_NAMES: [&str; N_STATES] = #state_names;
+        /// State units.
+        pub const STATE_UNITS: [&str; N_STATES] = #state_units;
+        /// Input names, in input-vector order.
+        pub const INPUT_NAMES: [&str; N_INPUTS] = #input_names;
+        /// Input units.
+        pub const INPUT_UNITS: [&str; N_INPUTS] = #input_units;
+        /// Output names.
+        pub const OUTPUT_NAMES: [&str; N_OUTPUTS] = #output_names;
+        /// Output units.
+        pub const OUTPUT_UNITS: [&str; N_OUTPUTS] = #output_units;
+        /// Parameter names, in [`Params::to_array`] order.
+        pub const PARAM_NAMES: [&str; N_PARAMS] = #param_names;
+        /// Parameter units.
+        pub const PARAM_UNITS: [&str; N_PARAMS] = #param_units;
+        /// The spec's initial state.
+        pub const INITIAL_STATE: [f64; N_STATES] = [#(#initial),*];
+        /// Arithmetic operations in one [`rhs`] call.
+        pub const RHS_OPS: usize = #rhs_total;
+        /// Arithmetic operations in one [`mass_matrix`] call.
+        pub const MASS_MATRIX_OPS: usize = #mass_total;
+
+        /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
+        /// not fields: they are recomputed from these wherever they are used.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        #[allow(non_snake_case)]
+        pub struct Params {
+            #(#fields,)*
+        }
+
+        impl Params {
+            /// The spec's default values.
+            pub const DEFAULT: Params = Params { #(#field_idents: #defaults),* };
+
+            /// The values in [`PARAM_NAMES`] order.
+            pub fn to_array(&self) -> [f64; N_PARAMS] {
+                [#(self.#field_idents),*]
+            }
+
+            /// Parameters from values in [`PARAM_NAMES`] order.
+            pub fn from_array(a: &[f64; N_PARAMS]) -> Params {
+                Params { #(#field_idents: a[#idx]),* }
+            }
+
+            /// Sets the parameter called `name`; `false` if there is none.
+            pub fn set(&mut self, name: &str, value: f64) -> bool {
+                match name {
+                    #(#field_strs => self.#field_idents = value,)*
+                    _ => return false,
+                }
+                true
+            }
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Params::DEFAULT
+            }
+        }
+
+        #[doc = #rhs_doc]
+        #[allow(unused_variables)]
+        pub fn rhs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, xdot: &mut [f64; N_STATES]) {
+            #rhs_body
+        }
+
+        #[doc = #mass_doc]
+        #[allow(unused_variables)]
+        pub fn mass_matrix(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, m: &mut [[f64; N_SPEEDS]; N_SPEEDS]) {
+            #mass_body
+        }
+
+        #[doc = #forcing_doc]
+        #[allow(unused_variables)]
+        pub fn forcing(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, f: &mut [f64; N_SPEEDS]) {
+            #forcing_body
+        }
+
+        #[doc = #outputs_doc]
+        #[allow(unused_variables)]
+        pub fn outputs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, y: &mut [f64; N_OUTPUTS]) {
+            #outputs_body
+        }
+
+        #[doc = #energy_doc]
+        #[allow(unused_variables)]
+        pub fn energy(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params) -> f64 {
+            #(#estmts)*
+            #evalue
+        }
+
+        #sign_fn
+
+        /// The model with its parameters bound.
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub struct System {
+            /// Parameter values.
+            pub params: Params,
+        }
+
+        #runtime
+    }
+}
+
+fn assign(g: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream, dest: impl Fn(usize) -> TokenStream) -> TokenStream {
+    let (stmts, values) = statements(g, roots, var);
+    let sets = values.iter().enumerate().map(|(i, v)| {
+        let d = dest(i);
+        quote! { #d = #v; }
+    });
+    quote! { #(#stmts)* #(#sets)* }
+}
+
+fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() { String::new() } else { format!(" [{unit}]") }
+}
+
+fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<String> {
+    let l = &m.layout;
+    let mut d = vec![format!(" # `{}`", m.name), String::new()];
+    let source = if opts.source.is_empty() { String::new() } else { format!(" from `{}`", opts.source) };
+    d.push(format!(" Generated by gimbalgen{source}. Do not edit: edit the spec and rebuild."));
+    d.push(String::new());
+    for line in m.doc.lines() {
+        d.push(format!(" {line}"));
+    }
+    if !m.doc.is_empty() {
+        d.push(String::new());
+    }
+    let (len, mass, force, time) = m.units;
+    d.push(format!(" Units: length {len}, mass {mass}, force {force}, time {time}."));
+    let table = |d: &mut Vec<String>, title: &str, rows: Vec<(String, String, String)>| {
+        d.push(String::new());
+        d.push(format!(" ## {title}"));
+        d.push(String::new());
+        if rows.is_empty() {
+            d.push(" None.".into());
+            return;
+        }
+        d.push(" | # | name | unit | meaning |".into());
+        d.push(" |---|---|---|---|".into());
+        for (i, (n, u, doc)) in rows.into_iter().enumerate() {
+            d.push(format!(" | {i} | `{n}` | {u} | {doc} |"));
+        }
+    };
+    let sig = |s: &crate::model::Signal| (s.name.clone(), s.unit.clone(), s.doc.clone());
+    table(&mut d, "States", l.states.iter().map(sig).collect());
+    table(&mut d, "Inputs", l.inputs.iter().map(sig).collect());
+    table(&mut d, "Outputs", m.outputs.iter().map(sig).collect());
+    table(
+        &mut d,
+        "Parameters (fields of [`Params`])",
+        l.params.iter().map(|p| (p.name.clone(), p.unit.clone(), format!("{} (default {:?})", p.doc, p.default))).collect(),
+    );
+    d.push(String::new());
+    d.push(" ## Cost".into());
+    d.push(String::new());
+    d.push(" | function | arithmetic operations |".into());
+    d.push(" |---|---|".into());
+    for (f, c) in ["rhs", "mass_matrix", "forcing", "outputs", "energy"].iter().zip(ops) {
+        d.push(format!(" | [`{f}`] | {c} |"));
+    }
+    d
+}

@@ -1,0 +1,112 @@
+//! Runs a model without compiling it: the derived expressions compiled to tapes. The CLI's
+//! `eval` and `simulate` use it, and tests hold the emitted Rust against it.
+
+use gimbalgen_spec::Spec;
+
+use crate::error::CodegenError;
+use crate::expr::Tape;
+use crate::model::DerivedModel;
+
+/// A model's functions as tapes, with parameter values.
+#[derive(Debug, Clone)]
+pub struct Evaluator {
+    /// The derived model (names, layout, expressions).
+    pub model: DerivedModel,
+    /// Numeric parameter values, in the layout's order (defaults from the spec).
+    pub params: Vec<f64>,
+    rhs: Tape,
+    outputs: Tape,
+    mass_matrix: Tape,
+    forcing: Tape,
+    energy: Tape,
+}
+
+/// Scratch memory for evaluator calls: one slot array per function. Make one per thread with
+/// [`Evaluator::workspace`] and reuse it; calls then do not allocate.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    vars: Vec<f64>,
+    work: [Vec<f64>; 5],
+}
+
+#[derive(Clone, Copy)]
+enum Func {
+    Rhs = 0,
+    Outputs = 1,
+    MassMatrix = 2,
+    Forcing = 3,
+    Energy = 4,
+}
+
+impl Evaluator {
+    /// Derives a (validated) spec and compiles its tapes.
+    pub fn from_spec(spec: &Spec) -> Result<Evaluator, CodegenError> {
+        Ok(Evaluator::new(DerivedModel::derive(spec)?))
+    }
+
+    /// Compiles the tapes of a derived model.
+    pub fn new(model: DerivedModel) -> Evaluator {
+        let g = &model.graph;
+        Evaluator {
+            params: model.layout.params.iter().map(|p| p.default).collect(),
+            rhs: Tape::compile(g, &model.rhs),
+            outputs: Tape::compile(g, &model.output_exprs),
+            mass_matrix: Tape::compile(g, &model.mass_matrix_flat()),
+            forcing: Tape::compile(g, &model.forcing),
+            energy: Tape::compile(g, &[model.energy]),
+            model,
+        }
+    }
+
+    /// Sets a numeric parameter by name; `false` if there is none.
+    pub fn set_param(&mut self, name: &str, value: f64) -> bool {
+        match self.model.layout.params.iter().position(|p| p.name == name) {
+            Some(i) => {
+                self.params[i] = value;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// A workspace for this evaluator's calls.
+    pub fn workspace(&self) -> Workspace {
+        Workspace {
+            vars: Vec::with_capacity(self.model.layout.n_vars()),
+            work: [&self.rhs, &self.outputs, &self.mass_matrix, &self.forcing, &self.energy].map(|t| t.workspace()),
+        }
+    }
+
+    fn run(&self, f: Func, t: f64, x: &[f64], u: &[f64], out: &mut [f64], ws: &mut Workspace) {
+        let tape = [&self.rhs, &self.outputs, &self.mass_matrix, &self.forcing, &self.energy][f as usize];
+        self.model.layout.pack(t, x, u, &self.params, &mut ws.vars);
+        tape.eval(&ws.vars, out, &mut ws.work[f as usize]);
+    }
+
+    /// `xdot = f(t, x, u)`.
+    pub fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64], ws: &mut Workspace) {
+        self.run(Func::Rhs, t, x, u, xdot, ws);
+    }
+
+    /// `y = h(t, x, u)`.
+    pub fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64], ws: &mut Workspace) {
+        self.run(Func::Outputs, t, x, u, y, ws);
+    }
+
+    /// The mass matrix, row-major (`n_speeds²` values).
+    pub fn mass_matrix(&self, t: f64, x: &[f64], u: &[f64], m: &mut [f64], ws: &mut Workspace) {
+        self.run(Func::MassMatrix, t, x, u, m, ws);
+    }
+
+    /// The forcing of `M q̈ = f`.
+    pub fn forcing(&self, t: f64, x: &[f64], u: &[f64], f: &mut [f64], ws: &mut Workspace) {
+        self.run(Func::Forcing, t, x, u, f, ws);
+    }
+
+    /// Total energy.
+    pub fn energy(&self, t: f64, x: &[f64], u: &[f64], ws: &mut Workspace) -> f64 {
+        let mut e = [0.0];
+        self.run(Func::Energy, t, x, u, &mut e, ws);
+        e[0]
+    }
+}

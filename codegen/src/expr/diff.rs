@@ -1,0 +1,258 @@
+//! Exact symbolic differentiation over the DAG, memoized so that shared subexpressions are
+//! differentiated once, and Jacobians of whole vectors that share that work.
+
+use std::collections::HashMap;
+
+use super::graph::{Binary, Graph, Id, Node, Unary};
+
+/// A structurally nonzero Jacobian entry: `(row, column, expression)`.
+pub type Entry = (usize, usize, Id);
+
+impl Graph {
+    /// `d f / d var` for variable number `var`.
+    pub fn diff(&mut self, f: Id, var: u32) -> Id {
+        let mut memo = HashMap::new();
+        self.diff_memo(f, var, &mut memo)
+    }
+
+    /// `d f / d var` reusing (and filling) `memo`, which must only hold derivatives with
+    /// respect to the same `var`.
+    pub fn diff_memo(&mut self, f: Id, var: u32, memo: &mut HashMap<Id, Id>) -> Id {
+        // Iterative over the reachable set in topological order: no recursion depth limit.
+        for id in self.reachable(&[f]) {
+            if memo.contains_key(&id) {
+                continue;
+            }
+            let d = self.diff_node(id, var, memo);
+            memo.insert(id, d);
+        }
+        memo[&f]
+    }
+
+    fn diff_node(&mut self, id: Id, var: u32, memo: &HashMap<Id, Id>) -> Id {
+        let d = |x: Id| memo[&x];
+        match self.node(id) {
+            Node::Const(_) => self.zero(),
+            Node::Var(v) => {
+                if v == var {
+                    self.one()
+                } else {
+                    self.zero()
+                }
+            }
+            Node::Add(a, b) => self.add(d(a), d(b)),
+            Node::Sub(a, b) => self.sub(d(a), d(b)),
+            Node::Mul(a, b) => {
+                let l = self.mul(d(a), b);
+                let r = self.mul(a, d(b));
+                self.add(l, r)
+            }
+            Node::Div(a, b) => {
+                // (a'b - ab') / b^2 = a'/b - (a/b) b'/b
+                let (da, db) = (d(a), d(b));
+                let t1 = self.div(da, b);
+                let q = self.div(id, b);
+                let t2 = self.mul(q, db);
+                self.sub(t1, t2)
+            }
+            Node::Neg(a) => self.neg(d(a)),
+            Node::Powi(a, n) => {
+                let da = d(a);
+                if self.is_const(da, 0.0) {
+                    return da;
+                }
+                let p = self.powi(a, n - 1);
+                let k = self.constant(n as f64);
+                let kp = self.mul(k, p);
+                self.mul(kp, da)
+            }
+            Node::Unary(f, a) => {
+                let da = d(a);
+                if self.is_const(da, 0.0) {
+                    return da;
+                }
+                let outer = self.unary_derivative(f, a, id);
+                self.mul(outer, da)
+            }
+            Node::Binary(f, a, b) => {
+                let (da, db) = (d(a), d(b));
+                if self.is_const(da, 0.0) && self.is_const(db, 0.0) {
+                    return da;
+                }
+                match f {
+                    Binary::Atan2 => {
+                        // d atan2(a, b) = (b da - a db) / (a^2 + b^2)
+                        let a2 = self.powi(a, 2);
+                        let b2 = self.powi(b, 2);
+                        let r2 = self.add(a2, b2);
+                        let num1 = self.mul(b, da);
+                        let num2 = self.mul(a, db);
+                        let num = self.sub(num1, num2);
+                        self.div(num, r2)
+                    }
+                    // Piecewise: the derivative of the branch taken (a tie takes `a`).
+                    Binary::Min | Binary::Max => {
+                        let diff = self.sub(a, b);
+                        let s = self.unary(Unary::Sign, diff);
+                        let s = if f == Binary::Min { self.neg(s) } else { s };
+                        // weight of a = (1 + s)/2 with s = sign(a - b) for max, = -sign for min,
+                        // and 1/2 each at a tie.
+                        let one = self.one();
+                        let half = self.constant(0.5);
+                        let wa0 = self.add(one, s);
+                        let wa = self.mul(half, wa0);
+                        let wb = self.sub(one, wa);
+                        let ta = self.mul(wa, da);
+                        let tb = self.mul(wb, db);
+                        self.add(ta, tb)
+                    }
+                }
+            }
+        }
+    }
+
+    /// `f'(a)` for a unary function whose node `fa = f(a)` exists.
+    fn unary_derivative(&mut self, f: Unary, a: Id, fa: Id) -> Id {
+        match f {
+            Unary::Sin => self.cos(a),
+            Unary::Cos => {
+                let s = self.sin(a);
+                self.neg(s)
+            }
+            Unary::Tan => {
+                // 1 + tan^2
+                let t2 = self.powi(fa, 2);
+                let one = self.one();
+                self.add(one, t2)
+            }
+            Unary::Asin | Unary::Acos => {
+                let a2 = self.powi(a, 2);
+                let one = self.one();
+                let r = self.sub(one, a2);
+                let s = self.unary(Unary::Sqrt, r);
+                let inv = self.div(one, s);
+                if f == Unary::Asin { inv } else { self.neg(inv) }
+            }
+            Unary::Atan => {
+                let a2 = self.powi(a, 2);
+                let one = self.one();
+                let r = self.add(one, a2);
+                self.div(one, r)
+            }
+            Unary::Sqrt => {
+                let half = self.constant(0.5);
+                self.div(half, fa)
+            }
+            Unary::Exp => fa,
+            Unary::Ln => {
+                let one = self.one();
+                self.div(one, a)
+            }
+            Unary::Abs => self.unary(Unary::Sign, a),
+            // Zero almost everywhere; the jump is not differentiable (callers flag it).
+            Unary::Sign => self.zero(),
+            Unary::Tanh => {
+                let t2 = self.powi(fa, 2);
+                let one = self.one();
+                self.sub(one, t2)
+            }
+        }
+    }
+
+    /// The Jacobian of `fs` with respect to the variables `vars`, as its structurally nonzero
+    /// entries in row-major order. Work is shared across rows through one memo per variable.
+    pub fn jacobian(&mut self, fs: &[Id], vars: &[u32]) -> Vec<Entry> {
+        let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
+        for &v in vars {
+            let mut memo = HashMap::new();
+            let col = fs.iter().map(|&f| self.diff_memo(f, v, &mut memo)).collect();
+            cols.push(col);
+        }
+        let mut out = Vec::new();
+        for i in 0..fs.len() {
+            for (j, col) in cols.iter().enumerate() {
+                if !self.is_const(col[i], 0.0) {
+                    out.push((i, j, col[i]));
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::Tape;
+
+    fn value(g: &Graph, f: Id, vars: &[f64]) -> f64 {
+        let tape = Tape::compile(g, &[f]);
+        let mut out = [0.0];
+        tape.eval(vars, &mut out, &mut tape.workspace());
+        out[0]
+    }
+
+    /// Central finite difference of order 4, the independent path for derivative checks.
+    fn fd(g: &Graph, f: Id, vars: &[f64], k: usize) -> f64 {
+        let h = 1e-3;
+        let at = |s: f64| {
+            let mut v = vars.to_vec();
+            v[k] += s * h;
+            value(g, f, &v)
+        };
+        (-at(2.0) + 8.0 * at(1.0) - 8.0 * at(-1.0) + at(-2.0)) / (12.0 * h)
+    }
+
+    #[test]
+    fn derivatives_of_every_function_match_finite_differences() {
+        let mut g = Graph::new();
+        let (x, y) = (g.var(0), g.var(1));
+        let mut fs = Vec::new();
+        for f in [
+            Unary::Sin,
+            Unary::Cos,
+            Unary::Tan,
+            Unary::Asin,
+            Unary::Acos,
+            Unary::Atan,
+            Unary::Sqrt,
+            Unary::Exp,
+            Unary::Ln,
+            Unary::Abs,
+            Unary::Tanh,
+        ] {
+            let xy = g.mul(x, y);
+            fs.push(g.unary(f, xy));
+        }
+        for f in [Binary::Atan2, Binary::Min, Binary::Max] {
+            fs.push(g.binary(f, x, y));
+        }
+        let q = g.div(x, y);
+        fs.push(q);
+        fs.push(g.powi(q, -3));
+        let vals = [0.3, 0.7];
+        for &f in &fs {
+            for k in 0..2 {
+                let d = g.diff(f, k as u32);
+                let exact = value(&g, d, &vals);
+                let approx = fd(&g, f, &vals, k);
+                assert!(
+                    (exact - approx).abs() < 1e-8 * (1.0 + exact.abs()),
+                    "{:?}: {exact} vs {approx}",
+                    g.node(f)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_lists_only_structural_nonzeros() {
+        let mut g = Graph::new();
+        let (x, y) = (g.var(0), g.var(1));
+        let f0 = g.sin(x);
+        let f1 = g.mul(x, y);
+        let jac = g.jacobian(&[f0, f1], &[0, 1]);
+        let pattern: Vec<(usize, usize)> = jac.iter().map(|&(i, j, _)| (i, j)).collect();
+        assert_eq!(pattern, vec![(0, 0), (1, 0), (1, 1)]);
+    }
+}

@@ -1,0 +1,47 @@
+//! # gimbalgen-codegen
+//!
+//! Turns a gimbalgen model spec into equations of motion and Rust code.
+//!
+//! * [`expr`]: the symbolic core — a hash-consed expression DAG with constant folding,
+//!   exact differentiation, operation counts and a tape evaluator.
+//! * [`mechanics`]: the multibody tree and the algorithms over it (articulated-body
+//!   accelerations, composite-rigid-body mass matrix, Newton–Euler forcing, energy).
+//! * [`lower`] turns a spec into symbols; [`DerivedModel::derive`] derives every function.
+//! * [`emit`] prints the Rust module; [`Builder`] does it all from a `build.rs`.
+//! * [`Evaluator`] runs a model from its spec without compiling anything.
+//!
+//! ```
+//! use gimbalgen_codegen::{DerivedModel, Evaluator};
+//!
+//! let spec = gimbalgen_spec::from_str(r#"{
+//!     "name": "pendulum",
+//!     "parameters": [{"name": "l", "value": 2.0}],
+//!     "gravity": [0, 0, "-g"],
+//!     "bodies": [{"name": "bob", "parent": "base", "mass": 1.0, "com": [0, 0, "-l"],
+//!                 "joint": {"type": "revolute", "axis": "y", "coordinate": "theta"}}]
+//! }"#, "pendulum.json").unwrap();
+//! let model = DerivedModel::derive(&spec).unwrap();
+//! let eval = Evaluator::new(model);
+//! let mut ws = eval.workspace();
+//! let mut xdot = [0.0; 2];
+//! eval.rhs(0.0, &[0.1, 0.0], &[], &mut xdot, &mut ws);
+//! // θ̈ = -(g/l) sin θ
+//! assert!((xdot[1] + 9.80665 / 2.0 * 0.1f64.sin()).abs() < 1e-12);
+//! ```
+#![warn(missing_docs)]
+
+pub mod builder;
+pub mod emit;
+pub mod error;
+pub mod evaluator;
+pub mod expr;
+pub mod forces;
+pub mod lower;
+pub mod mechanics;
+pub mod model;
+
+pub use builder::{Builder, GeneratedModel};
+pub use emit::{EmitOptions, emit_module};
+pub use error::CodegenError;
+pub use evaluator::{Evaluator, Workspace};
+pub use model::DerivedModel;

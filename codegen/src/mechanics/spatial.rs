@@ -1,0 +1,335 @@
+//! Symbolic 3-vectors, 3×3 matrices and the spatial (6D) algebra of rigid bodies built on them:
+//! motion and force vectors as angular/linear pairs, frame transforms, and inertias split into
+//! 3×3 blocks. Every operation goes through the [`Graph`], so zeros and ones fold away.
+
+use crate::expr::{Graph, Id};
+
+/// A symbolic 3-vector.
+pub type V3 = [Id; 3];
+/// A symbolic 3×3 matrix, row-major.
+pub type M3 = [[Id; 3]; 3];
+
+/// The zero vector.
+pub fn v_zero(g: &mut Graph) -> V3 {
+    let z = g.zero();
+    [z; 3]
+}
+
+/// A vector of constants.
+pub fn v_const(g: &mut Graph, v: [f64; 3]) -> V3 {
+    v.map(|x| g.constant(x))
+}
+
+/// `a + b`
+pub fn v_add(g: &mut Graph, a: V3, b: V3) -> V3 {
+    [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
+}
+
+/// `a - b`
+pub fn v_sub(g: &mut Graph, a: V3, b: V3) -> V3 {
+    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
+}
+
+/// `-a`
+pub fn v_neg(g: &mut Graph, a: V3) -> V3 {
+    a.map(|x| g.neg(x))
+}
+
+/// `k a`
+pub fn v_scale(g: &mut Graph, k: Id, a: V3) -> V3 {
+    a.map(|x| g.mul(k, x))
+}
+
+/// `a · b`
+pub fn v_dot(g: &mut Graph, a: V3, b: V3) -> Id {
+    g.dot(&[(a[0], b[0]), (a[1], b[1]), (a[2], b[2])])
+}
+
+/// `a × b`
+pub fn v_cross(g: &mut Graph, a: V3, b: V3) -> V3 {
+    let c0 = g.dot(&[(a[1], b[2])]);
+    let c0 = sub_prod(g, c0, a[2], b[1]);
+    let c1 = g.dot(&[(a[2], b[0])]);
+    let c1 = sub_prod(g, c1, a[0], b[2]);
+    let c2 = g.dot(&[(a[0], b[1])]);
+    let c2 = sub_prod(g, c2, a[1], b[0]);
+    [c0, c1, c2]
+}
+
+fn sub_prod(g: &mut Graph, acc: Id, a: Id, b: Id) -> Id {
+    let p = g.mul(a, b);
+    g.sub(acc, p)
+}
+
+/// `m v`
+pub fn m_vec(g: &mut Graph, m: &M3, v: V3) -> V3 {
+    [0, 1, 2].map(|i| g.dot(&[(m[i][0], v[0]), (m[i][1], v[1]), (m[i][2], v[2])]))
+}
+
+/// `mᵀ v`
+pub fn mt_vec(g: &mut Graph, m: &M3, v: V3) -> V3 {
+    [0, 1, 2].map(|i| g.dot(&[(m[0][i], v[0]), (m[1][i], v[1]), (m[2][i], v[2])]))
+}
+
+/// `a b`
+pub fn m_mul(g: &mut Graph, a: &M3, b: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| g.dot(&[(a[i][0], b[0][j]), (a[i][1], b[1][j]), (a[i][2], b[2][j])])))
+}
+
+/// `mᵀ`
+pub fn m_transpose(m: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[j][i]))
+}
+
+/// `a + b`
+pub fn m_add(g: &mut Graph, a: &M3, b: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| g.add(a[i][j], b[i][j])))
+}
+
+/// `a - b`
+pub fn m_sub(g: &mut Graph, a: &M3, b: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| g.sub(a[i][j], b[i][j])))
+}
+
+/// The cross-product matrix `[v]×` (so that `[v]× w = v × w`).
+pub fn skew(g: &mut Graph, v: V3) -> M3 {
+    let z = g.zero();
+    let n = v.map(|x| g.neg(x));
+    [[z, n[2], v[1]], [v[2], z, n[0]], [n[1], v[0], z]]
+}
+
+/// `eᵀ s e` for a symmetric `s`, computing only the upper triangle.
+pub fn congruence_t(g: &mut Graph, e: &M3, s: &M3) -> M3 {
+    let se = m_mul(g, s, e);
+    let mut out = [[g.zero(); 3]; 3];
+    for i in 0..3 {
+        for j in i..3 {
+            let v = g.dot(&[(e[0][i], se[0][j]), (e[1][i], se[1][j]), (e[2][i], se[2][j])]);
+            out[i][j] = v;
+            out[j][i] = v;
+        }
+    }
+    out
+}
+
+/// A spatial motion or force vector: angular part first, linear part second (Featherstone).
+#[derive(Debug, Clone, Copy)]
+pub struct Sv {
+    /// Angular part (angular velocity, or moment about the frame origin).
+    pub ang: V3,
+    /// Linear part (velocity of the frame origin, or force).
+    pub lin: V3,
+}
+
+impl Sv {
+    /// The zero spatial vector.
+    pub fn zero(g: &mut Graph) -> Sv {
+        Sv { ang: v_zero(g), lin: v_zero(g) }
+    }
+
+    /// `a + b`
+    pub fn add(g: &mut Graph, a: Sv, b: Sv) -> Sv {
+        Sv { ang: v_add(g, a.ang, b.ang), lin: v_add(g, a.lin, b.lin) }
+    }
+
+    /// `a - b`
+    pub fn sub(g: &mut Graph, a: Sv, b: Sv) -> Sv {
+        Sv { ang: v_sub(g, a.ang, b.ang), lin: v_sub(g, a.lin, b.lin) }
+    }
+
+    /// `k a`
+    pub fn scale(g: &mut Graph, k: Id, a: Sv) -> Sv {
+        Sv { ang: v_scale(g, k, a.ang), lin: v_scale(g, k, a.lin) }
+    }
+
+    /// `a · b` (a motion with a force: power).
+    pub fn dot(g: &mut Graph, a: Sv, b: Sv) -> Id {
+        let x = v_dot(g, a.ang, b.ang);
+        let y = v_dot(g, a.lin, b.lin);
+        g.add(x, y)
+    }
+
+    /// Motion cross motion `v ×m m`.
+    pub fn cross_motion(g: &mut Graph, v: Sv, m: Sv) -> Sv {
+        let ang = v_cross(g, v.ang, m.ang);
+        let a = v_cross(g, v.ang, m.lin);
+        let b = v_cross(g, v.lin, m.ang);
+        Sv { ang, lin: v_add(g, a, b) }
+    }
+
+    /// Motion cross force `v ×f f`.
+    pub fn cross_force(g: &mut Graph, v: Sv, f: Sv) -> Sv {
+        let a = v_cross(g, v.ang, f.ang);
+        let b = v_cross(g, v.lin, f.lin);
+        let lin = v_cross(g, v.ang, f.lin);
+        Sv { ang: v_add(g, a, b), lin }
+    }
+}
+
+/// A frame transform from a parent frame to a child frame: `e` maps parent coordinates to child
+/// coordinates, `r` is the child origin in parent coordinates.
+#[derive(Debug, Clone, Copy)]
+pub struct Xform {
+    /// Rotation, parent → child coordinates.
+    pub e: M3,
+    /// Child origin in parent coordinates.
+    pub r: V3,
+}
+
+impl Xform {
+    /// A motion vector from parent to child coordinates.
+    pub fn motion(&self, g: &mut Graph, m: Sv) -> Sv {
+        let ang = m_vec(g, &self.e, m.ang);
+        let wr = v_cross(g, m.ang, self.r);
+        let l = v_add(g, m.lin, wr);
+        Sv { ang, lin: m_vec(g, &self.e, l) }
+    }
+
+    /// A force vector from child to parent coordinates (the transpose of [`Xform::motion`]).
+    pub fn force_to_parent(&self, g: &mut Graph, f: Sv) -> Sv {
+        let lin = mt_vec(g, &self.e, f.lin);
+        let n = mt_vec(g, &self.e, f.ang);
+        let rf = v_cross(g, self.r, lin);
+        Sv { ang: v_add(g, n, rf), lin }
+    }
+
+    /// A spatial inertia from child to parent coordinates: `Xᵀ I X`.
+    pub fn inertia_to_parent(&self, g: &mut Graph, i: &Inertia6) -> Inertia6 {
+        let et = m_transpose(&self.e);
+        // rotate: blocks become eᵀ · e
+        let a = congruence_t(g, &self.e, &i.a);
+        let c = congruence_t(g, &self.e, &i.c);
+        let be = m_mul(g, &i.b, &self.e);
+        let b = m_mul(g, &et, &be);
+        // translate by r: A' = A - K - Kᵀ - R C R, B' = B + R C, with K = B R
+        let rx = skew(g, self.r);
+        let k = m_mul(g, &b, &rx);
+        let rc = m_mul(g, &rx, &c);
+        let mut a2 = [[g.zero(); 3]; 3];
+        for row in 0..3 {
+            for col in row..3 {
+                let kk = g.add(k[row][col], k[col][row]);
+                let rcr = g.dot(&[(rc[row][0], rx[0][col]), (rc[row][1], rx[1][col]), (rc[row][2], rx[2][col])]);
+                let s = g.add(kk, rcr);
+                let v = g.sub(a[row][col], s);
+                a2[row][col] = v;
+                a2[col][row] = v;
+            }
+        }
+        Inertia6 { a: a2, b: m_add(g, &b, &rc), c }
+    }
+}
+
+/// A spatial inertia (rigid or articulated) about a frame origin, in 3×3 blocks:
+/// `[n; f] = [[a, b], [bᵀ, c]] [ω; v]`, with `a` and `c` symmetric.
+#[derive(Debug, Clone, Copy)]
+pub struct Inertia6 {
+    /// Angular block.
+    pub a: M3,
+    /// Coupling block.
+    pub b: M3,
+    /// Linear block.
+    pub c: M3,
+}
+
+impl Inertia6 {
+    /// A rigid body of mass `m`, centre of mass `com` and inertia `ic` about the centre of
+    /// mass, all in this frame: `a = ic - m [c]×²`, `b = m [c]×`, `c = m 1`.
+    pub fn rigid(g: &mut Graph, m: Id, com: V3, ic: &M3) -> Inertia6 {
+        let cx = skew(g, com);
+        let mc = m_scale(g, m, &cx);
+        let mut a = [[g.zero(); 3]; 3];
+        for i in 0..3 {
+            for j in i..3 {
+                // (m [c]×[c]×ᵀ)_ij = m (|c|² δij - c_i c_j)
+                let shift = if i == j {
+                    let (p, q) = ((i + 1) % 3, (i + 2) % 3);
+                    let s = g.dot(&[(com[p], com[p]), (com[q], com[q])]);
+                    g.mul(m, s)
+                } else {
+                    let cc = g.mul(com[i], com[j]);
+                    let mcc = g.mul(m, cc);
+                    g.neg(mcc)
+                };
+                let v = g.add(ic[i][j], shift);
+                a[i][j] = v;
+                a[j][i] = v;
+            }
+        }
+        let z = g.zero();
+        Inertia6 { a, b: mc, c: [[m, z, z], [z, m, z], [z, z, m]] }
+    }
+
+    /// The zero inertia.
+    pub fn zero(g: &mut Graph) -> Inertia6 {
+        let z = g.zero();
+        Inertia6 { a: [[z; 3]; 3], b: [[z; 3]; 3], c: [[z; 3]; 3] }
+    }
+
+    /// `a + b`
+    pub fn add(g: &mut Graph, x: &Inertia6, y: &Inertia6) -> Inertia6 {
+        Inertia6 { a: m_add(g, &x.a, &y.a), b: m_add(g, &x.b, &y.b), c: m_add(g, &x.c, &y.c) }
+    }
+
+    /// `I v`
+    pub fn apply(&self, g: &mut Graph, v: Sv) -> Sv {
+        let a = m_vec(g, &self.a, v.ang);
+        let b = m_vec(g, &self.b, v.lin);
+        let bt = mt_vec(g, &self.b, v.ang);
+        let c = m_vec(g, &self.c, v.lin);
+        Sv { ang: v_add(g, a, b), lin: v_add(g, bt, c) }
+    }
+
+    /// `I - u uᵀ k` (the articulated-inertia update with `k = 1/D`), symmetric blocks computed once.
+    pub fn minus_outer(&self, g: &mut Graph, u: Sv, k: Id) -> Inertia6 {
+        let uk = Sv::scale(g, k, u);
+        let mut out = *self;
+        for i in 0..3 {
+            for j in 0..3 {
+                if j >= i {
+                    let pa = g.mul(uk.ang[i], u.ang[j]);
+                    let va = g.sub(self.a[i][j], pa);
+                    out.a[i][j] = va;
+                    out.a[j][i] = va;
+                    let pc = g.mul(uk.lin[i], u.lin[j]);
+                    let vc = g.sub(self.c[i][j], pc);
+                    out.c[i][j] = vc;
+                    out.c[j][i] = vc;
+                }
+                let pb = g.mul(uk.ang[i], u.lin[j]);
+                out.b[i][j] = g.sub(self.b[i][j], pb);
+            }
+        }
+        out
+    }
+}
+
+/// `k m`
+pub fn m_scale(g: &mut Graph, k: Id, m: &M3) -> M3 {
+    m.map(|row| row.map(|x| g.mul(k, x)))
+}
+
+/// The rotation by `angle` (given as its cosine and sine) about the numeric unit axis `a`, as
+/// the matrix whose columns are the rotated axes in the original frame (Rodrigues), entries
+/// assembled from their numeric coefficients so that a coordinate axis gives the plain form.
+pub fn rotation(g: &mut Graph, a: [f64; 3], cos: Id, sin: Id) -> M3 {
+    let mut r = [[g.zero(); 3]; 3];
+    // [a]× entries
+    let ax = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+    for i in 0..3 {
+        for j in 0..3 {
+            let kron = if i == j { 1.0 } else { 0.0 };
+            let k1 = a[i] * a[j];
+            let kc = kron - k1;
+            let ks = ax[i][j];
+            let one = g.constant(k1);
+            let c = g.constant(kc);
+            let s = g.constant(ks);
+            let tc = g.mul(c, cos);
+            let ts = g.mul(s, sin);
+            let e = g.add(one, tc);
+            r[i][j] = g.add(e, ts);
+        }
+    }
+    r
+}

@@ -1,0 +1,408 @@
+//! The serde types of a model spec: what a mechanism *is*, exactly as the JSON file says it.
+//!
+//! Every name is declared once (parameters, inputs, coordinates, bodies, outputs). Numbers may be
+//! written as JSON numbers or as formula strings (`"WP / g"`); see [`Scalar`]. Checking that the
+//! names resolve and that the physics is admissible is [`crate::validate`]'s job.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// A whole model spec (one JSON file).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// Where the JSON Schema of this format is, for editors (e.g. `"../spec.schema.json"`);
+    /// ignored by the tools.
+    #[serde(rename = "$schema", default, skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
+    /// Model name: a Rust identifier in snake_case; it names the generated module.
+    pub name: String,
+    /// What the model is, where it comes from, and the choices made in it.
+    #[serde(default)]
+    pub doc: String,
+    /// Unit system; also defines the gravity constant `g`, usable in every formula.
+    #[serde(default)]
+    pub units: Units,
+    /// Gravity acceleration vector in base axes (three formulas), e.g. `["0", "0", "-g"]`.
+    /// Omitted: no gravity.
+    #[serde(default)]
+    pub gravity: Option<[Scalar; 3]>,
+    /// Parameters, in declaration order. A formula may use the parameters declared before it.
+    #[serde(default)]
+    pub parameters: Vec<Parameter>,
+    /// Inputs (the `u` vector), in order.
+    #[serde(default)]
+    pub inputs: Vec<Input>,
+    /// The base (the root of the tree). Its origin may have a prescribed acceleration.
+    #[serde(default)]
+    pub base: Base,
+    /// Rigid bodies. Each names a parent that is `"base"` or a body declared before it.
+    pub bodies: Vec<Body>,
+    /// Force elements: springs, dampers, actuators, free-form forces and torques.
+    #[serde(default)]
+    pub forces: Vec<Force>,
+    /// Outputs `y = h(t, x, u, p)`, in order.
+    #[serde(default)]
+    pub outputs: Vec<Output>,
+}
+
+/// Unit system of a model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Units {
+    /// `si` (m, kg, s, N; g = 9.80665) or `ft_slug_lb_s` (ft, slug, s, lb; g = 32.174).
+    #[serde(default)]
+    pub system: UnitSystem,
+    /// Override of the gravity constant `g` (the balloon report uses 32.2 ft/s^2).
+    #[serde(default)]
+    pub g: Option<f64>,
+}
+
+impl Default for Units {
+    fn default() -> Self {
+        Units { system: UnitSystem::Si, g: None }
+    }
+}
+
+impl Units {
+    /// The gravity constant `g` of this unit system (the override when given).
+    pub fn gravity_constant(&self) -> f64 {
+        self.g.unwrap_or(match self.system {
+            UnitSystem::Si => 9.80665,
+            UnitSystem::FtSlugLbS => 32.174,
+        })
+    }
+
+    /// Unit names for (length, mass, force, time).
+    pub fn names(&self) -> (&'static str, &'static str, &'static str, &'static str) {
+        match self.system {
+            UnitSystem::Si => ("m", "kg", "N", "s"),
+            UnitSystem::FtSlugLbS => ("ft", "slug", "lb", "s"),
+        }
+    }
+}
+
+/// The supported unit systems.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum UnitSystem {
+    /// Metre, kilogram, second, newton.
+    #[default]
+    Si,
+    /// Foot, slug, second, pound-force.
+    FtSlugLbS,
+}
+
+/// A number or a formula string.
+///
+/// Formulas use `+ - * / ^`, unary minus, parentheses, the functions
+/// `sin cos tan asin acos atan atan2 sqrt exp ln abs sign min max`, `pi`, and the names of
+/// parameters, coordinates, speeds, inputs, and `t`, `g`.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum Scalar {
+    /// A literal number.
+    Number(f64),
+    /// A formula, parsed by [`crate::parse_formula`].
+    Formula(String),
+}
+
+impl Scalar {
+    /// The formula text (numbers printed in full precision).
+    pub fn text(&self) -> String {
+        match self {
+            Scalar::Number(v) => format!("{v:?}"),
+            Scalar::Formula(s) => s.clone(),
+        }
+    }
+}
+
+impl From<f64> for Scalar {
+    fn from(v: f64) -> Self {
+        Scalar::Number(v)
+    }
+}
+
+impl From<&str> for Scalar {
+    fn from(s: &str) -> Self {
+        Scalar::Formula(s.to_string())
+    }
+}
+
+/// A named parameter with a default value (a number or a formula of earlier parameters).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Parameter {
+    /// Name, unique in the model.
+    pub name: String,
+    /// Default value. A number makes it a field of the generated `Params`; a formula makes it
+    /// derived: recomputed from the parameters it uses wherever it is needed.
+    pub value: Scalar,
+    /// Unit, free text (`"kg m^2"`).
+    #[serde(default)]
+    pub unit: String,
+    /// What it is.
+    #[serde(default)]
+    pub doc: String,
+}
+
+/// A named input (an entry of `u`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Input {
+    /// Name, unique in the model.
+    pub name: String,
+    /// Unit, free text.
+    #[serde(default)]
+    pub unit: String,
+    /// What it is.
+    #[serde(default)]
+    pub doc: String,
+}
+
+/// The base: the root frame. Inertial, except that its origin may accelerate.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Base {
+    /// Prescribed translational acceleration of the base origin, in base axes (three formulas,
+    /// typically inputs). Omitted: the base origin does not accelerate.
+    #[serde(default)]
+    pub acceleration: Option<[Scalar; 3]>,
+}
+
+/// A rigid body on a joint.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name, unique in the model; `base` is reserved.
+    pub name: String,
+    /// `"base"` or the name of a body declared earlier.
+    pub parent: String,
+    /// The joint from the parent's frame to this body's frame.
+    pub joint: Joint,
+    /// Mass (zero allowed: a massless link).
+    #[serde(default = "zero")]
+    pub mass: Scalar,
+    /// Centre of mass in body axes, from the body frame origin (the joint centre).
+    #[serde(default = "zero3")]
+    pub com: [Scalar; 3],
+    /// Inertia tensor about the centre of mass, in body axes.
+    #[serde(default)]
+    pub inertia: Inertia,
+    /// What it is.
+    #[serde(default)]
+    pub doc: String,
+}
+
+fn zero() -> Scalar {
+    Scalar::Number(0.0)
+}
+
+pub(crate) fn zero3() -> [Scalar; 3] {
+    [zero(), zero(), zero()]
+}
+
+/// An inertia tensor about the centre of mass in body axes. The `xy`, `xz`, `yz` fields are the
+/// off-diagonal *entries of the tensor* (`I_xy = -∫ x y dm`), as the balloon report's `IP12`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Inertia {
+    /// Moment about x.
+    #[serde(default = "zero")]
+    pub xx: Scalar,
+    /// Moment about y.
+    #[serde(default = "zero")]
+    pub yy: Scalar,
+    /// Moment about z.
+    #[serde(default = "zero")]
+    pub zz: Scalar,
+    /// Tensor entry (1, 2).
+    #[serde(default = "zero")]
+    pub xy: Scalar,
+    /// Tensor entry (1, 3).
+    #[serde(default = "zero")]
+    pub xz: Scalar,
+    /// Tensor entry (2, 3).
+    #[serde(default = "zero")]
+    pub yz: Scalar,
+}
+
+impl Default for Inertia {
+    fn default() -> Self {
+        Inertia { xx: zero(), yy: zero(), zz: zero(), xy: zero(), xz: zero(), yz: zero() }
+    }
+}
+
+/// A joint: a fixed offset and orientation from the parent frame to the joint frame, then a
+/// chain of rotations, each about an axis of the frame before it.
+///
+/// Deserialized by hand (`crate::de`): serde's `flatten` of an internally tagged enum rejects
+/// every joint under `deny_unknown_fields`, and loses the line and column of nested errors.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+pub struct Joint {
+    /// The joint kind.
+    #[serde(flatten)]
+    pub kind: JointKind,
+    /// Position of the joint centre in parent axes, from the parent frame origin.
+    #[serde(default = "zero3")]
+    pub offset: [Scalar; 3],
+}
+
+/// The kinds of joint. Each composite kind is a chain of revolutes about the named axes, each
+/// about the frame left by the one before.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum JointKind {
+    /// One rotation about `axis`.
+    Revolute {
+        /// Rotation axis in the joint frame (need not be normalized; not zero).
+        axis: Axis,
+        /// The joint coordinate.
+        coordinate: Coordinate,
+    },
+    /// Two rotations (a Hooke or universal joint).
+    Universal {
+        /// The two axes, the second about the frame after the first rotation.
+        axes: [Axis; 2],
+        /// The two coordinates, in rotation order.
+        coordinates: [Coordinate; 2],
+    },
+    /// Three rotations (an Euler-angle gimbal), e.g. axes `["z", "y", "x"]`.
+    Gimbal {
+        /// The three axes, in rotation order.
+        axes: [Axis; 3],
+        /// The three coordinates, in rotation order.
+        coordinates: [Coordinate; 3],
+    },
+    /// A rigid attachment (no coordinate).
+    Fixed,
+}
+
+/// A rotation axis: `"x"`, `"y"`, `"z"` (or `"-x"`, ...) or a vector of three numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum Axis {
+    /// A named coordinate axis, optionally negated: `x`, `-y`, ...
+    Named(String),
+    /// A direction vector (normalized by the model).
+    Vector([f64; 3]),
+}
+
+/// A joint coordinate: a bare name (free), or an object saying how it moves.
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[serde(untagged)]
+pub enum Coordinate {
+    /// A free coordinate (a degree of freedom).
+    Free(String),
+    /// A coordinate with its motion stated.
+    Detailed(CoordinateSpec),
+}
+
+/// A coordinate whose motion is stated: free, prescribed, or locked.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CoordinateSpec {
+    /// Name, unique in the model. Its rate is named `<name>_dot` in formulas.
+    pub name: String,
+    /// Prescribed motion: position, rate and acceleration as formulas (of inputs, parameters,
+    /// `t`). The three must be consistent; the model takes them as given.
+    #[serde(default)]
+    pub prescribed: Option<Prescribed>,
+    /// Locked at this angle (a formula of parameters): the coarse elevation of the balloon
+    /// gimbal.
+    #[serde(default)]
+    pub locked: Option<Scalar>,
+    /// Initial value for simulations (default 0).
+    #[serde(default)]
+    pub initial: Option<f64>,
+}
+
+/// Prescribed motion of a coordinate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Prescribed {
+    /// Position (rad).
+    pub position: Scalar,
+    /// Rate (rad/s).
+    pub rate: Scalar,
+    /// Acceleration (rad/s^2).
+    pub acceleration: Scalar,
+}
+
+/// A force element.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Force {
+    /// Torsional spring on a joint coordinate: `-k (q - rest)`.
+    Spring {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Stiffness.
+        stiffness: Scalar,
+        /// Rest angle.
+        #[serde(default = "zero")]
+        rest: Scalar,
+    },
+    /// Viscous damper on a joint coordinate: `-c qdot`.
+    Damper {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Damping coefficient.
+        coefficient: Scalar,
+    },
+    /// Actuator torque along a joint axis (reacting on the parent): `+torque`.
+    Actuator {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Torque, a formula (usually an input name).
+        torque: Scalar,
+    },
+    /// A free-form generalized force on a coordinate.
+    GeneralizedForce {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Its value, a formula.
+        value: Scalar,
+    },
+    /// A free-form torque on a body, in the body's axes (or the base's), optionally reacting on
+    /// another body.
+    BodyTorque {
+        /// The body it acts on.
+        body: String,
+        /// The torque vector (three formulas).
+        torque: [Scalar; 3],
+        /// Axes the vector is given in: `body` (default) or `base`.
+        #[serde(default)]
+        frame: TorqueFrame,
+        /// A body (or `base`) that receives the opposite torque.
+        #[serde(default)]
+        reaction: Option<String>,
+    },
+}
+
+/// The axes a body torque is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum TorqueFrame {
+    /// The body's own axes.
+    #[default]
+    Body,
+    /// The base axes.
+    Base,
+}
+
+/// A named output `y = h(t, x, u, p)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Name, unique in the model.
+    pub name: String,
+    /// Its value, a formula of coordinates, rates (`<coord>_dot`), inputs, parameters and `t`.
+    pub value: Scalar,
+    /// Unit, free text.
+    #[serde(default)]
+    pub unit: String,
+    /// What it is.
+    #[serde(default)]
+    pub doc: String,
+}

@@ -1,0 +1,32 @@
+//! The [`Model`] trait: what a generated (or evaluated) model offers the runtime.
+
+/// A dynamical model `xdot = f(t, x, u)` with outputs `y = h(t, x, u)`, its parameters bound.
+///
+/// Generated modules implement it on their `System` type; the CLI implements it for specs run
+/// through the evaluator. Slices passed in have exactly the sizes the model reports.
+pub trait Model {
+    /// Model name.
+    fn name(&self) -> &str;
+    /// Number of states.
+    fn n_states(&self) -> usize;
+    /// Number of inputs.
+    fn n_inputs(&self) -> usize;
+    /// Number of outputs.
+    fn n_outputs(&self) -> usize;
+    /// Name of state `i`.
+    fn state_name(&self, i: usize) -> &str;
+    /// Name of input `i`.
+    fn input_name(&self, i: usize) -> &str;
+    /// Name of output `i`.
+    fn output_name(&self, i: usize) -> &str;
+    /// The right-hand side: writes `xdot = f(t, x, u)`.
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]);
+    /// The outputs: writes `y = h(t, x, u)`.
+    fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]);
+    /// Total energy (kinetic + gravity + springs) at `(t, x, u)`.
+    fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64;
+    /// The default initial state (from the spec's `initial` values).
+    fn initial_state(&self) -> Vec<f64> {
+        vec![0.0; self.n_states()]
+    }
+}
