@@ -1,0 +1,166 @@
+//! The errors of the runtime: [`SimError`] for integration and simulation, [`OutputError`] for
+//! writing CSV files and plots.
+
+use std::path::PathBuf;
+
+/// Why an integration or a simulation stopped or could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A state, a derivative or an input stopped being a finite number.
+    ///
+    /// `name` is the state's name for a state (`theta`), `d/dt <state>` for a derivative
+    /// (`d/dt theta`), and `input <input>` for an input the input function wrote (`input tau`).
+    #[error("{}", non_finite_message(name, *time, *value))]
+    NonFinite {
+        /// Time of the offending evaluation (s).
+        time: f64,
+        /// Which quantity: `theta`, `d/dt theta` or `input tau`.
+        name: String,
+        /// The offending value (NaN or ±inf).
+        value: f64,
+    },
+    /// An option or argument is out of its range.
+    #[error("invalid option `{option}` = {value}: {reason}")]
+    InvalidOption {
+        /// The option's name, e.g. `rtol` or `t_end`.
+        option: &'static str,
+        /// The value given, as text.
+        value: String,
+        /// What the option must be.
+        reason: String,
+    },
+    /// The initial state does not have one entry per state of the model.
+    #[error(
+        "the initial state has {got} entries but model `{model}` has {expected} states \
+         ({names}); give one value per state"
+    )]
+    StateLength {
+        /// Model name.
+        model: String,
+        /// Number of states the model has.
+        expected: usize,
+        /// Number of entries given.
+        got: usize,
+        /// The model's state names, comma separated.
+        names: String,
+    },
+    /// The adaptive integrator used its whole budget of steps before reaching the end time.
+    #[error(
+        "the integrator took its maximum of {max_steps} steps and stopped at t = {time} s; \
+         loosen rtol/atol, shorten the run or raise the step limit (the model may be stiff)"
+    )]
+    TooManySteps {
+        /// The step budget.
+        max_steps: usize,
+        /// Time reached.
+        time: f64,
+    },
+    /// The adaptive step size fell below what floating point can resolve at this time.
+    #[error(
+        "the step size fell to {step:e} s at t = {time} s, below the resolution of the time \
+         axis; the solution may be singular there, or the tolerances are too tight"
+    )]
+    StepSizeTooSmall {
+        /// Time reached.
+        time: f64,
+        /// The step size that was too small.
+        step: f64,
+    },
+    /// A stepper was asked to step past the end time it was created with.
+    #[error("the integrator already reached its end time t = {t_end} s; create a new one to go on")]
+    Finished {
+        /// The end time.
+        t_end: f64,
+    },
+    /// Dense output was asked for a time outside the last step.
+    #[error(
+        "cannot interpolate at t = {time} s: the last step covers [{step_start}, {step_end}] s"
+    )]
+    OutsideLastStep {
+        /// The requested time.
+        time: f64,
+        /// Start of the last step.
+        step_start: f64,
+        /// End of the last step.
+        step_end: f64,
+    },
+    /// A buffer passed in has the wrong length.
+    #[error("`{what}` has {got} entries but needs {expected}")]
+    BufferLength {
+        /// The buffer's role, e.g. `out`.
+        what: &'static str,
+        /// Needed length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// A trajectory was paired with a model of other sizes.
+    #[error(
+        "the trajectory of {trajectory} does not fit model {model}; use the model it came from"
+    )]
+    ModelMismatch {
+        /// The trajectory's model and sizes.
+        trajectory: String,
+        /// The given model and sizes.
+        model: String,
+    },
+}
+
+/// The message of [`SimError::NonFinite`], worded for the kind of quantity.
+fn non_finite_message(name: &str, time: f64, value: f64) -> String {
+    if let Some(input) = name.strip_prefix("input ") {
+        format!("input `{input}` became {value} at t = {time} s; check the input function")
+    } else if name.starts_with("d/dt ") {
+        format!(
+            "derivative `{name}` became {value} at t = {time} s; check the spec's parameters \
+             and the step size"
+        )
+    } else {
+        format!(
+            "state `{name}` became {value} at t = {time} s; check the spec's parameters and the \
+             step size"
+        )
+    }
+}
+
+/// Why a trajectory could not be written as CSV or drawn as a plot.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// Creating or writing the file failed.
+    #[error("cannot write `{}`: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A signal to plot is not in the trajectory.
+    #[error("no signal named `{name}` in the trajectory; available: {available}")]
+    UnknownSignal {
+        /// The name asked for.
+        name: String,
+        /// The trajectory's signal names, comma separated.
+        available: String,
+    },
+    /// The plot file's extension names no supported format.
+    #[error("cannot tell the plot format of `{}`: use a file name ending in .png or .svg", path.display())]
+    UnsupportedFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The plot has nothing to draw.
+    #[error("nothing to plot: {reason}")]
+    NothingToPlot {
+        /// What is missing.
+        reason: String,
+    },
+    /// The drawing library failed.
+    #[error("drawing `{}` failed: {message}", path.display())]
+    Draw {
+        /// The file.
+        path: PathBuf,
+        /// The drawing library's message.
+        message: String,
+    },
+}

@@ -1,0 +1,277 @@
+//! [`simulate`]: runs a model from an initial state over a time span with a chosen integrator
+//! ([`Method`]) and samples the result into a [`Trajectory`].
+
+use crate::error::SimError;
+use crate::integrate::{Dopri5, Dopri5Options, InputFn, Rk4, check_inputs, check_state_length};
+use crate::model::Model;
+use crate::sample_grid::SampleGrid;
+use crate::trajectory::Trajectory;
+
+/// Most samples a trajectory may hold, to turn a mistyped interval into an error, not an
+/// exhausted memory.
+const MAX_SAMPLES: f64 = 1e8;
+
+/// The integration method and its settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Classical RK4 with a fixed step (s).
+    Rk4 {
+        /// The step (s), > 0.
+        step: f64,
+    },
+    /// Adaptive Dormand–Prince 5(4) with Hairer's error control (see
+    /// [`Dopri5Options`] for the other settings, which take their defaults here).
+    Dopri5 {
+        /// Relative tolerance, > 0.
+        rtol: f64,
+        /// Absolute tolerance, > 0.
+        atol: f64,
+        /// Largest step (s), > 0; `f64::INFINITY` for no bound.
+        max_step: f64,
+    },
+}
+
+impl Method {
+    /// RK4 with this step.
+    pub fn rk4(step: f64) -> Self {
+        Self::Rk4 { step }
+    }
+
+    /// Dormand–Prince 5(4) with these tolerances and no step bound.
+    pub fn dopri5(rtol: f64, atol: f64) -> Self {
+        Self::Dopri5 {
+            rtol,
+            atol,
+            max_step: f64::INFINITY,
+        }
+    }
+}
+
+impl Default for Method {
+    /// Dormand–Prince 5(4) with rtol 1e-8, atol 1e-10.
+    fn default() -> Self {
+        Self::dopri5(1e-8, 1e-10)
+    }
+}
+
+/// The time span, method and sampling of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimOptions {
+    /// Start time (s).
+    pub t0: f64,
+    /// End time (s), ≥ `t0`.
+    pub t_end: f64,
+    /// The integrator.
+    pub method: Method,
+    /// Sample every this many seconds from `t0` (and at `t_end`); `None` samples every step.
+    ///
+    /// Dopri5 samples through its dense output; RK4 shortens its step so that a whole number
+    /// of steps fits each interval, and samples at the interval ends.
+    pub output_interval: Option<f64>,
+}
+
+impl Default for SimOptions {
+    /// 0 to 10 s with the default [`Method`], sampled every step.
+    fn default() -> Self {
+        Self {
+            t0: 0.0,
+            t_end: 10.0,
+            method: Method::default(),
+            output_interval: None,
+        }
+    }
+}
+
+impl SimOptions {
+    /// From `t0` to `t_end` with `method`, sampled every step.
+    pub fn new(t0: f64, t_end: f64, method: Method) -> Self {
+        Self {
+            t0,
+            t_end,
+            method,
+            output_interval: None,
+        }
+    }
+
+    /// Sampled every `dt` seconds instead.
+    pub fn with_output_interval(self, dt: f64) -> Self {
+        Self {
+            output_interval: Some(dt),
+            ..self
+        }
+    }
+
+    /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |option: &'static str, value: f64, reason: String| {
+            Err(SimError::InvalidOption {
+                option,
+                value: value.to_string(),
+                reason,
+            })
+        };
+        if !self.t0.is_finite() {
+            return bad(
+                "t0",
+                self.t0,
+                "the start time must be a finite number".into(),
+            );
+        }
+        if !(self.t_end.is_finite() && self.t_end >= self.t0) {
+            return bad(
+                "t_end",
+                self.t_end,
+                format!(
+                    "the end time must be finite and not before t0 = {} s",
+                    self.t0
+                ),
+            );
+        }
+        let span = self.t_end - self.t0;
+        if let Some(dt) = self.output_interval {
+            if !(dt.is_finite() && dt > 0.0) {
+                return bad(
+                    "output_interval",
+                    dt,
+                    "must be a positive number of seconds".into(),
+                );
+            }
+            if SampleGrid::count(self.t0, dt, self.t_end) > MAX_SAMPLES {
+                return bad(
+                    "output_interval",
+                    dt,
+                    format!(
+                        "gives more than {MAX_SAMPLES:e} samples over {span} s; sample less often"
+                    ),
+                );
+            }
+        }
+        match self.method {
+            Method::Rk4 { step } => {
+                if !(step.is_finite() && step > 0.0) {
+                    return bad(
+                        "step",
+                        step,
+                        "the RK4 step must be a positive number of seconds".into(),
+                    );
+                }
+                if span / step > MAX_SAMPLES {
+                    return bad(
+                        "step",
+                        step,
+                        format!(
+                            "needs more than {MAX_SAMPLES:e} steps over {span} s; use a longer step or Dopri5"
+                        ),
+                    );
+                }
+                Ok(())
+            }
+            Method::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => self.dopri5_options(rtol, atol, max_step).validate(),
+        }
+    }
+
+    fn dopri5_options(&self, rtol: f64, atol: f64, max_step: f64) -> Dopri5Options {
+        Dopri5Options::new(rtol, atol)
+            .with_max_step(max_step)
+            .with_t_end(self.t_end)
+    }
+}
+
+/// Simulates `model` from `x0` over `opts.t0..=opts.t_end`.
+///
+/// `input` writes `u(t, x)` (one entry per model input); it is called at every right-hand-side
+/// evaluation, so it may be a feedback law. The first sample is `(t0, x0)`, the last is at
+/// `t_end`. Fails on invalid options, an `x0` of the wrong length, or a state, derivative or
+/// input that stops being finite ([`SimError::NonFinite`] names which, and when).
+pub fn simulate<M: Model + ?Sized>(
+    model: &M,
+    x0: &[f64],
+    input: &InputFn<'_>,
+    opts: &SimOptions,
+) -> Result<Trajectory, SimError> {
+    opts.validate()?;
+    check_state_length(model, x0)?;
+    let mut rec = Recorder::new(model, input);
+    match opts.method {
+        Method::Rk4 { step } => {
+            let mut rk4 = Rk4::new(model, opts.t0, x0, input)?;
+            rec.record(opts.t0, x0)?;
+            let grid = SampleGrid::new(opts.t0, opts.output_interval.unwrap_or(step), opts.t_end);
+            for j in 1..grid.len() {
+                let (a, b) = (grid.time(j - 1), grid.time(j));
+                // Equal steps of at most `step` (up to rounding) from a to b.
+                let m = ((b - a) / step - 1e-9).ceil().max(1.0) as usize;
+                for i in 1..m {
+                    rk4.step_to(a + (b - a) * (i as f64 / m as f64))?;
+                }
+                rk4.step_to(b)?;
+                rec.record(b, rk4.x())?;
+            }
+        }
+        Method::Dopri5 {
+            rtol,
+            atol,
+            max_step,
+        } => {
+            let dopts = opts.dopri5_options(rtol, atol, max_step);
+            let mut dp = Dopri5::new(model, opts.t0, x0, input, &dopts)?;
+            rec.record(opts.t0, x0)?;
+            match opts.output_interval {
+                None => {
+                    while !dp.is_finished() {
+                        dp.step()?;
+                        rec.record(dp.t(), dp.x())?;
+                    }
+                }
+                Some(dt) => {
+                    let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
+                    let mut x = vec![0.0; x0.len()];
+                    let mut j = 1;
+                    while j < grid.len() {
+                        dp.step()?;
+                        while j < grid.len() && grid.time(j) <= dp.t() {
+                            let t = grid.time(j);
+                            dp.interpolate(t, &mut x)?;
+                            rec.record(t, &x)?;
+                            j += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(rec.trajectory)
+}
+
+/// Builds the trajectory: evaluates the input and the outputs at each sample.
+struct Recorder<'a, M: Model + ?Sized> {
+    model: &'a M,
+    input: &'a InputFn<'a>,
+    u: Vec<f64>,
+    y: Vec<f64>,
+    trajectory: Trajectory,
+}
+
+impl<'a, M: Model + ?Sized> Recorder<'a, M> {
+    fn new(model: &'a M, input: &'a InputFn<'a>) -> Self {
+        Self {
+            model,
+            input,
+            u: vec![0.0; model.n_inputs()],
+            y: vec![0.0; model.n_outputs()],
+            trajectory: Trajectory::new(model),
+        }
+    }
+
+    fn record(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        (self.input)(t, x, &mut self.u);
+        check_inputs(self.model, t, &self.u)?;
+        self.model.outputs(t, x, &self.u, &mut self.y);
+        self.trajectory.push(t, x, &self.u, &self.y);
+        Ok(())
+    }
+}
