@@ -89,7 +89,11 @@ impl Func {
 
     /// Its formula name.
     pub fn name(self) -> &'static str {
-        Func::ALL.iter().find(|(f, _)| *f == self).map(|(_, n)| *n).unwrap_or("?")
+        Func::ALL
+            .iter()
+            .find(|(f, _)| *f == self)
+            .map(|(_, n)| *n)
+            .unwrap_or("?")
     }
 
     /// How many arguments it takes.

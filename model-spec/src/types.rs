@@ -60,7 +60,10 @@ pub struct Units {
 
 impl Default for Units {
     fn default() -> Self {
-        Units { system: UnitSystem::Si, g: None }
+        Units {
+            system: UnitSystem::Si,
+            g: None,
+        }
     }
 }
 
@@ -229,7 +232,14 @@ pub struct Inertia {
 
 impl Default for Inertia {
     fn default() -> Self {
-        Inertia { xx: zero(), yy: zero(), zz: zero(), xy: zero(), xz: zero(), yz: zero() }
+        Inertia {
+            xx: zero(),
+            yy: zero(),
+            zz: zero(),
+            xy: zero(),
+            xz: zero(),
+            yz: zero(),
+        }
     }
 }
 

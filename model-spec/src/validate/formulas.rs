@@ -1,0 +1,225 @@
+//! Checking one formula where it stands: it parses, every name it uses is in scope there, it
+//! does not divide by a constant zero, and (when it uses only parameters) its default value is
+//! finite.
+
+use super::{Checker, short};
+use crate::ast::{Ast, BinOp};
+use crate::eval::eval_ast;
+use crate::formula::parse_formula;
+use crate::names::NameRef;
+use crate::suggest::did_you_mean;
+use crate::types::Scalar;
+
+/// Where a formula stands, which decides the names it may use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Scope {
+    /// The value of parameter `i`: `g` and the parameters before it.
+    Parameter(usize),
+    /// Fixed when the model is built (mass, centre of mass, inertia, joint offset, locked
+    /// angle, gravity): parameters and `g`.
+    Constant,
+    /// Prescribed motion and base acceleration: parameters, inputs, `t`, `g`.
+    Motion,
+    /// Forces and outputs: parameters, inputs, coordinates, rates, `t`, `g`.
+    State,
+}
+
+impl Scope {
+    /// Whether a formula here may use a name that refers to `what`.
+    fn allows(self, what: NameRef) -> bool {
+        match what {
+            NameRef::Gravity => true,
+            NameRef::Parameter(j) => match self {
+                Scope::Parameter(i) => j < i,
+                _ => true,
+            },
+            NameRef::Input(_) | NameRef::Time => matches!(self, Scope::Motion | Scope::State),
+            NameRef::Coordinate(_) | NameRef::Rate(_) => self == Scope::State,
+            NameRef::Body(_) | NameRef::Output(_) => false,
+        }
+    }
+
+    /// The rule, for messages.
+    fn rule(self) -> &'static str {
+        match self {
+            Scope::Parameter(_) => {
+                "a parameter's value may use only `g`, `pi` and the parameters declared before it"
+            }
+            Scope::Constant => {
+                "this value is fixed when the model is built, so it may use only parameters, `g` \
+                 and `pi`"
+            }
+            Scope::Motion => {
+                "prescribed motion and base acceleration may use only parameters, inputs, `t`, \
+                 `g` and `pi`"
+            }
+            Scope::State => {
+                "forces and outputs may use parameters, inputs, coordinates, their rates \
+                 `<coordinate>_dot`, `t`, `g` and `pi`"
+            }
+        }
+    }
+
+    /// Where an undeclared name could be declared, for messages.
+    fn where_to_declare(self) -> &'static str {
+        match self {
+            Scope::Parameter(_) | Scope::Constant => "declare it in `parameters`",
+            Scope::Motion => "declare it in `parameters` or `inputs`",
+            Scope::State => {
+                "declare it in `parameters` or `inputs`, or use a coordinate or its rate \
+                 `<coordinate>_dot`"
+            }
+        }
+    }
+}
+
+impl Checker<'_> {
+    /// Check `value` at `path` in `scope`. Returns its default value when it uses only `g`
+    /// and parameters (and is finite), else `None`.
+    pub(super) fn value(&mut self, value: &Scalar, path: &str, scope: Scope) -> Option<f64> {
+        let text = match value {
+            Scalar::Number(v) if v.is_finite() => return Some(*v),
+            Scalar::Number(v) => {
+                self.report(path, format!("{v} is not a finite number"));
+                return None;
+            }
+            Scalar::Formula(text) => text,
+        };
+        let ast = match parse_formula(text) {
+            Ok(ast) => ast,
+            Err(e) => {
+                self.report(path, e.to_string());
+                return None;
+            }
+        };
+        // Check every name (not stopping at the first bad one) so all are reported.
+        let mut names_ok = true;
+        for name in ast.names() {
+            names_ok &= self.check_name(name, text, path, scope);
+        }
+        if let Some(divisor) = zero_divisor(&ast) {
+            self.report(
+                path,
+                format!("formula `{text}` divides by zero: the divisor `{divisor}` is always 0"),
+            );
+            return None;
+        }
+        if !names_ok {
+            return None;
+        }
+        // Evaluate only formulas of known parameter values; others depend on the state.
+        let mut known = Vec::new();
+        for name in ast.names() {
+            match self.values.get(name) {
+                Some(Some(v)) => known.push((name, *v)),
+                _ => return None,
+            }
+        }
+        let lookup = |name: &str| known.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
+        let v = eval_ast(&ast, &lookup).ok()?;
+        if v.is_finite() {
+            return Some(v);
+        }
+        let with = if known.is_empty() {
+            String::new()
+        } else {
+            let values: Vec<String> = known
+                .iter()
+                .map(|(n, v)| format!("{n} = {}", short(*v)))
+                .collect();
+            format!(" (with {})", values.join(", "))
+        };
+        self.report(
+            path,
+            format!(
+                "formula `{text}` evaluates to {v} at the default parameter values{with}; \
+                 check the formula and the values it uses"
+            ),
+        );
+        None
+    }
+
+    /// Whether `name` may be used at `path`; reports why not.
+    fn check_name(&mut self, name: &str, text: &str, path: &str, scope: Scope) -> bool {
+        let Some((what, declared_at)) = self.resolve(name) else {
+            let candidates = self.names_in_scope(scope);
+            let hint = did_you_mean(name, candidates.iter().map(String::as_str));
+            self.report(
+                path,
+                format!(
+                    "unknown name `{name}` in formula `{text}`{hint}; {}",
+                    scope.where_to_declare()
+                ),
+            );
+            return false;
+        };
+        if scope.allows(what) {
+            return true;
+        }
+        let at = declared_at.map(|p| format!(" ({p})")).unwrap_or_default();
+        let is = match what {
+            NameRef::Parameter(_) => {
+                let message = format!(
+                    "formula `{text}` uses `{name}`, which is declared later{at}; {}: move \
+                     `{name}` up",
+                    scope.rule()
+                );
+                self.report(path, message);
+                return false;
+            }
+            NameRef::Input(_) => "an input",
+            NameRef::Time => "time",
+            NameRef::Coordinate(_) => "a coordinate",
+            NameRef::Rate(_) => "a coordinate rate",
+            NameRef::Body(_) => "a body",
+            NameRef::Output(_) => "an output",
+            NameRef::Gravity => "the gravity constant",
+        };
+        let rule = match what {
+            NameRef::Body(_) | NameRef::Output(_) => {
+                "formulas cannot use body or output names".to_string()
+            }
+            _ => scope.rule().to_string(),
+        };
+        self.report(
+            path,
+            format!("formula `{text}` uses `{name}`, which is {is}{at}; {rule}"),
+        );
+        false
+    }
+
+    /// The names a formula in `scope` may use, in file order (for suggestions).
+    fn names_in_scope(&self, scope: Scope) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for d in &self.declarations {
+            if scope.allows(d.what) {
+                out.push(d.name.to_string());
+            }
+            if let NameRef::Coordinate(k) = d.what
+                && scope.allows(NameRef::Rate(k))
+            {
+                out.push(format!("{}{}", d.name, crate::names::RATE_SUFFIX));
+            }
+        }
+        out.push("g".into());
+        if scope.allows(NameRef::Time) {
+            out.push("t".into());
+        }
+        out
+    }
+}
+
+/// The first divisor in `ast` that uses no names and evaluates to zero.
+fn zero_divisor(ast: &Ast) -> Option<&Ast> {
+    match ast {
+        Ast::Num(_) | Ast::Name(_) => None,
+        Ast::Neg(a) => zero_divisor(a),
+        Ast::Binary(op, a, b) => {
+            if *op == BinOp::Div && b.names().is_empty() && eval_ast(b, &|_| None) == Ok(0.0) {
+                return Some(b);
+            }
+            zero_divisor(a).or_else(|| zero_divisor(b))
+        }
+        Ast::Call(_, args) => args.iter().find_map(zero_divisor),
+    }
+}
