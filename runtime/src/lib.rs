@@ -5,12 +5,12 @@
 //! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], and adaptive Dormand–Prince 5(4)
 //!   [`Dopri5`] with Hairer's error control and order-4 dense output. Both are steppers a caller
 //!   can drive one step at a time.
-//! * [`simulate`]: a whole run from an initial state and an input function `u(t, x)` (which may
+//! * [`simulate()`]: a whole run from an initial state and an input function `u(t, x)` (which may
 //!   be a feedback law) into a [`Trajectory`], sampled every step or on a uniform time grid. A
 //!   state, derivative or input that stops being finite stops the run with
 //!   [`SimError::NonFinite`], naming it and the time.
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
-//!   ([`save_plot`](output::plot::save_plot)). Crates that only implement [`Model`] depend on
+//!   (`save_plot`). Crates that only implement [`Model`] depend on
 //!   this crate with `default-features = false`, which leaves out plotters.
 //!
 //! # Example

@@ -157,9 +157,8 @@ impl Dopri5Options {
                 "must be positive (inf for no bound)",
             );
         }
-        if let Some(h) = self.initial_step
-            && !(h.is_finite() && h > 0.0)
-        {
+        let bad_initial_step = self.initial_step.filter(|h| !(h.is_finite() && *h > 0.0));
+        if let Some(h) = bad_initial_step {
             return bad("initial_step", h, "must be a positive finite step");
         }
         if self.t_end.is_nan() {

@@ -1,5 +1,5 @@
 //! Writing trajectories out: CSV files ([`csv`]) and, with the `plot` feature, PNG/SVG plots
-//! ([`plot`]).
+//! (`plot`).
 
 pub mod csv;
 #[cfg(feature = "plot")]

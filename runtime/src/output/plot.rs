@@ -204,8 +204,12 @@ fn draw<DB: DrawingBackend>(
         .map_err(fail)?;
     let areas = body.split_evenly((panels.len(), 1));
     let t_range = padded_range(t.iter().copied(), 0.0);
+    let t_span = t_range.end - t_range.start;
+    let t_label = |v: &f64| tick_label(*v, t_span);
     for (area, panel) in areas.iter().zip(panels) {
         let y_range = padded_range(panel.values.iter().flatten().copied(), 0.05);
+        let y_span = y_range.end - y_range.start;
+        let y_label = |v: &f64| tick_label(*v, y_span);
         let mut chart = ChartBuilder::on(area)
             .margin(10)
             .x_label_area_size(40)
@@ -216,6 +220,8 @@ fn draw<DB: DrawingBackend>(
             .configure_mesh()
             .x_desc("t [s]")
             .y_desc(panel.names.join(", "))
+            .x_label_formatter(&t_label)
+            .y_label_formatter(&y_label)
             .label_style((FONT_FAMILY, 14))
             .axis_desc_style((FONT_FAMILY, 16))
             .draw()
@@ -264,4 +270,35 @@ fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> Range<f64> {
         return lo - half..hi + half;
     }
     lo - pad * span..hi + pad * span
+}
+
+/// A tick label for `v` on an axis spanning `span`: enough decimals for ticks a tenth of the
+/// span apart, no trailing zeros, and no `-0`.
+fn tick_label(v: f64, span: f64) -> String {
+    let decimals = (2.0 - span.log10().floor()).clamp(0.0, 15.0) as usize;
+    let text = format!("{v:.decimals$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &text
+    };
+    if text.parse::<f64>() == Ok(0.0) {
+        "0".into()
+    } else {
+        text.into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick_label;
+
+    #[test]
+    fn tick_labels_are_short_and_never_negative_zero() {
+        assert_eq!(tick_label(0.30000000000000004, 4.0), "0.3");
+        assert_eq!(tick_label(-1e-17, 2.0), "0");
+        assert_eq!(tick_label(2.0, 4.0), "2");
+        assert_eq!(tick_label(-0.0005, 0.004), "-0.0005");
+        assert_eq!(tick_label(1234567.0, 5e6), "1234567");
+    }
 }
