@@ -106,7 +106,7 @@ pub enum UnitSystem {
 pub enum Scalar {
     /// A literal number.
     Number(f64),
-    /// A formula, parsed by [`crate::parse_formula`].
+    /// A formula (see the formula language in `model-spec/README.md`).
     Formula(String),
 }
 
@@ -245,10 +245,10 @@ impl Default for Inertia {
 
 /// A joint: a fixed offset and orientation from the parent frame to the joint frame, then a
 /// chain of rotations, each about an axis of the frame before it.
-///
-/// Deserialized by hand (`crate::de`): serde's `flatten` of an internally tagged enum rejects
-/// every joint under `deny_unknown_fields`, and loses the line and column of nested errors.
+// Deserialized by hand (`crate::de`): serde's `flatten` of an internally tagged enum rejects
+// every joint under `deny_unknown_fields`, and loses the line and column of nested errors.
 #[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
+#[schemars(extend("unevaluatedProperties" = false))]
 pub struct Joint {
     /// The joint kind.
     #[serde(flatten)]
@@ -293,6 +293,7 @@ pub enum JointKind {
 #[serde(untagged)]
 pub enum Axis {
     /// A named coordinate axis, optionally negated: `x`, `-y`, ...
+    #[schemars(extend("enum" = ["x", "y", "z", "-x", "-y", "-z"]))]
     Named(String),
     /// A direction vector (normalized by the model).
     Vector([f64; 3]),
