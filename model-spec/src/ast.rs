@@ -131,6 +131,20 @@ impl Ast {
     }
 }
 
+/// A number as formula text: integers without a fraction (`2`), others in the shortest form
+/// that reads back exactly (`0.5`, `1e-5`).
+struct Number(f64);
+
+impl std::fmt::Display for Number {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.0.fract() == 0.0 && self.0.abs() < 1e15 {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:?}", self.0)
+        }
+    }
+}
+
 /// Binding strength of a node when printed: sums 1, products 2, unary minus 3, powers 4,
 /// atoms 5.
 fn precedence(ast: &Ast) -> u8 {
@@ -158,8 +172,8 @@ fn write_operand(f: &mut std::fmt::Formatter<'_>, ast: &Ast, min: u8) -> std::fm
 impl std::fmt::Display for Ast {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Ast::Num(v) if v.is_sign_negative() => write!(f, "-{:?}", -v),
-            Ast::Num(v) => write!(f, "{v:?}"),
+            Ast::Num(v) if v.is_sign_negative() => write!(f, "-{}", Number(-v)),
+            Ast::Num(v) => write!(f, "{}", Number(*v)),
             Ast::Name(n) => write!(f, "{n}"),
             Ast::Neg(a) => {
                 write!(f, "-")?;

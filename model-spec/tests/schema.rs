@@ -22,10 +22,21 @@ fn committed_schema_matches_the_types() {
 #[test]
 fn schema_describes_every_top_level_field() {
     let schema: serde_json::Value = serde_json::from_str(&gimbalgen_spec::json_schema()).unwrap();
-    let properties = schema["properties"].as_object().expect("Spec has properties");
+    let properties = schema["properties"]
+        .as_object()
+        .expect("Spec has properties");
     for field in [
-        "$schema", "name", "doc", "units", "gravity", "parameters", "inputs", "base", "bodies",
-        "forces", "outputs",
+        "$schema",
+        "name",
+        "doc",
+        "units",
+        "gravity",
+        "parameters",
+        "inputs",
+        "base",
+        "bodies",
+        "forces",
+        "outputs",
     ] {
         assert!(properties.contains_key(field), "schema lacks `{field}`");
     }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gimbalgen_spec::{load, parameter_values, JointKind, Motion, Spec};
+use gimbalgen_spec::{JointKind, Motion, Spec, load, parameter_values};
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
@@ -16,7 +16,11 @@ fn model(name: &str) -> Spec {
 
 fn parameter(spec: &Spec, name: &str) -> f64 {
     let values = parameter_values(spec).unwrap();
-    values.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no parameter {name}")).1
+    values
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no parameter {name}"))
+        .1
 }
 
 #[test]
@@ -35,7 +39,10 @@ fn every_model_file_loads_and_validates() {
             count += 1;
         }
     }
-    assert!(count >= 5, "expected the five shipped models, found {count}");
+    assert!(
+        count >= 5,
+        "expected the five shipped models, found {count}"
+    );
 }
 
 #[test]
@@ -46,7 +53,10 @@ fn simple_pendulum_has_the_documented_names() {
     assert_eq!(parameter(&spec, "g"), 9.80665);
     let coordinates = spec.coordinates();
     assert_eq!(coordinates.len(), 1);
-    assert_eq!((coordinates[0].name, coordinates[0].initial), ("theta", 0.5));
+    assert_eq!(
+        (coordinates[0].name, coordinates[0].initial),
+        ("theta", 0.5)
+    );
     assert_eq!(spec.inputs[0].name, "tau");
     assert_eq!(spec.outputs[0].name, "x_bob");
 }
@@ -91,7 +101,9 @@ fn rate_gyro_prescribes_case_and_rotor_and_frees_the_gimbal() {
         .map(|c| (c.name, matches!(c.motion, Motion::Free)))
         .collect();
     assert_eq!(motion, [("psi", false), ("beta", true), ("phi", false)]);
-    let Motion::Prescribed(spin) = coordinates[2].motion else { panic!("phi is prescribed") };
+    let Motion::Prescribed(spin) = coordinates[2].motion else {
+        panic!("phi is prescribed")
+    };
     assert_eq!(spin.rate.text(), "spin");
     // H Omega / K: the rotor's spin momentum is Iyy * spin = 2e-5 * 2000 = 0.04 N m s.
     let rotor = &spec.bodies[2];
@@ -125,10 +137,20 @@ fn gimbal_chain_has_every_joint_kind_and_no_dissipation() {
     assert!(spec.forces.is_empty() && spec.inputs.is_empty());
     for c in spec.coordinates() {
         assert_eq!(c.motion, Motion::Free);
-        assert!((0.1..=0.6).contains(&c.initial), "{} starts at {}", c.name, c.initial);
+        assert!(
+            (0.1..=0.6).contains(&c.initial),
+            "{} starts at {}",
+            c.name,
+            c.initial
+        );
     }
     let products = |b: &gimbalgen_spec::Body| {
-        [&b.inertia.xy, &b.inertia.xz, &b.inertia.yz].iter().all(|p| p.text() != "0.0")
+        [&b.inertia.xy, &b.inertia.xz, &b.inertia.yz]
+            .iter()
+            .all(|p| p.text() != "0.0")
     };
-    assert!(spec.bodies.iter().all(products), "every body has products of inertia");
+    assert!(
+        spec.bodies.iter().all(products),
+        "every body has products of inertia"
+    );
 }

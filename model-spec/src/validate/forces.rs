@@ -18,19 +18,19 @@ impl Checker<'_> {
                     stiffness,
                     rest,
                 } => (
-                    "spring",
+                    "a spring",
                     coordinate,
                     vec![("stiffness", stiffness), ("rest", rest)],
                 ),
                 Force::Damper {
                     coordinate,
                     coefficient,
-                } => ("damper", coordinate, vec![("coefficient", coefficient)]),
+                } => ("a damper", coordinate, vec![("coefficient", coefficient)]),
                 Force::Actuator { coordinate, torque } => {
-                    ("actuator", coordinate, vec![("torque", torque)])
+                    ("an actuator", coordinate, vec![("torque", torque)])
                 }
                 Force::GeneralizedForce { coordinate, value } => {
-                    ("generalized force", coordinate, vec![("value", value)])
+                    ("a generalized force", coordinate, vec![("value", value)])
                 }
                 Force::BodyTorque {
                     body,
@@ -69,7 +69,7 @@ impl Checker<'_> {
             self.report(
                 path,
                 format!(
-                    "a {kind} on `{name}` has no effect: `{name}` is {why}; remove the force or \
+                    "{kind} on `{name}` has no effect: `{name}` is {why}; remove the force or \
                      make `{name}` free"
                 ),
             );
@@ -77,11 +77,11 @@ impl Checker<'_> {
         }
         let message = match self.resolve(name) {
             Some((NameRef::Body(_), _)) => format!(
-                "`{name}` is a body, not a coordinate; a {kind} acts on a joint coordinate (a \
+                "`{name}` is a body, not a coordinate; {kind} acts on a joint coordinate (a \
                  `body_torque` acts on a body)"
             ),
             _ => format!(
-                "unknown coordinate `{name}`{}; a {kind} acts on a coordinate named in a body's \
+                "unknown coordinate `{name}`{}; {kind} acts on a coordinate named in a body's \
                  joint",
                 did_you_mean(name, coordinates.iter().map(|c| c.name))
             ),

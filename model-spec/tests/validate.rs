@@ -1,0 +1,649 @@
+//! One test per validation rule: a spec breaking it is rejected, and the message names the
+//! field path and says what is wrong.
+
+use gimbalgen_spec::{Axis, Scalar, SpecError, from_str, parameter_values, validate};
+use serde_json::{Value, json};
+
+/// A valid spec that uses every feature, for the tests to break one rule at a time.
+fn base() -> Value {
+    json!({
+        "name": "test_model",
+        "parameters": [
+            { "name": "m", "value": 1.0 },
+            { "name": "l", "value": "2 * m" },
+            { "name": "k", "value": 3 }
+        ],
+        "inputs": [{ "name": "u" }, { "name": "w" }],
+        "gravity": ["0", "0", "-g"],
+        "base": { "acceleration": ["w", "0", "0"] },
+        "bodies": [
+            {
+                "name": "arm",
+                "parent": "base",
+                "joint": { "type": "revolute", "axis": "z", "coordinate": "q1" },
+                "mass": "m",
+                "com": [0.1, 0, 0],
+                "inertia": { "xx": 0.01, "yy": 0.01, "zz": 0.01 }
+            },
+            {
+                "name": "fork",
+                "parent": "arm",
+                "joint": {
+                    "type": "universal",
+                    "axes": ["x", "y"],
+                    "coordinates": ["q2", { "name": "q3", "locked": "0.1 * l" }],
+                    "offset": [0, 0, "-l"]
+                },
+                "mass": 1,
+                "inertia": { "xx": 0.02, "yy": 0.02, "zz": 0.01, "xy": 0.001 }
+            },
+            {
+                "name": "head",
+                "parent": "fork",
+                "joint": {
+                    "type": "gimbal",
+                    "axes": ["z", "y", [0.6, 0, 0.8]],
+                    "coordinates": [
+                        { "name": "q4", "prescribed": { "position": "u * t", "rate": "u", "acceleration": "0" } },
+                        "q5",
+                        { "name": "q6", "initial": 0.2 }
+                    ]
+                },
+                "mass": 0.5,
+                "com": [0, 0, -0.1],
+                "inertia": { "xx": 0.001, "yy": 0.001, "zz": 0.001 }
+            }
+        ],
+        "forces": [
+            { "type": "spring", "coordinate": "q1", "stiffness": "k", "rest": 0.1 },
+            { "type": "damper", "coordinate": "q2", "coefficient": 0.2 },
+            { "type": "actuator", "coordinate": "q5", "torque": "u" },
+            { "type": "generalized_force", "coordinate": "q6", "value": "-0.1 * q6_dot" },
+            { "type": "body_torque", "body": "head", "torque": ["0", "0", "sin(t)"], "reaction": "fork" }
+        ],
+        "outputs": [{ "name": "y1", "value": "q1 + q5_dot" }]
+    })
+}
+
+/// The base spec with the value at each JSON pointer set (an object key is added if missing).
+fn with(edits: &[(&str, Value)]) -> Value {
+    let mut spec = base();
+    for (pointer, value) in edits {
+        let (parent, key) = pointer.rsplit_once('/').expect("a pointer starts with /");
+        let target = spec
+            .pointer_mut(parent)
+            .unwrap_or_else(|| panic!("no {parent} in the base spec"));
+        match target {
+            Value::Object(map) => {
+                map.insert(key.to_string(), value.clone());
+            }
+            Value::Array(list) => list[key.parse::<usize>().expect("an index")] = value.clone(),
+            _ => panic!("{parent} is neither an object nor an array"),
+        }
+    }
+    spec
+}
+
+/// The spec is rejected with a problem at `path` whose message contains every one of `words`.
+fn rejected(spec: &Value, path: &str, words: &[&str]) -> SpecError {
+    let err = from_str(&spec.to_string(), "test.json").expect_err("the spec should be rejected");
+    let at_path: Vec<&str> = err
+        .diagnostics
+        .iter()
+        .filter(|d| d.path == path)
+        .map(|d| d.message.as_str())
+        .collect();
+    assert!(
+        !at_path.is_empty(),
+        "no problem reported at `{path}`; got:\n{err}"
+    );
+    assert!(
+        at_path.iter().any(|m| words.iter().all(|w| m.contains(w))),
+        "no message at {path} contains all of {words:?}; got:\n{err}"
+    );
+    let shown = err.to_string();
+    assert!(shown.contains(&format!("test.json: {path}: ")), "{shown}");
+    err
+}
+
+#[test]
+fn base_spec_is_valid() {
+    from_str(&base().to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn model_name_must_be_snake_case() {
+    rejected(
+        &with(&[("/name", json!("Test Model"))]),
+        "name",
+        &["snake_case", "`test_model`"],
+    );
+    rejected(
+        &with(&[("/name", json!("type"))]),
+        "name",
+        &["Rust keyword"],
+    );
+}
+
+#[test]
+fn duplicate_names_point_at_the_first_declaration() {
+    let spec = with(&[("/inputs/1/name", json!("m"))]);
+    rejected(
+        &spec,
+        "inputs[1].name",
+        &["duplicate name `m`", "parameters[0].name"],
+    );
+    let spec = with(&[("/bodies/1/joint/coordinates/0", json!("arm"))]);
+    rejected(
+        &spec,
+        "bodies[1].joint.coordinates[0]",
+        &["duplicate name `arm`", "bodies[0].name"],
+    );
+}
+
+#[test]
+fn reserved_names_are_rejected() {
+    for (name, why) in [
+        ("t", "reserved"),
+        ("g", "reserved"),
+        ("pi", "reserved"),
+        ("base", "reserved"),
+    ] {
+        rejected(
+            &with(&[("/parameters/2/name", json!(name))]),
+            "parameters[2].name",
+            &[why],
+        );
+    }
+    rejected(
+        &with(&[("/parameters/2/name", json!("sin"))]),
+        "parameters[2].name",
+        &["function"],
+    );
+    rejected(
+        &with(&[("/parameters/2/name", json!("fn"))]),
+        "parameters[2].name",
+        &["Rust keyword"],
+    );
+    rejected(
+        &with(&[("/outputs/0/name", json!("q1_dot"))]),
+        "outputs[0].name",
+        &["rate of coordinate `q1`"],
+    );
+    rejected(
+        &with(&[("/bodies/2/name", json!("base"))]),
+        "bodies[2].name",
+        &["reserved"],
+    );
+}
+
+#[test]
+fn names_must_be_identifiers() {
+    rejected(
+        &with(&[("/inputs/0/name", json!("2u"))]),
+        "inputs[0].name",
+        &["not a valid name"],
+    );
+    rejected(
+        &with(&[("/bodies/0/joint/coordinate", json!("q-1"))]),
+        "bodies[0].joint.coordinate",
+        &["not a valid name"],
+    );
+}
+
+#[test]
+fn unknown_parent_suggests_a_body() {
+    rejected(
+        &with(&[("/bodies/1/parent", json!("armm"))]),
+        "bodies[1].parent",
+        &["unknown parent body `armm`", "did you mean `arm`?"],
+    );
+}
+
+#[test]
+fn parent_declared_later_says_which_to_move() {
+    rejected(
+        &with(&[("/bodies/1/parent", json!("head"))]),
+        "bodies[1].parent",
+        &["declared later (bodies[2])", "declare `head` before `fork`"],
+    );
+}
+
+#[test]
+fn parent_cycles_are_reported() {
+    // arm -> head -> fork -> arm.
+    let spec = with(&[("/bodies/0/parent", json!("head"))]);
+    rejected(
+        &spec,
+        "bodies[0].parent",
+        &["parent cycle `arm` -> `head` -> `fork` -> `arm`"],
+    );
+    let spec = with(&[("/bodies/0/parent", json!("arm"))]);
+    rejected(&spec, "bodies[0].parent", &["its own parent"]);
+}
+
+#[test]
+fn zero_length_axis_is_rejected() {
+    let err = rejected(
+        &with(&[("/bodies/0/joint/axis", json!([0, 0, 0]))]),
+        "bodies[0].joint.axis",
+        &["zero-length axis [0, 0, 0]", "\"z\" or [0, 0, 1]"],
+    );
+    assert_eq!(
+        err.to_string(),
+        "test.json: bodies[0].joint.axis: zero-length axis [0, 0, 0]; give a direction such as \
+         \"z\" or [0, 0, 1]"
+    );
+    rejected(
+        &with(&[("/bodies/2/joint/axes/2", json!([0.0, 0.0, 0.0]))]),
+        "bodies[2].joint.axes[2]",
+        &["zero-length"],
+    );
+}
+
+#[test]
+fn unknown_named_axis_lists_the_accepted_names() {
+    rejected(
+        &with(&[("/bodies/1/joint/axes/0", json!("X"))]),
+        "bodies[1].joint.axes[0]",
+        &["unknown axis \"X\"", "did you mean `x`?", "\"-z\""],
+    );
+}
+
+#[test]
+fn non_finite_axis_is_rejected() {
+    let mut spec: gimbalgen_spec::Spec = serde_json::from_value(base()).unwrap();
+    if let gimbalgen_spec::JointKind::Revolute { axis, .. } = &mut spec.bodies[0].joint.kind {
+        *axis = Axis::Vector([f64::NAN, 0.0, 1.0]);
+    }
+    let err = validate(&spec, "test.json").unwrap_err();
+    assert!(err.has_path("bodies[0].joint.axis"), "{err}");
+}
+
+#[test]
+fn consecutive_parallel_free_axes_are_rejected() {
+    let spec = with(&[("/bodies/2/joint/axes/2", json!("-y"))]);
+    rejected(
+        &spec,
+        "bodies[2].joint.axes[2]",
+        &["parallel to axes[1]", "`q5` and `q6`", "singular"],
+    );
+    // Parallel is fine when one of the two is prescribed or locked.
+    let spec = with(&[("/bodies/2/joint/axes/1", json!("z"))]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn negative_mass_at_default_values_is_rejected() {
+    rejected(
+        &with(&[("/bodies/1/mass", json!("1 - 2 * l"))]),
+        "bodies[1].mass",
+        &["negative mass -3", "default parameter values"],
+    );
+}
+
+#[test]
+fn zero_mass_with_inertia_is_fine() {
+    let spec = with(&[("/bodies/1/mass", json!(0))]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn product_of_inertia_too_large_names_that_entry() {
+    rejected(
+        &with(&[("/bodies/1/inertia/xy", json!(0.05))]),
+        "bodies[1].inertia.xy",
+        &[
+            "not positive semidefinite",
+            "|xy| = 0.05 exceeds sqrt(xx * yy) = 0.02",
+        ],
+    );
+}
+
+#[test]
+fn negative_moment_of_inertia_names_that_entry() {
+    rejected(
+        &with(&[("/bodies/0/inertia/zz", json!("-0.01 * m"))]),
+        "bodies[0].inertia.zz",
+        &["negative moment of inertia -0.01"],
+    );
+}
+
+#[test]
+fn indefinite_tensor_with_admissible_pairs_is_rejected() {
+    let spec = with(&[(
+        "/bodies/0/inertia",
+        json!({ "xx": 1, "yy": 1, "zz": 1, "xy": 0.9, "xz": -0.9, "yz": 0.9 }),
+    )]);
+    rejected(
+        &spec,
+        "bodies[0].inertia",
+        &["not positive semidefinite", "principal moments"],
+    );
+}
+
+#[test]
+fn triangle_inequality_of_principal_moments_is_enforced() {
+    let spec = with(&[(
+        "/bodies/0/inertia",
+        json!({ "xx": 0.01, "yy": 0.01, "zz": 0.03 }),
+    )]);
+    rejected(
+        &spec,
+        "bodies[0].inertia",
+        &["triangle inequality", "0.01 + 0.01 < 0.03"],
+    );
+    // Products that hide the violation in the body axes are caught through the eigenvalues:
+    // diag(1, 1, 2.2) rotated 45 degrees about x.
+    let spec = with(&[(
+        "/bodies/0/inertia",
+        json!({ "xx": 1, "yy": 1.6, "zz": 1.6, "yz": -0.6 }),
+    )]);
+    rejected(&spec, "bodies[0].inertia", &["triangle inequality"]);
+}
+
+#[test]
+fn unknown_name_suggests_the_closest_in_scope() {
+    rejected(
+        &with(&[("/outputs/0/value", json!("q1 + q55_dot"))]),
+        "outputs[0].value",
+        &["unknown name `q55_dot`", "did you mean `q5_dot`?"],
+    );
+    rejected(
+        &with(&[("/bodies/0/mass", json!("mass"))]),
+        "bodies[0].mass",
+        &["unknown name `mass`", "declare it in `parameters`"],
+    );
+}
+
+#[test]
+fn parameter_may_use_only_earlier_parameters() {
+    rejected(
+        &with(&[("/parameters/0/value", json!("k / 3"))]),
+        "parameters[0].value",
+        &["`k`", "declared later (parameters[2].name)", "move `k` up"],
+    );
+}
+
+#[test]
+fn constant_values_may_not_use_inputs_coordinates_or_time() {
+    rejected(
+        &with(&[("/bodies/0/mass", json!("u"))]),
+        "bodies[0].mass",
+        &["`u`", "an input"],
+    );
+    rejected(
+        &with(&[("/bodies/1/joint/offset/0", json!("q1"))]),
+        "bodies[1].joint.offset[0]",
+        &["a coordinate"],
+    );
+    rejected(
+        &with(&[("/gravity/2", json!("-g * t"))]),
+        "gravity[2]",
+        &["time"],
+    );
+    rejected(
+        &with(&[("/bodies/1/joint/coordinates/1/locked", json!("w"))]),
+        "bodies[1].joint.coordinates[1].locked",
+        &["an input"],
+    );
+}
+
+#[test]
+fn prescribed_motion_may_not_use_the_state() {
+    rejected(
+        &with(&[(
+            "/bodies/2/joint/coordinates/0/prescribed/rate",
+            json!("q1_dot"),
+        )]),
+        "bodies[2].joint.coordinates[0].prescribed.rate",
+        &["a coordinate rate", "prescribed motion"],
+    );
+    rejected(
+        &with(&[("/base/acceleration/1", json!("q5"))]),
+        "base.acceleration[1]",
+        &["a coordinate"],
+    );
+}
+
+#[test]
+fn formulas_may_not_use_body_or_output_names() {
+    rejected(
+        &with(&[("/forces/0/stiffness", json!("arm"))]),
+        "forces[0].stiffness",
+        &["a body"],
+    );
+    rejected(
+        &with(&[("/outputs/0/value", json!("2 * y1"))]),
+        "outputs[0].value",
+        &["an output"],
+    );
+}
+
+#[test]
+fn division_by_a_literal_zero_is_rejected() {
+    rejected(
+        &with(&[("/outputs/0/value", json!("q1 / 0"))]),
+        "outputs[0].value",
+        &["divides by zero"],
+    );
+    rejected(
+        &with(&[("/forces/1/coefficient", json!("q2 / (1 - 1)"))]),
+        "forces[1].coefficient",
+        &["divides by zero", "the divisor `1 - 1` is always 0"],
+    );
+}
+
+#[test]
+fn formula_syntax_errors_give_the_column() {
+    rejected(
+        &with(&[("/bodies/0/mass", json!("sin(m"))]),
+        "bodies[0].mass",
+        &["expected `,` or `)`", "at column 6 of formula `sin(m`"],
+    );
+    rejected(
+        &with(&[("/outputs/0/value", json!(""))]),
+        "outputs[0].value",
+        &["empty formula"],
+    );
+}
+
+#[test]
+fn non_finite_values_are_rejected() {
+    rejected(
+        &with(&[("/parameters/2/value", json!("exp(1000)"))]),
+        "parameters[2].value",
+        &["evaluates to inf"],
+    );
+    rejected(
+        &with(&[("/bodies/0/com/1", json!("ln(m - 1)"))]),
+        "bodies[0].com[1]",
+        &["evaluates to -inf", "with m = 1"],
+    );
+    let mut spec: gimbalgen_spec::Spec = serde_json::from_value(base()).unwrap();
+    spec.bodies[1].mass = Scalar::Number(f64::NAN);
+    let err = validate(&spec, "test.json").unwrap_err();
+    assert!(err.has_path("bodies[1].mass") && err.to_string().contains("not a finite number"));
+    spec = serde_json::from_value(base()).unwrap();
+    spec.units.g = Some(f64::INFINITY);
+    assert!(
+        validate(&spec, "test.json")
+            .unwrap_err()
+            .has_path("units.g")
+    );
+}
+
+#[test]
+fn gravity_constant_must_be_positive() {
+    rejected(
+        &with(&[("/units", json!({ "g": -9.8 }))]),
+        "units.g",
+        &["positive"],
+    );
+}
+
+#[test]
+fn prescribed_and_locked_at_once_is_rejected() {
+    let spec = with(&[(
+        "/bodies/1/joint/coordinates/1",
+        json!({
+            "name": "q3",
+            "locked": 0.1,
+            "prescribed": { "position": "t", "rate": "1", "acceleration": "0" }
+        }),
+    )]);
+    rejected(
+        &spec,
+        "bodies[1].joint.coordinates[1]",
+        &["both prescribed and locked"],
+    );
+}
+
+#[test]
+fn initial_value_of_a_prescribed_coordinate_is_rejected() {
+    let spec = with(&[("/bodies/1/joint/coordinates/1/initial", json!(0.3))]);
+    rejected(
+        &spec,
+        "bodies[1].joint.coordinates[1].initial",
+        &["only to free coordinates", "locked"],
+    );
+}
+
+#[test]
+fn force_on_unknown_coordinate_suggests_one() {
+    rejected(
+        &with(&[("/forces/0/coordinate", json!("q7"))]),
+        "forces[0].coordinate",
+        &["unknown coordinate `q7`"],
+    );
+    rejected(
+        &with(&[("/forces/0/coordinate", json!("qq1"))]),
+        "forces[0].coordinate",
+        &["did you mean `q1`?"],
+    );
+    rejected(
+        &with(&[("/forces/2/coordinate", json!("head"))]),
+        "forces[2].coordinate",
+        &["`head` is a body, not a coordinate", "body_torque"],
+    );
+}
+
+#[test]
+fn force_on_locked_or_prescribed_coordinate_is_rejected() {
+    rejected(
+        &with(&[("/forces/0/coordinate", json!("q3"))]),
+        "forces[0].coordinate",
+        &["spring on `q3` has no effect", "locked"],
+    );
+    rejected(
+        &with(&[("/forces/2/coordinate", json!("q4"))]),
+        "forces[2].coordinate",
+        &["actuator on `q4` has no effect", "prescribed"],
+    );
+}
+
+#[test]
+fn body_torque_needs_known_distinct_bodies() {
+    rejected(
+        &with(&[("/forces/4/body", json!("hed"))]),
+        "forces[4].body",
+        &["unknown body `hed`", "`head`"],
+    );
+    rejected(
+        &with(&[("/forces/4/body", json!("base"))]),
+        "forces[4].body",
+        &["no effect"],
+    );
+    rejected(
+        &with(&[("/forces/4/reaction", json!("head"))]),
+        "forces[4].reaction",
+        &["cancel"],
+    );
+    rejected(
+        &with(&[("/forces/4/reaction", json!("bse"))]),
+        "forces[4].reaction",
+        &["did you mean `base`?"],
+    );
+}
+
+#[test]
+fn force_formulas_may_use_the_state() {
+    let spec = with(&[(
+        "/forces/2/torque",
+        json!("u - 2 * q5_dot - k * sin(q1) + w * t"),
+    )]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn zero_bodies_is_rejected() {
+    let spec = json!({ "name": "empty", "bodies": [] });
+    rejected(&spec, "bodies", &["no bodies"]);
+}
+
+#[test]
+fn free_coordinate_moving_only_massless_bodies_is_rejected() {
+    let spec = json!({
+        "name": "ghost",
+        "bodies": [{
+            "name": "link",
+            "parent": "base",
+            "joint": { "type": "revolute", "axis": "z", "coordinate": "q" }
+        }]
+    });
+    rejected(
+        &spec,
+        "bodies[0].joint.coordinate",
+        &["moves only massless bodies", "singular"],
+    );
+}
+
+#[test]
+fn several_problems_are_reported_at_once() {
+    let spec = with(&[
+        ("/bodies/0/mass", json!(-1)),
+        ("/bodies/0/joint/axis", json!("w")),
+        ("/outputs/0/value", json!("nope")),
+    ]);
+    let err = from_str(&spec.to_string(), "test.json").unwrap_err();
+    for path in ["bodies[0].mass", "bodies[0].joint.axis", "outputs[0].value"] {
+        assert!(err.has_path(path), "missing {path} in:\n{err}");
+    }
+    assert_eq!(err.to_string().lines().count(), err.diagnostics.len());
+}
+
+#[test]
+fn parameter_values_evaluates_formulas_in_order_after_g() {
+    let spec = from_str(&base().to_string(), "test.json").unwrap();
+    let values = parameter_values(&spec).unwrap();
+    let expected = [("g", 9.80665), ("m", 1.0), ("l", 2.0), ("k", 3.0)];
+    assert_eq!(values.len(), expected.len());
+    for ((name, value), (want_name, want)) in values.iter().zip(expected) {
+        assert_eq!((name.as_str(), *value), (want_name, want));
+    }
+}
+
+#[test]
+fn parameter_values_uses_the_unit_systems_gravity() {
+    let spec: gimbalgen_spec::Spec = serde_json::from_value(with(&[
+        ("/units", json!({ "system": "ft_slug_lb_s" })),
+        ("/parameters/1/value", json!("g / 2")),
+    ]))
+    .unwrap();
+    let values = parameter_values(&spec).unwrap();
+    assert_eq!(values[0], ("g".to_string(), 32.174));
+    assert_eq!(values[2], ("l".to_string(), 16.087));
+}
+
+#[test]
+fn parameter_values_reports_bad_parameters() {
+    let spec: gimbalgen_spec::Spec =
+        serde_json::from_value(with(&[("/parameters/1/value", json!("2 * mm"))])).unwrap();
+    let err = parameter_values(&spec).unwrap_err();
+    assert!(err.has_path("parameters[1].value"), "{err}");
+    assert!(
+        err.to_string()
+            .starts_with("parameters[1].value: unknown name `mm`"),
+        "{err}"
+    );
+}
