@@ -36,7 +36,7 @@ pub fn statements(graph: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream)
     let mut next = 0usize;
     for &id in &order {
         let node = graph.node(id);
-        let (tokens, prec, depth) = render(graph, node, var, &rendered);
+        let (tokens, prec, depth) = render(node, var, &rendered);
         let leaf = matches!(node, Node::Const(_) | Node::Var(_));
         if !leaf && (uses[id.index()] > 1 || depth > MAX_INLINE_DEPTH) {
             let name = format_ident!("v{}", next);
@@ -67,7 +67,6 @@ pub fn float(v: f64) -> TokenStream {
 }
 
 fn render(
-    graph: &Graph,
     node: Node,
     var: &dyn Fn(u32) -> TokenStream,
     done: &[Option<(TokenStream, Prec, usize)>],
@@ -109,7 +108,7 @@ fn render(
             let (ta, da) = wrap(a, Prec::Atom);
             let t = if f == Unary::Sign {
                 // sign(0) = 0, unlike f64::signum: a helper the file emits when it is used
-                let (tb, _) = get(a);
+                let (tb, _, _) = get(a);
                 quote! { sign(#tb) }
             } else {
                 let m = format_ident!("{}", f.method());
@@ -119,7 +118,7 @@ fn render(
         }
         Node::Binary(f, a, b) => {
             let (ta, da) = wrap(a, Prec::Atom);
-            let (tb, db) = get(b);
+            let (tb, _, db) = get(b);
             let m = match f {
                 Binary::Atan2 => format_ident!("atan2"),
                 Binary::Min => format_ident!("min"),

@@ -550,7 +550,8 @@ mod tests {
         assert_eq!(g.cos(zero), one);
         let two = g.constant(2.0);
         let three = g.constant(3.0);
-        assert!(g.is_const(g.clone().mul(two, three), 6.0));
+        let six = g.mul(two, three);
+        assert!(g.is_const(six, 6.0));
         let sx = g.sin(nx);
         let s = g.sin(x);
         assert_eq!(sx, g.neg(s));

@@ -174,6 +174,115 @@ pub struct Xform {
     pub e: M3,
     /// Child origin in parent coordinates.
     pub r: V3,
+    /// When the rotation is about a coordinate axis: that axis, for the cheaper congruences.
+    pub about: Option<AxisRotation>,
+}
+
+/// A rotation by an angle θ about coordinate axis `k` of the parent (child axes `= R ·` parent
+/// axes), kept with the products of its cosine and sine that the congruences reuse.
+#[derive(Debug, Clone, Copy)]
+pub struct AxisRotation {
+    /// The axis: 0, 1 or 2.
+    pub k: usize,
+    /// cos θ
+    pub c: Id,
+    /// sin θ (negated for a negative axis)
+    pub s: Id,
+    /// sin² θ
+    pub ss: Id,
+    /// cos² θ
+    pub cc: Id,
+    /// sin θ cos θ
+    pub sc: Id,
+    /// cos 2θ = 1 - 2 sin² θ
+    pub c2: Id,
+}
+
+impl AxisRotation {
+    /// The rotation about axis `k` (sign `+1` or `-1`) by the angle with cosine `c` and sine `s`.
+    pub fn new(g: &mut Graph, k: usize, sign: f64, c: Id, s: Id) -> AxisRotation {
+        let s = if sign < 0.0 { g.neg(s) } else { s };
+        let ss = g.powi(s, 2);
+        let one = g.one();
+        let cc = g.sub(one, ss);
+        let c2 = g.sub(cc, ss);
+        let sc = g.mul(s, c);
+        AxisRotation { k, c, s, ss, cc, sc, c2 }
+    }
+
+    /// The in-plane axes `(i, j)`: the rotation takes `e_i → c e_i + s e_j`.
+    fn plane(&self) -> (usize, usize) {
+        ((self.k + 1) % 3, (self.k + 2) % 3)
+    }
+
+    /// `R a` for a vector of in-plane components.
+    fn rotate2(&self, g: &mut Graph, x: Id, y: Id) -> (Id, Id) {
+        let xc = g.mul(x, self.c);
+        let ys = g.mul(y, self.s);
+        let xs = g.mul(x, self.s);
+        let yc = g.mul(y, self.c);
+        (g.sub(xc, ys), g.add(xs, yc))
+    }
+
+    /// `R s Rᵀ` for a symmetric `s`. In the plane, with `δ = a - d`:
+    /// `a' = a - y`, `d' = d + y`, `b' = δ sc + b cos 2θ`, where `y = δ s² + 2 b sc`.
+    pub fn congruence_sym(&self, g: &mut Graph, s: &M3) -> M3 {
+        let (i, j) = self.plane();
+        let k = self.k;
+        let mut out = *s;
+        let (a, b, d) = (s[i][i], s[i][j], s[j][j]);
+        let delta = g.sub(a, d);
+        let t = g.mul(delta, self.ss);
+        let two = g.constant(2.0);
+        let b2 = g.mul(two, b);
+        let u = g.mul(b2, self.sc);
+        let y = g.add(t, u);
+        out[i][i] = g.sub(a, y);
+        out[j][j] = g.add(d, y);
+        let ds = g.mul(delta, self.sc);
+        let bc = g.mul(b, self.c2);
+        let bij = g.add(ds, bc);
+        out[i][j] = bij;
+        out[j][i] = bij;
+        let (x, y) = self.rotate2(g, s[i][k], s[j][k]);
+        out[i][k] = x;
+        out[k][i] = x;
+        out[j][k] = y;
+        out[k][j] = y;
+        out
+    }
+
+    /// `R m Rᵀ` for a general `m`. In the plane, with `δ = a - d`, `y = δ s² + (q + r) sc`:
+    /// `a' = a - y`, `d' = d + y`, `q' = δ sc + q c² - r s²`, `r' = δ sc + r c² - q s²`.
+    pub fn congruence(&self, g: &mut Graph, m: &M3) -> M3 {
+        let (i, j) = self.plane();
+        let k = self.k;
+        let mut out = *m;
+        let (a, q, r, d) = (m[i][i], m[i][j], m[j][i], m[j][j]);
+        let delta = g.sub(a, d);
+        let t = g.mul(delta, self.ss);
+        let qr = g.add(q, r);
+        let u = g.mul(qr, self.sc);
+        let y = g.add(t, u);
+        out[i][i] = g.sub(a, y);
+        out[j][j] = g.add(d, y);
+        let ds = g.mul(delta, self.sc);
+        let qc = g.mul(q, self.cc);
+        let rs = g.mul(r, self.ss);
+        let rc = g.mul(r, self.cc);
+        let qs = g.mul(q, self.ss);
+        let q1 = g.add(ds, qc);
+        out[i][j] = g.sub(q1, rs);
+        let r1 = g.add(ds, rc);
+        out[j][i] = g.sub(r1, qs);
+        let (x, y) = self.rotate2(g, m[i][k], m[j][k]);
+        out[i][k] = x;
+        out[j][k] = y;
+        let (x, y) = self.rotate2(g, m[k][i], m[k][j]);
+        out[k][i] = x;
+        out[k][j] = y;
+        out
+    }
 }
 
 impl Xform {
@@ -195,12 +304,15 @@ impl Xform {
 
     /// A spatial inertia from child to parent coordinates: `Xᵀ I X`.
     pub fn inertia_to_parent(&self, g: &mut Graph, i: &Inertia6) -> Inertia6 {
-        let et = m_transpose(&self.e);
         // rotate: blocks become eᵀ · e
-        let a = congruence_t(g, &self.e, &i.a);
-        let c = congruence_t(g, &self.e, &i.c);
-        let be = m_mul(g, &i.b, &self.e);
-        let b = m_mul(g, &et, &be);
+        let (a, b, c) = match &self.about {
+            Some(rot) => (rot.congruence_sym(g, &i.a), rot.congruence(g, &i.b), rot.congruence_sym(g, &i.c)),
+            None => {
+                let et = m_transpose(&self.e);
+                let be = m_mul(g, &i.b, &self.e);
+                (congruence_t(g, &self.e, &i.a), m_mul(g, &et, &be), congruence_t(g, &self.e, &i.c))
+            }
+        };
         // translate by r: A' = A - K - Kᵀ - R C R, B' = B + R C, with K = B R
         let rx = skew(g, self.r);
         let k = m_mul(g, &b, &rx);

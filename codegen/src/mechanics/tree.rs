@@ -2,7 +2,7 @@
 //! on the last step of its joint), coordinates with their motion, and the loads acting. Also the
 //! outward kinematic pass every algorithm starts from.
 
-use super::spatial::{Inertia6, M3, Sv, V3, Xform, m_transpose, rotation, v_scale};
+use super::spatial::{AxisRotation, Inertia6, M3, Sv, V3, Xform, m_transpose, rotation, v_scale};
 use crate::expr::{Graph, Id};
 
 /// Mass properties of a body, in the frame of the link that carries it.
@@ -113,18 +113,21 @@ impl Tree {
     /// The parent → link transform of link `i`.
     pub fn xform(&self, g: &mut Graph, i: usize) -> Xform {
         let link = &self.links[i];
-        let e = match link.coord {
+        let (e, about) = match link.coord {
             Some(c) => {
                 let q = self.coords[c].q;
                 let (cq, sq) = (g.cos(q), g.sin(q));
-                m_transpose(&rotation(g, link.axis, cq, sq))
+                let e = m_transpose(&rotation(g, link.axis, cq, sq));
+                let k = link.axis.iter().position(|a| a.abs() == 1.0);
+                let about = k.map(|k| AxisRotation::new(g, k, link.axis[k], cq, sq));
+                (e, about)
             }
             None => {
                 let (z, o) = (g.zero(), g.one());
-                [[o, z, z], [z, o, z], [z, z, o]]
+                ([[o, z, z], [z, o, z], [z, z, o]], None)
             }
         };
-        Xform { e, r: link.offset }
+        Xform { e, r: link.offset, about }
     }
 
     /// The rigid-body spatial inertia of link `i` about its origin (zero if it carries no body).
