@@ -1,0 +1,178 @@
+//! `name=value` settings from the command line (`--state theta=0.3`, `--param l=2*0.5`) and
+//! applying them to a model's named values, with errors that list the valid names.
+
+use crate::error::CliError;
+use std::str::FromStr;
+
+/// One `name=value` setting. The value is a number or a formula of numbers and `pi`
+/// (`170*pi/180`), in the spec's formula syntax.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    /// The name left of `=`.
+    pub name: String,
+    /// The value right of `=`, evaluated.
+    pub value: f64,
+}
+
+impl FromStr for Assignment {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let Some((name, text)) = s.split_once('=') else {
+            return Err(format!(
+                "`{s}` is not of the form name=value (e.g. theta=0.3)"
+            ));
+        };
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(format!("`{s}` has no name before `=`"));
+        }
+        let text = text.trim();
+        let value = match text.parse::<f64>() {
+            Ok(v) => v,
+            Err(_) => constant_formula(text).map_err(|e| format!("the value of `{name}`: {e}"))?,
+        };
+        if !value.is_finite() {
+            return Err(format!(
+                "the value of `{name}` is {value}; give a finite number"
+            ));
+        }
+        Ok(Assignment {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
+
+/// Evaluates a formula that uses only numbers, `pi` and the spec's functions.
+fn constant_formula(text: &str) -> Result<f64, String> {
+    let ast = gimbalgen_spec::parse_formula(text).map_err(|e| e.to_string())?;
+    gimbalgen_spec::eval_ast(&ast, &|_| None).map_err(|e| {
+        format!("{e} in `{text}`: a value may use numbers, `pi` and functions, not model names")
+    })
+}
+
+/// What kind of named values a list of settings sets, for messages.
+#[derive(Debug, Clone, Copy)]
+pub struct Target<'a> {
+    /// `state`, `input` or `parameter`.
+    pub what: &'a str,
+    /// The option that gives them: `--state`.
+    pub option: &'a str,
+    /// The model they belong to.
+    pub model: &'a str,
+}
+
+/// Sets `values[i]` for every assignment whose name is `names[i]`.
+///
+/// Fails on a name that is not in `names` (the message lists them all) and on a name given
+/// twice.
+pub fn apply<S: AsRef<str>>(
+    assignments: &[Assignment],
+    names: &[S],
+    values: &mut [f64],
+    target: Target<'_>,
+) -> Result<(), CliError> {
+    for (k, a) in assignments.iter().enumerate() {
+        if assignments[..k].iter().any(|b| b.name == a.name) {
+            return Err(CliError::usage(format!(
+                "{} `{}` is set twice by {}; give each name once",
+                target.what, a.name, target.option
+            )));
+        }
+        match names.iter().position(|n| n.as_ref() == a.name) {
+            Some(i) => values[i] = a.value,
+            None => return Err(unknown(&a.name, names, target)),
+        }
+    }
+    Ok(())
+}
+
+/// The error for a name that is not among `names`.
+fn unknown<S: AsRef<str>>(name: &str, names: &[S], target: Target<'_>) -> CliError {
+    let Target {
+        what,
+        option,
+        model,
+    } = target;
+    if names.is_empty() {
+        return CliError::usage(format!(
+            "unknown {what} `{name}` in {option}: model `{model}` has no {what}s"
+        ));
+    }
+    let list: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+    CliError::usage(format!(
+        "unknown {what} `{name}` in {option}; the {what}s of model `{model}` are: {}",
+        list.join(", ")
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TARGET: Target<'static> = Target {
+        what: "state",
+        option: "--state",
+        model: "pendulum",
+    };
+
+    #[test]
+    fn a_number_parses_exactly() {
+        let a: Assignment = "theta=0.3".parse().unwrap();
+        assert_eq!(a.name, "theta");
+        assert_eq!(a.value, 0.3);
+    }
+
+    #[test]
+    fn a_formula_of_constants_is_evaluated() {
+        let a: Assignment = "theta = 170*pi/180".parse().unwrap();
+        assert_eq!(a.name, "theta");
+        assert!((a.value - 170f64.to_radians()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_missing_equals_sign_is_rejected_with_an_example() {
+        let e = "theta".parse::<Assignment>().unwrap_err();
+        assert!(e.contains("name=value"), "{e}");
+    }
+
+    #[test]
+    fn a_value_naming_a_variable_is_rejected() {
+        let e = "theta=l/2".parse::<Assignment>().unwrap_err();
+        assert!(e.contains("`l`"), "{e}");
+    }
+
+    #[test]
+    fn a_non_finite_value_is_rejected() {
+        let e = "theta=1/0".parse::<Assignment>().unwrap_err();
+        assert!(e.contains("finite"), "{e}");
+    }
+
+    #[test]
+    fn apply_sets_the_named_entries_only() {
+        let mut values = [1.0, 2.0, 3.0];
+        let settings = ["b=5".parse().unwrap()];
+        apply(&settings, &["a", "b", "c"], &mut values, TARGET).unwrap();
+        assert_eq!(values, [1.0, 5.0, 3.0]);
+    }
+
+    #[test]
+    fn an_unknown_name_is_reported_with_the_valid_ones() {
+        let mut values = [0.0; 2];
+        let settings = ["thta=1".parse().unwrap()];
+        let e = apply(&settings, &["theta", "theta_dot"], &mut values, TARGET).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "unknown state `thta` in --state; the states of model `pendulum` are: theta, theta_dot"
+        );
+    }
+
+    #[test]
+    fn a_name_given_twice_is_rejected() {
+        let mut values = [0.0];
+        let settings = ["a=1".parse().unwrap(), "a=2".parse().unwrap()];
+        let e = apply(&settings, &["a"], &mut values, TARGET).unwrap_err();
+        assert!(e.to_string().contains("twice"), "{e}");
+    }
+}

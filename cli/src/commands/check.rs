@@ -1,0 +1,215 @@
+//! `gimbalgen check SPEC`: validates a spec, derives it, and prints what it contains — bodies,
+//! coordinates and how each moves, force elements, states, inputs, outputs, parameters — and
+//! the operation counts of every generated function.
+
+use super::derive;
+use crate::error::CliError;
+use clap::Args;
+use gimbalgen_codegen::DerivedModel;
+use gimbalgen_codegen::expr::OpCount;
+use gimbalgen_codegen::model::Signal;
+use gimbalgen_spec::{Axis, Force, JointKind, Motion, Scalar, Spec, UnitSystem};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `check`.
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The spec file (JSON).
+    pub spec: PathBuf,
+}
+
+/// Runs `check`.
+pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let (spec, model) = derive(&args.spec)?;
+    let values = gimbalgen_spec::parameter_values(&spec)?;
+    writeln!(
+        out,
+        "{}: valid spec of model `{}`",
+        args.spec.display(),
+        spec.name
+    )?;
+    if let Some(line) = spec.doc.lines().find(|l| !l.trim().is_empty()) {
+        writeln!(out, "  {}", line.trim())?;
+    }
+    let (length, mass, force, time) = spec.units.names();
+    let system = match spec.units.system {
+        UnitSystem::Si => "si",
+        UnitSystem::FtSlugLbS => "ft_slug_lb_s",
+    };
+    writeln!(
+        out,
+        "units: {system} (length {length}, mass {mass}, force {force}, time {time}), g = {}",
+        spec.units.gravity_constant()
+    )?;
+    bodies(&spec, out)?;
+    coordinates(&spec, out)?;
+    forces(&spec, out)?;
+    signals("states", &model.layout.states, out)?;
+    signals("inputs", &model.layout.inputs, out)?;
+    signals("outputs", &model.outputs, out)?;
+    parameters(&spec, &values, out)?;
+    op_counts(&model, out)
+}
+
+fn bodies(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
+    writeln!(out, "bodies ({}):", spec.bodies.len())?;
+    for b in &spec.bodies {
+        let joint = match &b.joint.kind {
+            JointKind::Revolute { .. } => "revolute",
+            JointKind::Universal { .. } => "universal",
+            JointKind::Gimbal { .. } => "gimbal",
+            JointKind::Fixed => "fixed",
+        };
+        let coords: Vec<&str> = b.joint.coordinates().iter().map(|c| c.name()).collect();
+        let coords = if coords.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", coords.join(", "))
+        };
+        writeln!(
+            out,
+            "  {}: on {}, {joint} joint{coords}, mass {}, com {}",
+            b.name,
+            b.parent,
+            b.mass.text(),
+            vector(&b.com)
+        )?;
+    }
+    Ok(())
+}
+
+fn coordinates(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
+    let coords = spec.coordinates();
+    let count = |f: fn(&Motion) -> bool| coords.iter().filter(|c| f(&c.motion)).count();
+    writeln!(
+        out,
+        "coordinates ({}: {} free, {} prescribed, {} locked):",
+        coords.len(),
+        count(|m| matches!(m, Motion::Free)),
+        count(|m| matches!(m, Motion::Prescribed(_))),
+        count(|m| matches!(m, Motion::Locked(_))),
+    )?;
+    for c in &coords {
+        let motion = match c.motion {
+            Motion::Free => format!("free, initially {}", c.initial),
+            Motion::Prescribed(p) => format!(
+                "prescribed: position {}, rate {}, acceleration {}",
+                p.position.text(),
+                p.rate.text(),
+                p.acceleration.text()
+            ),
+            Motion::Locked(angle) => format!("locked at {}", angle.text()),
+        };
+        let axis = match c.axis {
+            Axis::Named(name) => name.clone(),
+            Axis::Vector(v) => format!("[{}, {}, {}]", v[0], v[1], v[2]),
+        };
+        writeln!(
+            out,
+            "  {}: body {}, axis {axis}, {motion}",
+            c.name, spec.bodies[c.body].name
+        )?;
+    }
+    Ok(())
+}
+
+fn forces(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
+    writeln!(out, "forces ({}):", spec.forces.len())?;
+    for f in &spec.forces {
+        let line = match f {
+            Force::Spring {
+                coordinate,
+                stiffness,
+                rest,
+            } => format!(
+                "spring on {coordinate}: stiffness {}, rest {}",
+                stiffness.text(),
+                rest.text()
+            ),
+            Force::Damper {
+                coordinate,
+                coefficient,
+            } => format!("damper on {coordinate}: coefficient {}", coefficient.text()),
+            Force::Actuator { coordinate, torque } => {
+                format!("actuator on {coordinate}: torque {}", torque.text())
+            }
+            Force::GeneralizedForce { coordinate, value } => {
+                format!("generalized force on {coordinate}: {}", value.text())
+            }
+            Force::BodyTorque {
+                body,
+                torque,
+                reaction,
+                ..
+            } => {
+                let reaction = reaction
+                    .as_ref()
+                    .map(|r| format!(", reacting on {r}"))
+                    .unwrap_or_default();
+                format!("torque on {body}: {}{reaction}", vector(torque))
+            }
+        };
+        writeln!(out, "  {line}")?;
+    }
+    Ok(())
+}
+
+fn signals(title: &str, list: &[Signal], out: &mut dyn Write) -> Result<(), CliError> {
+    let names: Vec<String> = list.iter().map(|s| with_unit(&s.name, &s.unit)).collect();
+    writeln!(out, "{title} ({}): {}", list.len(), names.join(", "))?;
+    Ok(())
+}
+
+fn parameters(spec: &Spec, values: &[(String, f64)], out: &mut dyn Write) -> Result<(), CliError> {
+    writeln!(out, "parameters ({}):", spec.parameters.len())?;
+    for p in &spec.parameters {
+        let value = values
+            .iter()
+            .find(|(name, _)| *name == p.name)
+            .map(|(_, v)| *v)
+            .unwrap_or(f64::NAN);
+        let unit = if p.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", p.unit)
+        };
+        let shown = match &p.value {
+            Scalar::Number(_) => format!("{value}{unit}"),
+            Scalar::Formula(f) => format!("{f} = {value}{unit} (formula)"),
+        };
+        writeln!(out, "  {} = {shown}", p.name)?;
+    }
+    Ok(())
+}
+
+fn op_counts(model: &DerivedModel, out: &mut dyn Write) -> Result<(), CliError> {
+    let g = &model.graph;
+    let rows = [
+        ("rhs", model.rhs_ops()),
+        ("mass_matrix", OpCount::of(g, &model.mass_matrix_flat())),
+        ("forcing", OpCount::of(g, &model.forcing)),
+        ("outputs", OpCount::of(g, &model.output_exprs)),
+        ("energy", OpCount::of(g, &[model.energy])),
+    ];
+    writeln!(
+        out,
+        "operation counts (shared subexpressions counted once):"
+    )?;
+    for (name, count) in rows {
+        writeln!(out, "  {name:<12} {count}")?;
+    }
+    Ok(())
+}
+
+fn vector(v: &[Scalar; 3]) -> String {
+    format!("[{}, {}, {}]", v[0].text(), v[1].text(), v[2].text())
+}
+
+fn with_unit(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
+}

@@ -1,0 +1,136 @@
+//! `gimbalgen eval SPEC`: evaluates the right-hand side, mass matrix, forcing, outputs and
+//! energy of a spec at one point (time, state, input and parameters, each set by name) through
+//! the tape evaluator, and prints them as JSON keyed by name.
+
+use super::derive;
+use crate::assign::{self, Assignment, Target};
+use crate::error::CliError;
+use crate::spec_model::set_params;
+use clap::Args;
+use gimbalgen_codegen::Evaluator;
+use gimbalgen_codegen::model::Signal;
+use serde::ser::{Serialize, SerializeMap, Serializer};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The spec file (JSON).
+    pub spec: PathBuf,
+    /// A state value, `name=value` (repeat the option for more). Unset states take the
+    /// spec's initial state.
+    #[arg(long = "state", value_name = "NAME=VALUE")]
+    pub states: Vec<Assignment>,
+    /// An input value, `name=value` (repeat for more). Unset inputs are 0.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    pub inputs: Vec<Assignment>,
+    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the spec's
+    /// defaults.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<Assignment>,
+    /// The time (s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub t: f64,
+}
+
+/// Values keyed by name, serialized as a JSON object in their order.
+struct Named(Vec<(String, f64)>);
+
+impl Named {
+    fn new(names: impl IntoIterator<Item = String>, values: &[f64]) -> Self {
+        Named(names.into_iter().zip(values.iter().copied()).collect())
+    }
+}
+
+impl Serialize for Named {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (name, value) in &self.0 {
+            map.serialize_entry(name, value)?;
+        }
+        map.end()
+    }
+}
+
+/// The printed report (non-finite numbers print as `null`).
+#[derive(serde::Serialize)]
+struct Report<'a> {
+    model: &'a str,
+    t: f64,
+    state: Named,
+    input: Named,
+    params: Named,
+    rhs: Named,
+    mass_matrix: Vec<&'a [f64]>,
+    forcing: Named,
+    outputs: Named,
+    energy: f64,
+}
+
+/// Runs `eval`.
+pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if !args.t.is_finite() {
+        return Err(CliError::usage(format!(
+            "--t {} is not a finite time",
+            args.t
+        )));
+    }
+    let (spec, model) = derive(&args.spec)?;
+    let mut eval = Evaluator::new(model);
+    set_params(&mut eval, &spec, &args.params)?;
+    let m = &eval.model;
+    let layout = &m.layout;
+    let names = |list: &[Signal]| -> Vec<String> { list.iter().map(|s| s.name.clone()).collect() };
+    let state_names = names(&layout.states);
+    let input_names = names(&layout.inputs);
+    let target = |what, option| Target {
+        what,
+        option,
+        model: &m.name,
+    };
+
+    let mut x = layout.initial.clone();
+    assign::apply(
+        &args.states,
+        &state_names,
+        &mut x,
+        target("state", "--state"),
+    )?;
+    let mut u = vec![0.0; input_names.len()];
+    assign::apply(
+        &args.inputs,
+        &input_names,
+        &mut u,
+        target("input", "--input"),
+    )?;
+
+    let nq = layout.n_speeds;
+    let mut ws = eval.workspace();
+    let mut xdot = vec![0.0; x.len()];
+    let mut mass = vec![0.0; nq * nq];
+    let mut forcing = vec![0.0; nq];
+    let mut y = vec![0.0; m.outputs.len()];
+    eval.rhs(args.t, &x, &u, &mut xdot, &mut ws);
+    eval.mass_matrix(args.t, &x, &u, &mut mass, &mut ws);
+    eval.forcing(args.t, &x, &u, &mut forcing, &mut ws);
+    eval.outputs(args.t, &x, &u, &mut y, &mut ws);
+    let energy = eval.energy(args.t, &x, &u, &mut ws);
+
+    let report = Report {
+        model: &m.name,
+        t: args.t,
+        rhs: Named::new(state_names.iter().map(|n| format!("d/dt {n}")), &xdot),
+        // The forcing has one entry per free coordinate: the first `nq` states.
+        forcing: Named::new(state_names[..nq].iter().cloned(), &forcing),
+        state: Named::new(state_names, &x),
+        input: Named::new(input_names, &u),
+        params: Named::new(layout.params.iter().map(|p| p.name.clone()), &eval.params),
+        mass_matrix: mass.chunks(nq.max(1)).collect(),
+        outputs: Named::new(names(&m.outputs), &y),
+        energy,
+    };
+    serde_json::to_writer_pretty(&mut *out, &report)?;
+    writeln!(out)?;
+    Ok(())
+}

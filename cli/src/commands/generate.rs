@@ -1,0 +1,50 @@
+//! `gimbalgen generate SPEC -o FILE.rs`: writes the Rust module a spec generates — the same
+//! code `gimbalgen-models` compiles — for use in another crate.
+
+use super::derive;
+use crate::error::CliError;
+use clap::Args;
+use gimbalgen_codegen::{EmitOptions, emit_module};
+use std::io::Write;
+use std::path::PathBuf;
+
+/// Arguments of `generate`.
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// The spec file (JSON).
+    pub spec: PathBuf,
+    /// The Rust file to write (its folder is created if needed).
+    #[arg(short = 'o', long = "output", value_name = "FILE.rs")]
+    pub output: PathBuf,
+    /// Leave out the `gimbalgen_runtime::Model` implementation, so the module depends on
+    /// nothing.
+    #[arg(long)]
+    pub no_runtime: bool,
+}
+
+/// Runs `generate`.
+pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let (_, model) = derive(&args.spec)?;
+    let opts = EmitOptions {
+        source: args.spec.display().to_string(),
+        runtime_impl: !args.no_runtime,
+    };
+    let code = emit_module(&model, &opts)?;
+    let write_error = |source| CliError::Write {
+        path: args.output.clone(),
+        source,
+    };
+    if let Some(dir) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(write_error)?;
+    }
+    std::fs::write(&args.output, &code).map_err(write_error)?;
+    writeln!(
+        out,
+        "wrote {}: module `{}`, {} lines, rhs {}",
+        args.output.display(),
+        model.name,
+        code.lines().count(),
+        model.rhs_ops()
+    )?;
+    Ok(())
+}

@@ -1,0 +1,61 @@
+//! The command line ([`Cli`]) and its subcommands, one module each; [`run`] dispatches.
+
+mod check;
+mod eval;
+mod generate;
+mod simulate;
+
+use crate::error::CliError;
+use clap::{Parser, Subcommand};
+use gimbalgen_codegen::DerivedModel;
+use gimbalgen_spec::Spec;
+use std::io::Write;
+use std::path::Path;
+
+/// gimbalgen: equations of motion of gimbal and pointing mechanisms from a JSON model spec.
+#[derive(Debug, Parser)]
+#[command(name = "gimbalgen", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Validate a spec and summarize it: bodies, coordinates, states, inputs, outputs,
+    /// parameters and the operation counts of its functions.
+    Check(check::CheckArgs),
+    /// Evaluate the right-hand side, mass matrix, forcing, outputs and energy at one point,
+    /// printed as JSON with names.
+    Eval(eval::EvalArgs),
+    /// Simulate a spec (through the evaluator, no rebuild) or a compiled model (`--model`),
+    /// writing a CSV file and a plot.
+    Simulate(simulate::SimulateArgs),
+    /// Write the generated Rust module of a spec.
+    Generate(generate::GenerateArgs),
+}
+
+/// Runs `command`, writing its report to `out`.
+pub fn run(command: Command, out: &mut dyn Write) -> Result<(), CliError> {
+    match command {
+        Command::Check(args) => check::run(&args, out),
+        Command::Eval(args) => eval::run(&args, out),
+        Command::Simulate(args) => simulate::run(&args, out),
+        Command::Generate(args) => generate::run(&args, out),
+    }
+}
+
+/// Loads and validates the spec at `path` and derives its equations of motion.
+fn derive(path: &Path) -> Result<(Spec, DerivedModel), CliError> {
+    let spec = gimbalgen_spec::load(path)?;
+    let model = DerivedModel::derive(&spec).map_err(|e| {
+        // Name the file: derivation errors carry only a field path.
+        gimbalgen_codegen::CodegenError::InFile {
+            file: path.to_path_buf(),
+            source: Box::new(e),
+        }
+    })?;
+    Ok((spec, model))
+}

@@ -1,0 +1,470 @@
+//! `gimbalgen simulate`: runs a spec through the tape evaluator (no rebuild needed), or with
+//! `--model NAME` the model compiled into `gimbalgen-models`, from a chosen initial state with
+//! constant inputs; writes the trajectory as CSV and a plot, and prints a summary (final state,
+//! energy change when the inputs are zero, samples and right-hand-side evaluations).
+
+use super::derive;
+use crate::assign::{self, Assignment, Target};
+use crate::compiled::{self, Compiled};
+use crate::error::CliError;
+use crate::spec_model::{SpecModel, set_params};
+use clap::{Args, ValueEnum};
+use gimbalgen_codegen::model::Signal;
+use gimbalgen_codegen::{DerivedModel, Evaluator};
+use gimbalgen_runtime::{Method, Model, PlotOptions, SimOptions, Trajectory, save_csv, save_plot};
+use std::cell::Cell;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// The spec file (JSON). Without `--model` it runs through the evaluator. With `--model`
+    /// it is optional; when given, the compiled model must match it (same name, states,
+    /// inputs, outputs, parameters, defaults and initial state), else the run stops and asks
+    /// for a rebuild.
+    #[arg(required_unless_present = "model")]
+    pub spec: Option<PathBuf>,
+    /// Run the model compiled into the binary (a module of gimbalgen-models) instead of
+    /// evaluating the spec.
+    #[arg(long, value_name = "NAME")]
+    pub model: Option<String>,
+    /// Simulated time (s), from t = 0.
+    #[arg(
+        long,
+        value_name = "T",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub duration: f64,
+    /// The integrator.
+    #[arg(long, value_enum, default_value_t = MethodName::Dopri5)]
+    pub method: MethodName,
+    /// rk4: the fixed step (s), default 0.001. dopri5: the largest step (s), default none.
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub step: Option<f64>,
+    /// dopri5 relative tolerance [default: 1e-8].
+    #[arg(long, value_name = "R", allow_negative_numbers = true)]
+    pub rtol: Option<f64>,
+    /// dopri5 absolute tolerance [default: 1e-10].
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub atol: Option<f64>,
+    /// Sample the trajectory every DT seconds.
+    #[arg(
+        long,
+        value_name = "DT",
+        default_value_t = 0.01,
+        allow_negative_numbers = true
+    )]
+    pub output_interval: f64,
+    /// An initial state value, `name=value` (repeat for more). Unset states take the spec's
+    /// initial state.
+    #[arg(long = "state", value_name = "NAME=VALUE")]
+    pub states: Vec<Assignment>,
+    /// A constant input, `name=value` (repeat for more). Unset inputs are 0.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    pub inputs: Vec<Assignment>,
+    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the
+    /// defaults.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<Assignment>,
+    /// The CSV file of the trajectory (time, states, inputs, outputs) [default: out/<model>.csv].
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// The plot, PNG or SVG by extension [default: out/<model>.png].
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Signals to plot in one panel, comma separated; repeat for more panels [default: the
+    /// coordinates, their rates, other states, and the outputs, one panel each].
+    #[arg(long, value_name = "A,B,C")]
+    pub signals: Vec<String>,
+}
+
+/// The integrators offered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodName {
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5,
+    /// Classical fixed-step Runge–Kutta 4.
+    Rk4,
+}
+
+/// Default RK4 step (s).
+const RK4_STEP: f64 = 1e-3;
+/// Default Dopri5 tolerances.
+const RTOL: f64 = 1e-8;
+const ATOL: f64 = 1e-10;
+
+/// The model to run and where it came from.
+struct Runnable {
+    model: Box<dyn Model>,
+    n_speeds: usize,
+    /// `evaluator` or `compiled`.
+    kind: &'static str,
+}
+
+/// Runs `simulate`.
+pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(CliError::usage(format!(
+            "--duration {}: give a positive number of seconds",
+            args.duration
+        )));
+    }
+    let method = method(args)?;
+    let runnable = match &args.model {
+        None => from_spec(args)?,
+        Some(name) => from_compiled(name, args)?,
+    };
+    let model = runnable.model.as_ref();
+    let name = model.name().to_string();
+    let target = |what, option| Target {
+        what,
+        option,
+        model: &name,
+    };
+
+    let state_names: Vec<&str> = (0..model.n_states()).map(|i| model.state_name(i)).collect();
+    let input_names: Vec<&str> = (0..model.n_inputs()).map(|i| model.input_name(i)).collect();
+    let mut x0 = model.initial_state();
+    assign::apply(
+        &args.states,
+        &state_names,
+        &mut x0,
+        target("state", "--state"),
+    )?;
+    let mut u = vec![0.0; input_names.len()];
+    assign::apply(
+        &args.inputs,
+        &input_names,
+        &mut u,
+        target("input", "--input"),
+    )?;
+
+    let csv = args
+        .csv
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{name}.csv")));
+    let plot = args
+        .plot
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{name}.png")));
+    check_plot_format(&plot)?;
+    let panels = panels(args, model, runnable.n_speeds)?;
+
+    let opts =
+        SimOptions::new(0.0, args.duration, method).with_output_interval(args.output_interval);
+    let counted = Counted {
+        inner: model,
+        calls: Cell::new(0),
+    };
+    let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
+    let started = Instant::now();
+    let traj = gimbalgen_runtime::simulate(&counted, &x0, &input, &opts)?;
+    let elapsed = started.elapsed().as_secs_f64();
+
+    save_csv(&traj, &csv)?;
+    save_plot(&traj, &panels, &plot, &PlotOptions::default())?;
+
+    writeln!(
+        out,
+        "simulated `{name}` ({}) for {} s with {}: {} samples, {} right-hand-side evaluations, {elapsed:.3} s",
+        runnable.kind,
+        args.duration,
+        describe(method),
+        traj.len(),
+        counted.calls.get(),
+    )?;
+    summary(&traj, model, &u, out)?;
+    writeln!(out, "wrote {}", csv.display())?;
+    writeln!(out, "wrote {}", plot.display())?;
+    Ok(())
+}
+
+/// The integration method from `--method`, `--step`, `--rtol`, `--atol`.
+fn method(args: &SimulateArgs) -> Result<Method, CliError> {
+    match args.method {
+        MethodName::Rk4 => {
+            if args.rtol.is_some() || args.atol.is_some() {
+                return Err(CliError::usage(
+                    "--rtol and --atol set the error control of dopri5; rk4 takes a fixed --step",
+                ));
+            }
+            Ok(Method::rk4(args.step.unwrap_or(RK4_STEP)))
+        }
+        MethodName::Dopri5 => Ok(Method::Dopri5 {
+            rtol: args.rtol.unwrap_or(RTOL),
+            atol: args.atol.unwrap_or(ATOL),
+            max_step: args.step.unwrap_or(f64::INFINITY),
+        }),
+    }
+}
+
+fn describe(method: Method) -> String {
+    match method {
+        Method::Rk4 { step } => format!("rk4 (step {step} s)"),
+        Method::Dopri5 {
+            rtol,
+            atol,
+            max_step,
+        } => {
+            let bound = if max_step.is_finite() {
+                format!(", max step {max_step} s")
+            } else {
+                String::new()
+            };
+            format!("dopri5 (rtol {rtol:e}, atol {atol:e}{bound})")
+        }
+    }
+}
+
+/// The spec through the evaluator.
+fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
+    let path = args
+        .spec
+        .as_ref()
+        .ok_or_else(|| CliError::usage("give a spec file or --model NAME"))?;
+    let (spec, model) = derive(path)?;
+    let mut eval = Evaluator::new(model);
+    set_params(&mut eval, &spec, &args.params)?;
+    let model = SpecModel::new(eval);
+    Ok(Runnable {
+        n_speeds: model.n_speeds(),
+        model: Box::new(model),
+        kind: "evaluator",
+    })
+}
+
+/// The compiled model `name`, checked against the spec when one is given.
+fn from_compiled(name: &str, args: &SimulateArgs) -> Result<Runnable, CliError> {
+    let compiled = compiled::load(name, &args.params)?;
+    if let Some(path) = &args.spec {
+        let (_, derived) = derive(path)?;
+        check_same(&compiled::load(name, &[])?, &derived, path)?;
+    }
+    Ok(Runnable {
+        model: compiled.model,
+        n_speeds: compiled.n_speeds,
+        kind: "compiled",
+    })
+}
+
+/// Fails unless the compiled model, with its default parameters, is the one `derived` (from
+/// the spec at `path`) describes.
+fn check_same(compiled: &Compiled, derived: &DerivedModel, path: &Path) -> Result<(), CliError> {
+    let m = compiled.model.as_ref();
+    if m.name() != derived.name {
+        return Err(CliError::usage(format!(
+            "`{}` is the spec of model `{}`, not of the compiled `{}`; give the matching spec, \
+             or only one of SPEC and --model",
+            path.display(),
+            derived.name,
+            m.name()
+        )));
+    }
+    let layout = &derived.layout;
+    let same_names = |n: usize, f: &dyn Fn(usize) -> String, spec: &[Signal]| {
+        (0..n).map(f).eq(spec.iter().map(|s| s.name.clone()))
+    };
+    let checks = [
+        (
+            "states",
+            same_names(m.n_states(), &|i| m.state_name(i).into(), &layout.states),
+        ),
+        (
+            "inputs",
+            same_names(m.n_inputs(), &|i| m.input_name(i).into(), &layout.inputs),
+        ),
+        (
+            "outputs",
+            same_names(
+                m.n_outputs(),
+                &|i| m.output_name(i).into(),
+                &derived.outputs,
+            ),
+        ),
+        (
+            "parameters",
+            compiled
+                .params
+                .iter()
+                .copied()
+                .eq(layout.params.iter().map(|p| (p.name.as_str(), p.default))),
+        ),
+        ("initial state", m.initial_state() == layout.initial),
+    ];
+    let differ: Vec<&str> = checks
+        .iter()
+        .filter(|(_, same)| !same)
+        .map(|(what, _)| *what)
+        .collect();
+    if differ.is_empty() {
+        return Ok(());
+    }
+    Err(CliError::usage(format!(
+        "compiled model `{}` differs from `{}` in its {}; rebuild (cargo build) so \
+         gimbalgen-models regenerates it, or drop --model to evaluate the spec as it is",
+        m.name(),
+        path.display(),
+        differ.join(", ")
+    )))
+}
+
+/// Fails early, before the run, on a plot file name that is not `.png` or `.svg`.
+fn check_plot_format(path: &Path) -> Result<(), CliError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png" | "svg") => Ok(()),
+        _ => Err(CliError::usage(format!(
+            "--plot {}: name a .png or .svg file",
+            path.display()
+        ))),
+    }
+}
+
+/// The plot panels: from `--signals`, checked against the model's names before the run, or
+/// the default grouping.
+fn panels(
+    args: &SimulateArgs,
+    model: &dyn Model,
+    n_speeds: usize,
+) -> Result<Vec<Vec<String>>, CliError> {
+    let states: Vec<String> = (0..model.n_states())
+        .map(|i| model.state_name(i).to_string())
+        .collect();
+    let inputs = (0..model.n_inputs()).map(|i| model.input_name(i).to_string());
+    let outputs: Vec<String> = (0..model.n_outputs())
+        .map(|i| model.output_name(i).to_string())
+        .collect();
+    if args.signals.is_empty() {
+        let nq = n_speeds.min(states.len());
+        let rates_end = (2 * nq).min(states.len());
+        let groups = [
+            states[..nq].to_vec(),
+            states[nq..rates_end].to_vec(),
+            states[rates_end..].to_vec(),
+            outputs,
+        ];
+        return Ok(groups.into_iter().filter(|g| !g.is_empty()).collect());
+    }
+    let available: Vec<String> = std::iter::once("t".to_string())
+        .chain(states)
+        .chain(inputs)
+        .chain(outputs)
+        .collect();
+    let mut panels = Vec::new();
+    for group in &args.signals {
+        let panel: Vec<String> = group
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .map(String::from)
+            .collect();
+        if panel.is_empty() {
+            return Err(CliError::usage(format!(
+                "--signals `{group}` names no signal; give comma-separated names"
+            )));
+        }
+        if let Some(bad) = panel.iter().find(|s| !available.contains(s)) {
+            return Err(CliError::usage(format!(
+                "unknown signal `{bad}` in --signals; the signals of model `{}` are: {}",
+                model.name(),
+                available.join(", ")
+            )));
+        }
+        panels.push(panel);
+    }
+    Ok(panels)
+}
+
+/// Prints the final state and, when every input is zero, the change of the total energy.
+fn summary(
+    traj: &Trajectory,
+    model: &dyn Model,
+    u: &[f64],
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let (Some(t_end), Some(x_end)) = (traj.final_time(), traj.final_state()) else {
+        return Ok(());
+    };
+    writeln!(out, "final state at t = {t_end} s:")?;
+    let width = traj.state_names.iter().map(String::len).max().unwrap_or(0);
+    for (name, value) in traj.state_names.iter().zip(x_end) {
+        writeln!(out, "  {name:<width$} = {}", number(*value))?;
+    }
+    if u.iter().all(|&v| v == 0.0) {
+        let energy = traj.energy(model)?;
+        if let (Some(&e0), Some(&e1)) = (energy.first(), energy.last()) {
+            let relative = if e0 != 0.0 {
+                format!(", relative {:.3e}", (e1 - e0) / e0.abs())
+            } else {
+                String::new()
+            };
+            writeln!(
+                out,
+                "energy (inputs zero): {} at t = 0, {} at t = {t_end} s; change {:.3e}{relative}",
+                number(e0),
+                number(e1),
+                e1 - e0
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// `v` in full precision, in exponent form when it is very small or very large.
+fn number(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e6).contains(&a) || !a.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A model that counts its right-hand-side evaluations.
+struct Counted<'a> {
+    inner: &'a dyn Model,
+    calls: Cell<usize>,
+}
+
+impl Model for Counted<'_> {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn n_states(&self) -> usize {
+        self.inner.n_states()
+    }
+    fn n_inputs(&self) -> usize {
+        self.inner.n_inputs()
+    }
+    fn n_outputs(&self) -> usize {
+        self.inner.n_outputs()
+    }
+    fn state_name(&self, i: usize) -> &str {
+        self.inner.state_name(i)
+    }
+    fn input_name(&self, i: usize) -> &str {
+        self.inner.input_name(i)
+    }
+    fn output_name(&self, i: usize) -> &str {
+        self.inner.output_name(i)
+    }
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
+        self.calls.set(self.calls.get() + 1);
+        self.inner.rhs(t, x, u, xdot);
+    }
+    fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
+        self.inner.outputs(t, x, u, y);
+    }
+    fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
+        self.inner.energy(t, x, u)
+    }
+    fn initial_state(&self) -> Vec<f64> {
+        self.inner.initial_state()
+    }
+}

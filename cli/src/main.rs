@@ -1,0 +1,45 @@
+//! # gimbalgen
+//!
+//! The command-line tool of gimbalgen: it checks a model spec and reports its size and cost
+//! (`check`), evaluates its equations at a point (`eval`), simulates it — through the tape
+//! evaluator without a rebuild, or as the model compiled into `gimbalgen-models` (`simulate`) —
+//! and writes its generated Rust module (`generate`). Run `gimbalgen --help` for the options.
+//!
+//! It is the one crate that depends on everything: the spec, the code generator and its
+//! evaluator, the compiled models and the runtime.
+#![warn(missing_docs)]
+
+mod assign;
+mod commands;
+mod compiled;
+mod error;
+mod spec_model;
+
+use clap::Parser;
+use std::io::Write;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match commands::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // `--help` and `--version` land here too, on stdout and with success.
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    let result = commands::run(cli.command, &mut out).and_then(|()| Ok(out.flush()?));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
