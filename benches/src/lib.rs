@@ -1,0 +1,34 @@
+//! # gimbalgen-benches
+//!
+//! Benchmarks of gimbalgen (`cargo bench -p gimbalgen-benches`):
+//!
+//! * `benches/rhs.rs` times the right-hand side of every shipped model and of the n-link
+//!   spatial chains (n = 2, 4, 8, 16; see [`chain`]) twice in the same run: through the
+//!   emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
+//!   same random state.
+//! * `benches/derive.rs` times derivation + emission (parse the spec, derive the equations,
+//!   print the Rust module) per shipped model and per chain.
+//!
+//! `build.rs` generates the code of all those models into this crate, one module per model
+//! (`gimbalgen_benches::chain_16::rhs`, `gimbalgen_benches::double_pendulum::rhs`, …), and
+//! [`registry`] lists them. `tests/chain_ops.rs` checks the chains' op counts and holds their
+//! emitted code against the tape.
+//!
+//! ```
+//! use gimbalgen_benches::{chain_4, sample::Rng};
+//!
+//! let mut rng = Rng::new(7);
+//! let (x, u) = (rng.state::<{ chain_4::N_STATES }>(), rng.input::<{ chain_4::N_INPUTS }>());
+//! let mut xdot = [0.0; chain_4::N_STATES];
+//! chain_4::rhs(0.0, &x, &u, &chain_4::Params::default(), &mut xdot);
+//! assert_eq!(xdot[..4], x[4..]); // the coordinates' rates are the speeds
+//! ```
+#![warn(missing_docs)]
+
+pub mod chain;
+pub mod registry;
+pub mod sample;
+
+pub use registry::{Family, MODELS, ModelInfo, ModelVisitor, visit_models};
+
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
