@@ -9,11 +9,17 @@ use gimbalgen_codegen::expr::OpCount;
 
 fn main() {
     for n in chain::CHAIN_SIZES {
-        let spec = gimbalgen_spec::from_str(&chain::chain_spec_json(n), "chain.json").expect("valid chain spec");
+        let spec = gimbalgen_spec::from_str(&chain::chain_spec_json(n), "chain.json")
+            .expect("valid chain spec");
         let t0 = std::time::Instant::now();
         let m = DerivedModel::derive(&spec).expect("derives");
         let dt = t0.elapsed();
         let mass = OpCount::of(&m.graph, &m.mass_matrix_flat());
-        println!("n = {n:2}: rhs {}; mass matrix {}; derive {:?}", m.rhs_ops(), mass.total(), dt);
+        println!(
+            "n = {n:2}: rhs {}; mass matrix {}; derive {:?}",
+            m.rhs_ops(),
+            mass.total(),
+            dt
+        );
     }
 }

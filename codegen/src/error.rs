@@ -47,6 +47,9 @@ pub enum CodegenError {
 impl CodegenError {
     /// An error at a field path.
     pub fn field(path: String, message: impl Into<String>) -> CodegenError {
-        CodegenError::Field { path, message: message.into() }
+        CodegenError::Field {
+            path,
+            message: message.into(),
+        }
     }
 }

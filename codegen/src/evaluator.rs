@@ -73,12 +73,25 @@ impl Evaluator {
     pub fn workspace(&self) -> Workspace {
         Workspace {
             vars: Vec::with_capacity(self.model.layout.n_vars()),
-            work: [&self.rhs, &self.outputs, &self.mass_matrix, &self.forcing, &self.energy].map(|t| t.workspace()),
+            work: [
+                &self.rhs,
+                &self.outputs,
+                &self.mass_matrix,
+                &self.forcing,
+                &self.energy,
+            ]
+            .map(|t| t.workspace()),
         }
     }
 
     fn run(&self, f: Func, t: f64, x: &[f64], u: &[f64], out: &mut [f64], ws: &mut Workspace) {
-        let tape = [&self.rhs, &self.outputs, &self.mass_matrix, &self.forcing, &self.energy][f as usize];
+        let tape = [
+            &self.rhs,
+            &self.outputs,
+            &self.mass_matrix,
+            &self.forcing,
+            &self.energy,
+        ][f as usize];
         self.model.layout.pack(t, x, u, &self.params, &mut ws.vars);
         tape.eval(&ws.vars, out, &mut ws.work[f as usize]);
     }

@@ -40,7 +40,10 @@ struct PendingCoord<'a> {
 /// Lowers a spec. The spec should have passed validation; whatever still cannot be lowered is
 /// an error naming the field.
 pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
-    let mut cx = Cx { graph: Graph::new(), names: HashMap::new() };
+    let mut cx = Cx {
+        graph: Graph::new(),
+        names: HashMap::new(),
+    };
     let g_const = cx.graph.constant(spec.units.gravity_constant());
     cx.names.insert("g".into(), g_const);
     let t = cx.graph.var(0);
@@ -53,50 +56,97 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     for (bi, body) in spec.bodies.iter().enumerate() {
         let steps: Vec<(&Axis, &Coordinate)> = match &body.joint.kind {
             JointKind::Revolute { axis, coordinate } => vec![(axis, coordinate)],
-            JointKind::Universal { axes, coordinates } => axes.iter().zip(coordinates.iter()).collect(),
-            JointKind::Gimbal { axes, coordinates } => axes.iter().zip(coordinates.iter()).collect(),
+            JointKind::Universal { axes, coordinates } => {
+                axes.iter().zip(coordinates.iter()).collect()
+            }
+            JointKind::Gimbal { axes, coordinates } => {
+                axes.iter().zip(coordinates.iter()).collect()
+            }
             JointKind::Fixed => vec![],
         };
         let parent = match body.parent.as_str() {
             "base" => None,
             p => Some(*body_link.get(p).ok_or_else(|| {
-                CodegenError::field(format!("bodies[{bi}].parent"), format!("unknown parent body `{p}`"))
+                CodegenError::field(
+                    format!("bodies[{bi}].parent"),
+                    format!("unknown parent body `{p}`"),
+                )
             })?),
         };
         let zero = cx.graph.zero();
         if steps.is_empty() {
-            links.push(Link { parent, offset: [zero; 3], axis: [0.0; 3], coord: None, body: None, spec_body: bi });
+            links.push(Link {
+                parent,
+                offset: [zero; 3],
+                axis: [0.0; 3],
+                coord: None,
+                body: None,
+                spec_body: bi,
+            });
         }
         for (k, (axis, coord)) in steps.into_iter().enumerate() {
             let path = format!("bodies[{bi}].joint");
-            let axis = unit_axis(axis).map_err(|m| CodegenError::field(format!("{path}.axis"), m))?;
+            let axis =
+                unit_axis(axis).map_err(|m| CodegenError::field(format!("{path}.axis"), m))?;
             let link = links.len();
             let parent = if k == 0 { parent } else { Some(link - 1) };
-            pending.push(PendingCoord { name: coord_name(coord).to_string(), spec: coord, link, path });
-            links.push(Link { parent, offset: [zero; 3], axis, coord: Some(pending.len() - 1), body: None, spec_body: bi });
+            pending.push(PendingCoord {
+                name: coord_name(coord).to_string(),
+                spec: coord,
+                link,
+                path,
+            });
+            links.push(Link {
+                parent,
+                offset: [zero; 3],
+                axis,
+                coord: Some(pending.len() - 1),
+                body: None,
+                spec_body: bi,
+            });
         }
         body_link.insert(&body.name, links.len() - 1);
     }
 
-    let free: Vec<usize> = (0..pending.len()).filter(|&i| is_free(pending[i].spec)).collect();
+    let free: Vec<usize> = (0..pending.len())
+        .filter(|&i| is_free(pending[i].spec))
+        .collect();
     let nf = free.len();
     let mut states = Vec::with_capacity(2 * nf);
     let mut initial = Vec::with_capacity(2 * nf);
     for &i in &free {
-        states.push(Signal { name: pending[i].name.clone(), unit: "rad".into(), doc: "joint angle".into() });
+        states.push(Signal {
+            name: pending[i].name.clone(),
+            unit: "rad".into(),
+            doc: "joint angle".into(),
+        });
         initial.push(match pending[i].spec {
             Coordinate::Detailed(d) => d.initial.unwrap_or(0.0),
             Coordinate::Free(_) => 0.0,
         });
     }
     for &i in &free {
-        states.push(Signal { name: format!("{}_dot", pending[i].name), unit: "rad/s".into(), doc: "joint rate".into() });
+        states.push(Signal {
+            name: format!("{}_dot", pending[i].name),
+            unit: "rad/s".into(),
+            doc: "joint rate".into(),
+        });
         initial.push(0.0);
     }
-    let inputs: Vec<Signal> =
-        spec.inputs.iter().map(|i| Signal { name: i.name.clone(), unit: i.unit.clone(), doc: i.doc.clone() }).collect();
-    let numeric: Vec<&gimbalgen_spec::Parameter> =
-        spec.parameters.iter().filter(|p| matches!(p.value, Scalar::Number(_))).collect();
+    let inputs: Vec<Signal> = spec
+        .inputs
+        .iter()
+        .map(|i| Signal {
+            name: i.name.clone(),
+            unit: i.unit.clone(),
+            doc: i.doc.clone(),
+        })
+        .collect();
+    let numeric: Vec<&gimbalgen_spec::Parameter> = spec
+        .parameters
+        .iter()
+        .filter(|p| matches!(p.value, Scalar::Number(_)))
+        .collect();
     let params: Vec<ParamInfo> = numeric
         .iter()
         .map(|p| ParamInfo {
@@ -109,7 +159,13 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
             },
         })
         .collect();
-    let layout = Layout { states, inputs, params, initial, n_speeds: nf };
+    let layout = Layout {
+        states,
+        inputs,
+        params,
+        initial,
+        n_speeds: nf,
+    };
 
     // Parameters in declaration order; formulas see the ones before them.
     let mut k = 0;
@@ -142,22 +198,35 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                 qdd: zero,
                 link: pc.link,
             },
-            None => Coord { name: pc.name.clone(), motion: Motion::Locked, q: zero, qd: zero, qdd: zero, link: pc.link },
+            None => Coord {
+                name: pc.name.clone(),
+                motion: Motion::Locked,
+                q: zero,
+                qd: zero,
+                qdd: zero,
+                link: pc.link,
+            },
         };
         coords.push(coord);
     }
-    for c in coords.iter().filter(|c| matches!(c.motion, Motion::Free { .. })) {
+    for c in coords
+        .iter()
+        .filter(|c| matches!(c.motion, Motion::Free { .. }))
+    {
         cx.names.insert(c.name.clone(), c.q);
         cx.names.insert(format!("{}_dot", c.name), c.qd);
     }
     for (i, pc) in pending.iter().enumerate() {
-        let Coordinate::Detailed(d) = pc.spec else { continue };
+        let Coordinate::Detailed(d) = pc.spec else {
+            continue;
+        };
         let path = format!("{}.coordinate `{}`", pc.path, pc.name);
         if let Some(p) = &d.prescribed {
             coords[i].motion = Motion::Prescribed;
             coords[i].q = cx.scalar(&p.position, &format!("{path}.prescribed.position"))?;
             coords[i].qd = cx.scalar(&p.rate, &format!("{path}.prescribed.rate"))?;
-            coords[i].qdd = cx.scalar(&p.acceleration, &format!("{path}.prescribed.acceleration"))?;
+            coords[i].qdd =
+                cx.scalar(&p.acceleration, &format!("{path}.prescribed.acceleration"))?;
         } else if let Some(angle) = &d.locked {
             coords[i].q = cx.scalar(angle, &format!("{path}.locked"))?;
         }
@@ -177,8 +246,16 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         let com = cx.vec3(&body.com, &format!("{path}.com"))?;
         let i = &body.inertia;
         let f = |cx: &mut Cx, s: &Scalar, n: &str| cx.scalar(s, &format!("{path}.inertia.{n}"));
-        let (xx, yy, zz) = (f(&mut cx, &i.xx, "xx")?, f(&mut cx, &i.yy, "yy")?, f(&mut cx, &i.zz, "zz")?);
-        let (xy, xz, yz) = (f(&mut cx, &i.xy, "xy")?, f(&mut cx, &i.xz, "xz")?, f(&mut cx, &i.yz, "yz")?);
+        let (xx, yy, zz) = (
+            f(&mut cx, &i.xx, "xx")?,
+            f(&mut cx, &i.yy, "yy")?,
+            f(&mut cx, &i.zz, "zz")?,
+        );
+        let (xy, xz, yz) = (
+            f(&mut cx, &i.xy, "xy")?,
+            f(&mut cx, &i.xz, "xz")?,
+            f(&mut cx, &i.yz, "yz")?,
+        );
         let inertia: M3 = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
         links[last].body = Some(MassProps { mass, com, inertia });
     }
@@ -199,7 +276,12 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         links,
         coords,
         gen_force: vec![z; nf],
-        wrench: (0..n).map(|_| Sv { ang: [z; 3], lin: [z; 3] }).collect(),
+        wrench: (0..n)
+            .map(|_| Sv {
+                ang: [z; 3],
+                lin: [z; 3],
+            })
+            .collect(),
         base_accel,
         gravity,
     };
@@ -208,14 +290,21 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     for (fi, force) in spec.forces.iter().enumerate() {
         let path = format!("forces[{fi}]");
         match force {
-            Force::Spring { coordinate, stiffness, rest } => {
+            Force::Spring {
+                coordinate,
+                stiffness,
+                rest,
+            } => {
                 let c = cx.coord(&tree, coordinate, &path)?;
                 let k = cx.scalar(stiffness, &format!("{path}.stiffness"))?;
                 let r = cx.scalar(rest, &format!("{path}.rest"))?;
                 let e = forces::spring::apply(&mut cx.graph, &mut tree, c, k, r);
                 spring_energy = cx.graph.add(spring_energy, e);
             }
-            Force::Damper { coordinate, coefficient } => {
+            Force::Damper {
+                coordinate,
+                coefficient,
+            } => {
                 let c = cx.coord(&tree, coordinate, &path)?;
                 let k = cx.scalar(coefficient, &format!("{path}.coefficient"))?;
                 forces::damper::apply(&mut cx.graph, &mut tree, c, k);
@@ -230,15 +319,23 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                 let v = cx.scalar(value, &format!("{path}.value"))?;
                 forces::joint_torque::apply(&mut cx.graph, &mut tree, c, v);
             }
-            Force::BodyTorque { body, torque, frame, reaction } => {
-                let on = *body_link
-                    .get(body.as_str())
-                    .ok_or_else(|| CodegenError::field(format!("{path}.body"), format!("unknown body `{body}`")))?;
+            Force::BodyTorque {
+                body,
+                torque,
+                frame,
+                reaction,
+            } => {
+                let on = *body_link.get(body.as_str()).ok_or_else(|| {
+                    CodegenError::field(format!("{path}.body"), format!("unknown body `{body}`"))
+                })?;
                 let react = match reaction.as_deref() {
                     None => None,
                     Some("base") => Some(None),
                     Some(r) => Some(Some(*body_link.get(r).ok_or_else(|| {
-                        CodegenError::field(format!("{path}.reaction"), format!("unknown body `{r}`"))
+                        CodegenError::field(
+                            format!("{path}.reaction"),
+                            format!("unknown body `{r}`"),
+                        )
                     })?)),
                 };
                 let v = cx.vec3(torque, &format!("{path}.torque"))?;
@@ -252,7 +349,13 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     for (oi, o) in spec.outputs.iter().enumerate() {
         outputs.push(cx.scalar(&o.value, &format!("outputs[{oi}].value"))?);
     }
-    Ok(Lowered { graph: cx.graph, layout, tree, outputs, spring_energy })
+    Ok(Lowered {
+        graph: cx.graph,
+        layout,
+        tree,
+        outputs,
+        spring_energy,
+    })
 }
 
 fn coord_name(c: &Coordinate) -> &str {
@@ -281,16 +384,26 @@ pub fn unit_axis(a: &Axis) -> Result<[f64; 3], String> {
                 "x" => [sign, 0.0, 0.0],
                 "y" => [0.0, sign, 0.0],
                 "z" => [0.0, 0.0, sign],
-                _ => return Err(format!("unknown axis `{n}`; use x, y, z, -x, -y, -z or a vector [ax, ay, az]")),
+                _ => {
+                    return Err(format!(
+                        "unknown axis `{n}`; use x, y, z, -x, -y, -z or a vector [ax, ay, az]"
+                    ));
+                }
             }
         }
         Axis::Vector(v) => *v,
     };
     let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     if !(norm > 1e-12) || !norm.is_finite() {
-        return Err(format!("zero-length axis {v:?}; give a direction such as \"z\" or [0, 0, 1]"));
+        return Err(format!(
+            "zero-length axis {v:?}; give a direction such as \"z\" or [0, 0, 1]"
+        ));
     }
-    if (norm - 1.0).abs() < 1e-15 { Ok(v) } else { Ok(v.map(|x| x / norm)) }
+    if (norm - 1.0).abs() < 1e-15 {
+        Ok(v)
+    } else {
+        Ok(v.map(|x| x / norm))
+    }
 }
 
 /// Formula lowering context: the names in scope so far.
@@ -304,8 +417,10 @@ impl Cx {
         match s {
             Scalar::Number(v) => Ok(self.graph.constant(*v)),
             Scalar::Formula(text) => {
-                let ast = parse_formula(text).map_err(|e| CodegenError::field(path.to_string(), e.to_string()))?;
-                self.ast(&ast).map_err(|m| CodegenError::field(path.to_string(), m))
+                let ast = parse_formula(text)
+                    .map_err(|e| CodegenError::field(path.to_string(), e.to_string()))?;
+                self.ast(&ast)
+                    .map_err(|m| CodegenError::field(path.to_string(), m))
             }
         }
     }
@@ -322,14 +437,22 @@ impl Cx {
         tree.coords
             .iter()
             .position(|c| c.name == name)
-            .ok_or_else(|| CodegenError::field(format!("{path}.coordinate"), format!("unknown coordinate `{name}`")))
+            .ok_or_else(|| {
+                CodegenError::field(
+                    format!("{path}.coordinate"),
+                    format!("unknown coordinate `{name}`"),
+                )
+            })
     }
 
     fn ast(&mut self, ast: &Ast) -> Result<Id, String> {
         let g = &mut self.graph;
         Ok(match ast {
             Ast::Num(v) => g.constant(*v),
-            Ast::Name(n) => *self.names.get(n).ok_or_else(|| format!("`{n}` is not defined here"))?,
+            Ast::Name(n) => *self
+                .names
+                .get(n)
+                .ok_or_else(|| format!("`{n}` is not defined here"))?,
             Ast::Neg(a) => {
                 let a = self.ast(a)?;
                 self.graph.neg(a)
@@ -346,9 +469,17 @@ impl Cx {
                 }
             }
             Ast::Call(f, args) => {
-                let args = args.iter().map(|a| self.ast(a)).collect::<Result<Vec<_>, _>>()?;
+                let args = args
+                    .iter()
+                    .map(|a| self.ast(a))
+                    .collect::<Result<Vec<_>, _>>()?;
                 if args.len() != f.arity() {
-                    return Err(format!("{} takes {} argument(s), got {}", f.name(), f.arity(), args.len()));
+                    return Err(format!(
+                        "{} takes {} argument(s), got {}",
+                        f.name(),
+                        f.arity(),
+                        args.len()
+                    ));
                 }
                 let g = &mut self.graph;
                 let un = |g: &mut Graph, u: Unary| g.unary(u, args[0]);

@@ -153,7 +153,11 @@ impl DerivedModel {
         let outputs = spec
             .outputs
             .iter()
-            .map(|o| Signal { name: o.name.clone(), unit: o.unit.clone(), doc: o.doc.clone() })
+            .map(|o| Signal {
+                name: o.name.clone(),
+                unit: o.unit.clone(),
+                doc: o.doc.clone(),
+            })
             .collect();
         Ok(DerivedModel {
             name: spec.name.clone(),

@@ -28,11 +28,26 @@ fn articulated_body_accelerations_equal_mass_matrix_solve() {
             eval.forcing(t, &x, &u, &mut f, &mut ws);
             let qdd = solve(m.clone(), f);
             for i in 0..nq {
-                assert!(close(xdot[nq + i], qdd[i], 1e-9), "{}: q̈[{i}] ABA {} vs M⁻¹f {}", spec.name, xdot[nq + i], qdd[i]);
+                assert!(
+                    close(xdot[nq + i], qdd[i], 1e-9),
+                    "{}: q̈[{i}] ABA {} vs M⁻¹f {}",
+                    spec.name,
+                    xdot[nq + i],
+                    qdd[i]
+                );
                 for j in 0..nq {
-                    assert_eq!(m[i * nq + j], m[j * nq + i], "{}: M not symmetric", spec.name);
+                    assert_eq!(
+                        m[i * nq + j],
+                        m[j * nq + i],
+                        "{}: M not symmetric",
+                        spec.name
+                    );
                 }
-                assert!(m[i * nq + i] > 0.0, "{}: M[{i}][{i}] not positive", spec.name);
+                assert!(
+                    m[i * nq + i] > 0.0,
+                    "{}: M[{i}][{i}] not positive",
+                    spec.name
+                );
             }
         }
     }
@@ -42,7 +57,10 @@ fn articulated_body_accelerations_equal_mass_matrix_solve() {
 fn generating_a_model_twice_yields_identical_bytes() {
     for path in shipped_specs() {
         let spec = gimbalgen_spec::load(&path).unwrap();
-        let opts = EmitOptions { source: "x.json".into(), runtime_impl: true };
+        let opts = EmitOptions {
+            source: "x.json".into(),
+            runtime_impl: true,
+        };
         let a = emit_module(&DerivedModel::derive(&spec).unwrap(), &opts).unwrap();
         let b = emit_module(&DerivedModel::derive(&spec).unwrap(), &opts).unwrap();
         assert_eq!(a, b, "{}: generation is not deterministic", spec.name);

@@ -37,7 +37,10 @@ fn double_pendulum_mass_matrix_and_forcing_equal_the_textbook_form() {
         dp::forcing(0.0, &x, &u, &p, &mut f);
 
         let c2 = q2.cos();
-        let m11 = p.I1 + p.I2 + p.m1 * p.lc1.powi(2) + p.m2 * (p.l1.powi(2) + p.lc2.powi(2) + 2.0 * p.l1 * p.lc2 * c2);
+        let m11 = p.I1
+            + p.I2
+            + p.m1 * p.lc1.powi(2)
+            + p.m2 * (p.l1.powi(2) + p.lc2.powi(2) + 2.0 * p.l1 * p.lc2 * c2);
         let m12 = p.I2 + p.m2 * (p.lc2.powi(2) + p.l1 * p.lc2 * c2);
         let m22 = p.I2 + p.m2 * p.lc2.powi(2);
         let h = p.m2 * p.l1 * p.lc2 * q2.sin();
@@ -46,7 +49,14 @@ fn double_pendulum_mass_matrix_and_forcing_equal_the_textbook_form() {
         let f1 = u[0] + h * (2.0 * w1 * w2 + w2 * w2) - g1;
         let f2 = u[1] - h * w1 * w1 - g2;
 
-        for (got, want) in [(m[0][0], m11), (m[0][1], m12), (m[1][0], m12), (m[1][1], m22), (f[0], f1), (f[1], f2)] {
+        for (got, want) in [
+            (m[0][0], m11),
+            (m[0][1], m12),
+            (m[1][0], m12),
+            (m[1][1], m22),
+            (f[0], f1),
+            (f[1], f2),
+        ] {
             assert!(rel(got, want) < 1e-12, "{got} vs {want} at x = {x:?}");
         }
     }
@@ -60,7 +70,11 @@ fn accelerated_pivot_pendulum_is_at_rest_at_atan_a_over_g() {
         let theta = (a / 9.80665f64).atan();
         let mut xdot = [0.0; 2];
         pivot::rhs(0.0, &[theta, 0.0], &[a], &p, &mut xdot);
-        assert!(xdot[1].abs() < 1e-12, "a = {a}: θ̈ = {} at θ = atan(a/g)", xdot[1]);
+        assert!(
+            xdot[1].abs() < 1e-12,
+            "a = {a}: θ̈ = {} at θ = atan(a/g)",
+            xdot[1]
+        );
         // and it is a restoring equilibrium: displaced, it accelerates back
         pivot::rhs(0.0, &[theta + 1e-3, 0.0], &[a], &p, &mut xdot);
         assert!(xdot[1] < 0.0);
@@ -86,5 +100,8 @@ fn rate_gyro_steady_angle_is_h_omega_over_k() {
         let d = (accel(beta + 1e-7) - accel(beta - 1e-7)) / 2e-7;
         beta -= accel(beta) / d;
     }
-    assert!(rel(beta.abs(), expected) < 1e-5, "steady angle {beta} vs H·Ω/K = {expected}");
+    assert!(
+        rel(beta.abs(), expected) < 1e-5,
+        "steady angle {beta} vs H·Ω/K = {expected}"
+    );
 }

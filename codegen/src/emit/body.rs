@@ -20,7 +20,11 @@ enum Prec {
 
 /// Statements computing `roots` and assigning root `k` to `dest[k]` (tokens of an lvalue or a
 /// `let` pattern prefix); `var` renders a variable.
-pub fn statements(graph: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream) -> (Vec<TokenStream>, Vec<TokenStream>) {
+pub fn statements(
+    graph: &Graph,
+    roots: &[Id],
+    var: &dyn Fn(u32) -> TokenStream,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
     let order = graph.reachable(roots);
     let mut uses = vec![0usize; graph.len()];
     for &id in &order {
@@ -47,7 +51,15 @@ pub fn statements(graph: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream)
             rendered[id.index()] = Some((tokens, prec, depth));
         }
     }
-    let values = roots.iter().map(|r| rendered[r.index()].as_ref().map(|x| x.0.clone()).unwrap_or_default()).collect();
+    let values = roots
+        .iter()
+        .map(|r| {
+            rendered[r.index()]
+                .as_ref()
+                .map(|x| x.0.clone())
+                .unwrap_or_default()
+        })
+        .collect();
     (stmts, values)
 }
 
@@ -56,7 +68,11 @@ pub fn float(v: f64) -> TokenStream {
     if v.is_nan() {
         quote! { f64::NAN }
     } else if v.is_infinite() {
-        if v > 0.0 { quote! { f64::INFINITY } } else { quote! { f64::NEG_INFINITY } }
+        if v > 0.0 {
+            quote! { f64::INFINITY }
+        } else {
+            quote! { f64::NEG_INFINITY }
+        }
     } else if v < 0.0 {
         let l = Literal::f64_unsuffixed(-v);
         quote! { -#l }
@@ -75,7 +91,11 @@ fn render(
     // An operand at least as tight as `min`, else parenthesized.
     let wrap = |id: Id, min: Prec| {
         let (t, p, d) = get(id);
-        if p >= min { (t, d) } else { (quote! { (#t) }, d) }
+        if p >= min {
+            (t, d)
+        } else {
+            (quote! { (#t) }, d)
+        }
     };
     match node {
         Node::Const(bits) => {
@@ -85,14 +105,23 @@ fn render(
         Node::Var(v) => (var(v), Prec::Atom, 0),
         Node::Add(a, b) | Node::Sub(a, b) => {
             let (ta, da) = wrap(a, Prec::Sum);
-            let (tb, db) = wrap(b, if matches!(node, Node::Sub(..)) { Prec::Product } else { Prec::Sum });
-            let t = if matches!(node, Node::Add(..)) { quote! { #ta + #tb } } else { quote! { #ta - #tb } };
+            // The right operand binds tighter, so the emitted code rounds exactly as the graph.
+            let (tb, db) = wrap(b, Prec::Product);
+            let t = if matches!(node, Node::Add(..)) {
+                quote! { #ta + #tb }
+            } else {
+                quote! { #ta - #tb }
+            };
             (t, Prec::Sum, 1 + da.max(db))
         }
         Node::Mul(a, b) | Node::Div(a, b) => {
             let (ta, da) = wrap(a, Prec::Product);
-            let (tb, db) = wrap(b, if matches!(node, Node::Div(..)) { Prec::Unary } else { Prec::Product });
-            let t = if matches!(node, Node::Mul(..)) { quote! { #ta * #tb } } else { quote! { #ta / #tb } };
+            let (tb, db) = wrap(b, Prec::Unary);
+            let t = if matches!(node, Node::Mul(..)) {
+                quote! { #ta * #tb }
+            } else {
+                quote! { #ta / #tb }
+            };
             (t, Prec::Product, 1 + da.max(db))
         }
         Node::Neg(a) => {

@@ -21,36 +21,51 @@ pub struct EmitOptions {
 
 impl Default for EmitOptions {
     fn default() -> Self {
-        EmitOptions { source: String::new(), runtime_impl: true }
+        EmitOptions {
+            source: String::new(),
+            runtime_impl: true,
+        }
     }
 }
 
 /// Rust keywords that cannot be field names as they are.
 const KEYWORDS: &[&str] = &[
-    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
-    "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct",
-    "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
-    "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
-    "gen",
+    "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for",
+    "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return",
+    "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where",
+    "while", "async", "await", "dyn", "abstract", "become", "box", "do", "final", "macro",
+    "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "gen",
 ];
 
 /// The Rust identifier of a spec name.
 pub fn ident(name: &str) -> Ident {
-    if KEYWORDS.contains(&name) { format_ident!("r#{}", name) } else { format_ident!("{}", name) }
+    if KEYWORDS.contains(&name) {
+        format_ident!("r#{}", name)
+    } else {
+        format_ident!("{}", name)
+    }
 }
 
 /// Emits the module of a model as formatted Rust source.
 pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
     let tokens = module_tokens(model, opts);
-    let file: syn::File = syn::parse2(tokens)
-        .map_err(|e| CodegenError::Emit { model: model.name.clone(), message: e.to_string() })?;
+    let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Emit {
+        model: model.name.clone(),
+        message: e.to_string(),
+    })?;
     Ok(prettyplease::unparse(&file))
 }
 
 fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let l = &m.layout;
     let g = &m.graph;
-    let (ns, ni, no, np, nq) = (l.states.len(), l.inputs.len(), m.outputs.len(), l.params.len(), l.n_speeds);
+    let (ns, ni, no, np, nq) = (
+        l.states.len(),
+        l.inputs.len(),
+        m.outputs.len(),
+        l.params.len(),
+        l.n_speeds,
+    );
     let name = &m.name;
     let strs = |v: Vec<&str>| quote! { [#(#v),*] };
     let state_names = strs(l.states.iter().map(|s| s.name.as_str()).collect());
@@ -97,7 +112,11 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         .iter()
         .map(|p| {
             let f = ident(&p.name);
-            let doc = format!(" {}{}", if p.doc.is_empty() { &p.name } else { &p.doc }, unit_suffix(&p.unit));
+            let doc = format!(
+                " {}{}",
+                if p.doc.is_empty() { &p.name } else { &p.doc },
+                unit_suffix(&p.unit)
+            );
             quote! { #[doc = #doc] pub #f: f64 }
         })
         .collect();
@@ -106,23 +125,70 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let field_strs: Vec<&str> = l.params.iter().map(|p| p.name.as_str()).collect();
     let idx: Vec<usize> = (0..np).collect();
 
-    let docs = module_doc(m, opts, [rhs_ops, mass_ops, forcing_ops, output_ops, energy_ops]);
+    let params_impl = if np == 0 {
+        quote! {
+            /// Parameters from values in [`PARAM_NAMES`] order (this model has none).
+            pub fn from_array(_values: &[f64; N_PARAMS]) -> Params {
+                Params::DEFAULT
+            }
+
+            /// Sets the parameter called `name`; `false` if there is none (this model has none).
+            pub fn set(&mut self, _name: &str, _value: f64) -> bool {
+                false
+            }
+        }
+    } else {
+        quote! {
+            /// Parameters from values in [`PARAM_NAMES`] order.
+            pub fn from_array(a: &[f64; N_PARAMS]) -> Params {
+                Params { #(#field_idents: a[#idx]),* }
+            }
+
+            /// Sets the parameter called `name`; `false` if there is none.
+            pub fn set(&mut self, name: &str, value: f64) -> bool {
+                match name {
+                    #(#field_strs => self.#field_idents = value,)*
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
+    let docs = module_doc(
+        m,
+        opts,
+        [rhs_ops, mass_ops, forcing_ops, output_ops, energy_ops],
+    );
     let (rhs_total, mass_total) = (rhs_ops.total(), mass_ops.total());
     let rhs_doc = format!(
         " The right-hand side `xdot = f(t, x, u, p)`: the free coordinates' rates, then their\n accelerations by the articulated-body recursion.\n\n Cost: {rhs_ops}."
     );
-    let mass_doc = format!(" The mass matrix `M(q)` of `M q̈ = f` over the free coordinates (symmetric).\n\n Cost: {mass_ops}.");
+    let mass_doc = format!(
+        " The mass matrix `M(q)` of `M q̈ = f` over the free coordinates (symmetric).\n\n Cost: {mass_ops}."
+    );
     let forcing_doc = format!(
         " The generalized forcing `f(t, x, u, p)` of `M q̈ = f`: applied forces minus velocity,\n gravity and base-motion terms.\n\n Cost: {forcing_ops}."
     );
-    let outputs_doc = format!(" The outputs `y = h(t, x, u, p)`, in [`OUTPUT_NAMES`] order.\n\n Cost: {output_ops}.");
+    let outputs_doc = format!(
+        " The outputs `y = h(t, x, u, p)`, in [`OUTPUT_NAMES`] order.\n\n Cost: {output_ops}."
+    );
     let energy_doc = format!(
         " Total energy: kinetic (relative to the base frame) + gravitational + springs.\n\n Cost: {energy_ops}."
     );
 
-    let uses_sign = [&m.rhs[..], &mass_flat, &m.forcing, &m.output_exprs, &[m.energy]]
-        .iter()
-        .any(|roots| g.reachable(roots).iter().any(|&id| matches!(g.node(id), Node::Unary(Unary::Sign, _))));
+    let uses_sign = [
+        &m.rhs[..],
+        &mass_flat,
+        &m.forcing,
+        &m.output_exprs,
+        &[m.energy],
+    ]
+    .iter()
+    .any(|roots| {
+        g.reachable(roots)
+            .iter()
+            .any(|&id| matches!(g.node(id), Node::Unary(Unary::Sign, _)))
+    });
     let sign_fn = if uses_sign {
         quote! {
             /// `sign(x)` with `sign(0) = 0` (unlike `f64::signum`).
@@ -171,126 +237,119 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     };
 
     quote! {
-        #(#![doc = #docs])*
+            #(#![doc = #docs])*
 
-        /// Model name.
-        pub const NAME: &str = #name;
-        /// Number of states.
-        pub const N_STATES: usize = #ns;
-        /// Number of inputs.
-        pub const N_INPUTS: usize = #ni;
-        /// Number of outputs.
-        pub const N_OUTPUTS: usize = #no;
-        /// Number of numeric parameters (fields of [`Params`]).
-        pub const N_PARAMS: usize = #np;
-        /// Number of generalized speeds (rows of the mass matrix).
-        pub const N_SPEEDS: usize = #nq;
-        /// State names, in state-vector order.
-        pub const STATE_NAMES: [&str; N_STATES] = #state_names;
-        /// State units.
-        pub const STATE_UNITS: [&str; N_STATES] = #state_units;
-        /// Input names, in input-vector order.
-        pub const INPUT_NAMES: [&str; N_INPUTS] = #input_names;
-        /// Input units.
-        pub const INPUT_UNITS: [&str; N_INPUTS] = #input_units;
-        /// Output names.
-        pub const OUTPUT_NAMES: [&str; N_OUTPUTS] = #output_names;
-        /// Output units.
-        pub const OUTPUT_UNITS: [&str; N_OUTPUTS] = #output_units;
-        /// Parameter names, in [`Params::to_array`] order.
-        pub const PARAM_NAMES: [&str; N_PARAMS] = #param_names;
-        /// Parameter units.
-        pub const PARAM_UNITS: [&str; N_PARAMS] = #param_units;
-        /// The spec's initial state.
-        pub const INITIAL_STATE: [f64; N_STATES] = [#(#initial),*];
-        /// Arithmetic operations in one [`rhs`] call.
-        pub const RHS_OPS: usize = #rhs_total;
-        /// Arithmetic operations in one [`mass_matrix`] call.
-        pub const MASS_MATRIX_OPS: usize = #mass_total;
+            /// Model name.
+            pub const NAME: &str = #name;
+            /// Number of states.
+            pub const N_STATES: usize = #ns;
+            /// Number of inputs.
+            pub const N_INPUTS: usize = #ni;
+            /// Number of outputs.
+            pub const N_OUTPUTS: usize = #no;
+            /// Number of numeric parameters (fields of [`Params`]).
+            pub const N_PARAMS: usize = #np;
+            /// Number of generalized speeds (rows of the mass matrix).
+            pub const N_SPEEDS: usize = #nq;
+            /// State names, in state-vector order.
+            pub const STATE_NAMES: [&str; N_STATES] = #state_names;
+            /// State units.
+            pub const STATE_UNITS: [&str; N_STATES] = #state_units;
+            /// Input names, in input-vector order.
+            pub const INPUT_NAMES: [&str; N_INPUTS] = #input_names;
+            /// Input units.
+            pub const INPUT_UNITS: [&str; N_INPUTS] = #input_units;
+            /// Output names.
+            pub const OUTPUT_NAMES: [&str; N_OUTPUTS] = #output_names;
+            /// Output units.
+            pub const OUTPUT_UNITS: [&str; N_OUTPUTS] = #output_units;
+            /// Parameter names, in [`Params::to_array`] order.
+            pub const PARAM_NAMES: [&str; N_PARAMS] = #param_names;
+            /// Parameter units.
+            pub const PARAM_UNITS: [&str; N_PARAMS] = #param_units;
+            /// The spec's initial state.
+            pub const INITIAL_STATE: [f64; N_STATES] = [#(#initial),*];
+            /// Arithmetic operations in one [`rhs`] call.
+            pub const RHS_OPS: usize = #rhs_total;
+            /// Arithmetic operations in one [`mass_matrix`] call.
+            pub const MASS_MATRIX_OPS: usize = #mass_total;
 
-        /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
-        /// not fields: they are recomputed from these wherever they are used.
-        #[derive(Debug, Clone, Copy, PartialEq)]
-        #[allow(non_snake_case)]
-        pub struct Params {
-            #(#fields,)*
-        }
-
-        impl Params {
-            /// The spec's default values.
-            pub const DEFAULT: Params = Params { #(#field_idents: #defaults),* };
-
-            /// The values in [`PARAM_NAMES`] order.
-            pub fn to_array(&self) -> [f64; N_PARAMS] {
-                [#(self.#field_idents),*]
+            /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
+            /// not fields: they are recomputed from these wherever they are used.
+            #[derive(Debug, Clone, Copy, PartialEq)]
+            #[allow(non_snake_case)]
+            pub struct Params {
+                #(#fields,)*
             }
 
-            /// Parameters from values in [`PARAM_NAMES`] order.
-            pub fn from_array(a: &[f64; N_PARAMS]) -> Params {
-                Params { #(#field_idents: a[#idx]),* }
-            }
+            impl Params {
+                /// The spec's default values.
+                pub const DEFAULT: Params = Params { #(#field_idents: #defaults),* };
 
-            /// Sets the parameter called `name`; `false` if there is none.
-            pub fn set(&mut self, name: &str, value: f64) -> bool {
-                match name {
-                    #(#field_strs => self.#field_idents = value,)*
-                    _ => return false,
+                /// The values in [`PARAM_NAMES`] order.
+                pub fn to_array(&self) -> [f64; N_PARAMS] {
+                    [#(self.#field_idents),*]
                 }
-                true
+
+    #params_impl
             }
-        }
 
-        impl Default for Params {
-            fn default() -> Self {
-                Params::DEFAULT
+            impl Default for Params {
+                fn default() -> Self {
+                    Params::DEFAULT
+                }
             }
+
+            #[doc = #rhs_doc]
+            #[allow(unused_variables)]
+            pub fn rhs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, xdot: &mut [f64; N_STATES]) {
+                #rhs_body
+            }
+
+            #[doc = #mass_doc]
+            #[allow(unused_variables)]
+            pub fn mass_matrix(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, m: &mut [[f64; N_SPEEDS]; N_SPEEDS]) {
+                #mass_body
+            }
+
+            #[doc = #forcing_doc]
+            #[allow(unused_variables)]
+            pub fn forcing(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, f: &mut [f64; N_SPEEDS]) {
+                #forcing_body
+            }
+
+            #[doc = #outputs_doc]
+            #[allow(unused_variables)]
+            pub fn outputs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, y: &mut [f64; N_OUTPUTS]) {
+                #outputs_body
+            }
+
+            #[doc = #energy_doc]
+            #[allow(unused_variables)]
+            pub fn energy(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params) -> f64 {
+                #(#estmts)*
+                #evalue
+            }
+
+            #sign_fn
+
+            /// The model with its parameters bound.
+            #[derive(Debug, Clone, Copy, Default, PartialEq)]
+            pub struct System {
+                /// Parameter values.
+                pub params: Params,
+            }
+
+            #runtime
         }
-
-        #[doc = #rhs_doc]
-        #[allow(unused_variables)]
-        pub fn rhs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, xdot: &mut [f64; N_STATES]) {
-            #rhs_body
-        }
-
-        #[doc = #mass_doc]
-        #[allow(unused_variables)]
-        pub fn mass_matrix(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, m: &mut [[f64; N_SPEEDS]; N_SPEEDS]) {
-            #mass_body
-        }
-
-        #[doc = #forcing_doc]
-        #[allow(unused_variables)]
-        pub fn forcing(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, f: &mut [f64; N_SPEEDS]) {
-            #forcing_body
-        }
-
-        #[doc = #outputs_doc]
-        #[allow(unused_variables)]
-        pub fn outputs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, y: &mut [f64; N_OUTPUTS]) {
-            #outputs_body
-        }
-
-        #[doc = #energy_doc]
-        #[allow(unused_variables)]
-        pub fn energy(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params) -> f64 {
-            #(#estmts)*
-            #evalue
-        }
-
-        #sign_fn
-
-        /// The model with its parameters bound.
-        #[derive(Debug, Clone, Copy, Default, PartialEq)]
-        pub struct System {
-            /// Parameter values.
-            pub params: Params,
-        }
-
-        #runtime
-    }
 }
 
-fn assign(g: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream, dest: impl Fn(usize) -> TokenStream) -> TokenStream {
+fn assign(
+    g: &Graph,
+    roots: &[Id],
+    var: &dyn Fn(u32) -> TokenStream,
+    dest: impl Fn(usize) -> TokenStream,
+) -> TokenStream {
     let (stmts, values) = statements(g, roots, var);
     let sets = values.iter().enumerate().map(|(i, v)| {
         let d = dest(i);
@@ -300,14 +359,24 @@ fn assign(g: &Graph, roots: &[Id], var: &dyn Fn(u32) -> TokenStream, dest: impl 
 }
 
 fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() { String::new() } else { format!(" [{unit}]") }
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" [{unit}]")
+    }
 }
 
 fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<String> {
     let l = &m.layout;
     let mut d = vec![format!(" # `{}`", m.name), String::new()];
-    let source = if opts.source.is_empty() { String::new() } else { format!(" from `{}`", opts.source) };
-    d.push(format!(" Generated by gimbalgen{source}. Do not edit: edit the spec and rebuild."));
+    let source = if opts.source.is_empty() {
+        String::new()
+    } else {
+        format!(" from `{}`", opts.source)
+    };
+    d.push(format!(
+        " Generated by gimbalgen{source}. Do not edit: edit the spec and rebuild."
+    ));
     d.push(String::new());
     for line in m.doc.lines() {
         d.push(format!(" {line}"));
@@ -316,7 +385,9 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
         d.push(String::new());
     }
     let (len, mass, force, time) = m.units;
-    d.push(format!(" Units: length {len}, mass {mass}, force {force}, time {time}."));
+    d.push(format!(
+        " Units: length {len}, mass {mass}, force {force}, time {time}."
+    ));
     let table = |d: &mut Vec<String>, title: &str, rows: Vec<(String, String, String)>| {
         d.push(String::new());
         d.push(format!(" ## {title}"));
@@ -338,14 +409,26 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
     table(
         &mut d,
         "Parameters (fields of [`Params`])",
-        l.params.iter().map(|p| (p.name.clone(), p.unit.clone(), format!("{} (default {:?})", p.doc, p.default))).collect(),
+        l.params
+            .iter()
+            .map(|p| {
+                (
+                    p.name.clone(),
+                    p.unit.clone(),
+                    format!("{} (default {:?})", p.doc, p.default),
+                )
+            })
+            .collect(),
     );
     d.push(String::new());
     d.push(" ## Cost".into());
     d.push(String::new());
     d.push(" | function | arithmetic operations |".into());
     d.push(" |---|---|".into());
-    for (f, c) in ["rhs", "mass_matrix", "forcing", "outputs", "energy"].iter().zip(ops) {
+    for (f, c) in ["rhs", "mass_matrix", "forcing", "outputs", "energy"]
+        .iter()
+        .zip(ops)
+    {
         d.push(format!(" | [`{f}`] | {c} |"));
     }
     d

@@ -165,7 +165,10 @@ impl Graph {
         let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
         for &v in vars {
             let mut memo = HashMap::new();
-            let col = fs.iter().map(|&f| self.diff_memo(f, v, &mut memo)).collect();
+            let col = fs
+                .iter()
+                .map(|&f| self.diff_memo(f, v, &mut memo))
+                .collect();
             cols.push(col);
         }
         let mut out = Vec::new();

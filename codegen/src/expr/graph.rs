@@ -491,7 +491,10 @@ impl Graph {
             }
             stack.extend(Graph::operands(self.node(id)));
         }
-        (0..self.nodes.len()).filter(|&i| seen[i]).map(|i| Id(i as u32)).collect()
+        (0..self.nodes.len())
+            .filter(|&i| seen[i])
+            .map(|i| Id(i as u32))
+            .collect()
     }
 
     /// Replaces variables by expressions throughout `roots` (memoized over the DAG).

@@ -56,7 +56,11 @@ impl Tape {
             ops.push((s, op));
         }
         let outputs = roots.iter().map(|r| slot[r.index()]).collect();
-        Tape { ops, template, outputs }
+        Tape {
+            ops,
+            template,
+            outputs,
+        }
     }
 
     /// A fresh workspace for [`Tape::eval`] (allocate once, reuse across calls).

@@ -8,10 +8,25 @@ use crate::mechanics::tree::Tree;
 
 /// Adds `torque` to link `on`. `in_base`: the vector is in base axes. `reaction`: `None` for
 /// no reaction, `Some(None)` for the base, `Some(Some(link))` for another body.
-pub fn apply(g: &mut Graph, tree: &mut Tree, on: usize, torque: V3, in_base: bool, reaction: Option<Option<usize>>) {
+pub fn apply(
+    g: &mut Graph,
+    tree: &mut Tree,
+    on: usize,
+    torque: V3,
+    in_base: bool,
+    reaction: Option<Option<usize>>,
+) {
     let needs_poses = in_base || matches!(reaction, Some(Some(_)));
-    let poses = if needs_poses { poses(g, tree) } else { Vec::new() };
-    let local = if in_base { mt_vec(g, &poses[on].0, torque) } else { torque };
+    let poses = if needs_poses {
+        poses(g, tree)
+    } else {
+        Vec::new()
+    };
+    let local = if in_base {
+        mt_vec(g, &poses[on].0, torque)
+    } else {
+        torque
+    };
     tree.wrench[on].ang = v_add(g, tree.wrench[on].ang, local);
     if let Some(Some(other)) = reaction {
         let base = m_vec(g, &poses[on].0, local);

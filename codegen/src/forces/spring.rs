@@ -7,7 +7,9 @@ use crate::mechanics::tree::{Motion, Tree};
 /// coordinate is not free: a driven joint absorbs the spring torque).
 pub fn apply(g: &mut Graph, tree: &mut Tree, c: usize, k: Id, rest: Id) -> Id {
     let coord = &tree.coords[c];
-    let Motion::Free { index } = coord.motion else { return g.zero() };
+    let Motion::Free { index } = coord.motion else {
+        return g.zero();
+    };
     let stretch = g.sub(coord.q, rest);
     let torque = g.mul(k, stretch);
     tree.gen_force[index] = g.sub(tree.gen_force[index], torque);

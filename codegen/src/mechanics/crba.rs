@@ -19,8 +19,13 @@ pub fn mass_matrix(g: &mut Graph, tree: &Tree) -> Vec<Vec<Id>> {
     }
     let mut m = vec![vec![g.zero(); nf]; nf];
     for i in 0..n {
-        let Some(fi) = tree.free_index(i) else { continue };
-        let axis = |g: &mut Graph, j: usize| Sv { ang: tree.links[j].axis.map(|a| g.constant(a)), lin: [g.zero(); 3] };
+        let Some(fi) = tree.free_index(i) else {
+            continue;
+        };
+        let axis = |g: &mut Graph, j: usize| Sv {
+            ang: tree.links[j].axis.map(|a| g.constant(a)),
+            lin: [g.zero(); 3],
+        };
         let s = axis(g, i);
         let mut f = composite[i].apply(g, s);
         m[fi][fi] = Sv::dot(g, s, f);

@@ -50,5 +50,8 @@ pub fn inverse_dynamics(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> Vec<Id> {
 pub fn forcing(g: &mut Graph, tree: &Tree) -> Vec<Id> {
     let zero = vec![g.zero(); tree.n_free()];
     let bias = inverse_dynamics(g, tree, &zero);
-    bias.iter().zip(&tree.gen_force).map(|(&b, &q)| g.sub(q, b)).collect()
+    bias.iter()
+        .zip(&tree.gen_force)
+        .map(|(&b, &q)| g.sub(q, b))
+        .collect()
 }

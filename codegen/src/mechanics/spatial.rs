@@ -73,7 +73,9 @@ pub fn mt_vec(g: &mut Graph, m: &M3, v: V3) -> V3 {
 
 /// `a b`
 pub fn m_mul(g: &mut Graph, a: &M3, b: &M3) -> M3 {
-    [0, 1, 2].map(|i| [0, 1, 2].map(|j| g.dot(&[(a[i][0], b[0][j]), (a[i][1], b[1][j]), (a[i][2], b[2][j])])))
+    [0, 1, 2].map(|i| {
+        [0, 1, 2].map(|j| g.dot(&[(a[i][0], b[0][j]), (a[i][1], b[1][j]), (a[i][2], b[2][j])]))
+    })
 }
 
 /// `mᵀ`
@@ -104,7 +106,11 @@ pub fn congruence_t(g: &mut Graph, e: &M3, s: &M3) -> M3 {
     let mut out = [[g.zero(); 3]; 3];
     for i in 0..3 {
         for j in i..3 {
-            let v = g.dot(&[(e[0][i], se[0][j]), (e[1][i], se[1][j]), (e[2][i], se[2][j])]);
+            let v = g.dot(&[
+                (e[0][i], se[0][j]),
+                (e[1][i], se[1][j]),
+                (e[2][i], se[2][j]),
+            ]);
             out[i][j] = v;
             out[j][i] = v;
         }
@@ -124,22 +130,34 @@ pub struct Sv {
 impl Sv {
     /// The zero spatial vector.
     pub fn zero(g: &mut Graph) -> Sv {
-        Sv { ang: v_zero(g), lin: v_zero(g) }
+        Sv {
+            ang: v_zero(g),
+            lin: v_zero(g),
+        }
     }
 
     /// `a + b`
     pub fn add(g: &mut Graph, a: Sv, b: Sv) -> Sv {
-        Sv { ang: v_add(g, a.ang, b.ang), lin: v_add(g, a.lin, b.lin) }
+        Sv {
+            ang: v_add(g, a.ang, b.ang),
+            lin: v_add(g, a.lin, b.lin),
+        }
     }
 
     /// `a - b`
     pub fn sub(g: &mut Graph, a: Sv, b: Sv) -> Sv {
-        Sv { ang: v_sub(g, a.ang, b.ang), lin: v_sub(g, a.lin, b.lin) }
+        Sv {
+            ang: v_sub(g, a.ang, b.ang),
+            lin: v_sub(g, a.lin, b.lin),
+        }
     }
 
     /// `k a`
     pub fn scale(g: &mut Graph, k: Id, a: Sv) -> Sv {
-        Sv { ang: v_scale(g, k, a.ang), lin: v_scale(g, k, a.lin) }
+        Sv {
+            ang: v_scale(g, k, a.ang),
+            lin: v_scale(g, k, a.lin),
+        }
     }
 
     /// `a · b` (a motion with a force: power).
@@ -154,7 +172,10 @@ impl Sv {
         let ang = v_cross(g, v.ang, m.ang);
         let a = v_cross(g, v.ang, m.lin);
         let b = v_cross(g, v.lin, m.ang);
-        Sv { ang, lin: v_add(g, a, b) }
+        Sv {
+            ang,
+            lin: v_add(g, a, b),
+        }
     }
 
     /// Motion cross force `v ×f f`.
@@ -162,7 +183,10 @@ impl Sv {
         let a = v_cross(g, v.ang, f.ang);
         let b = v_cross(g, v.lin, f.lin);
         let lin = v_cross(g, v.ang, f.lin);
-        Sv { ang: v_add(g, a, b), lin }
+        Sv {
+            ang: v_add(g, a, b),
+            lin,
+        }
     }
 }
 
@@ -207,7 +231,15 @@ impl AxisRotation {
         let cc = g.sub(one, ss);
         let c2 = g.sub(cc, ss);
         let sc = g.mul(s, c);
-        AxisRotation { k, c, s, ss, cc, sc, c2 }
+        AxisRotation {
+            k,
+            c,
+            s,
+            ss,
+            cc,
+            sc,
+            c2,
+        }
     }
 
     /// The in-plane axes `(i, j)`: the rotation takes `e_i → c e_i + s e_j`.
@@ -291,7 +323,10 @@ impl Xform {
         let ang = m_vec(g, &self.e, m.ang);
         let wr = v_cross(g, m.ang, self.r);
         let l = v_add(g, m.lin, wr);
-        Sv { ang, lin: m_vec(g, &self.e, l) }
+        Sv {
+            ang,
+            lin: m_vec(g, &self.e, l),
+        }
     }
 
     /// A force vector from child to parent coordinates (the transpose of [`Xform::motion`]).
@@ -299,18 +334,29 @@ impl Xform {
         let lin = mt_vec(g, &self.e, f.lin);
         let n = mt_vec(g, &self.e, f.ang);
         let rf = v_cross(g, self.r, lin);
-        Sv { ang: v_add(g, n, rf), lin }
+        Sv {
+            ang: v_add(g, n, rf),
+            lin,
+        }
     }
 
     /// A spatial inertia from child to parent coordinates: `Xᵀ I X`.
     pub fn inertia_to_parent(&self, g: &mut Graph, i: &Inertia6) -> Inertia6 {
         // rotate: blocks become eᵀ · e
         let (a, b, c) = match &self.about {
-            Some(rot) => (rot.congruence_sym(g, &i.a), rot.congruence(g, &i.b), rot.congruence_sym(g, &i.c)),
+            Some(rot) => (
+                rot.congruence_sym(g, &i.a),
+                rot.congruence(g, &i.b),
+                rot.congruence_sym(g, &i.c),
+            ),
             None => {
                 let et = m_transpose(&self.e);
                 let be = m_mul(g, &i.b, &self.e);
-                (congruence_t(g, &self.e, &i.a), m_mul(g, &et, &be), congruence_t(g, &self.e, &i.c))
+                (
+                    congruence_t(g, &self.e, &i.a),
+                    m_mul(g, &et, &be),
+                    congruence_t(g, &self.e, &i.c),
+                )
             }
         };
         // translate by r: A' = A - K - Kᵀ - R C R, B' = B + R C, with K = B R
@@ -321,14 +367,22 @@ impl Xform {
         for row in 0..3 {
             for col in row..3 {
                 let kk = g.add(k[row][col], k[col][row]);
-                let rcr = g.dot(&[(rc[row][0], rx[0][col]), (rc[row][1], rx[1][col]), (rc[row][2], rx[2][col])]);
+                let rcr = g.dot(&[
+                    (rc[row][0], rx[0][col]),
+                    (rc[row][1], rx[1][col]),
+                    (rc[row][2], rx[2][col]),
+                ]);
                 let s = g.add(kk, rcr);
                 let v = g.sub(a[row][col], s);
                 a2[row][col] = v;
                 a2[col][row] = v;
             }
         }
-        Inertia6 { a: a2, b: m_add(g, &b, &rc), c }
+        Inertia6 {
+            a: a2,
+            b: m_add(g, &b, &rc),
+            c,
+        }
     }
 }
 
@@ -369,18 +423,30 @@ impl Inertia6 {
             }
         }
         let z = g.zero();
-        Inertia6 { a, b: mc, c: [[m, z, z], [z, m, z], [z, z, m]] }
+        Inertia6 {
+            a,
+            b: mc,
+            c: [[m, z, z], [z, m, z], [z, z, m]],
+        }
     }
 
     /// The zero inertia.
     pub fn zero(g: &mut Graph) -> Inertia6 {
         let z = g.zero();
-        Inertia6 { a: [[z; 3]; 3], b: [[z; 3]; 3], c: [[z; 3]; 3] }
+        Inertia6 {
+            a: [[z; 3]; 3],
+            b: [[z; 3]; 3],
+            c: [[z; 3]; 3],
+        }
     }
 
     /// `a + b`
     pub fn add(g: &mut Graph, x: &Inertia6, y: &Inertia6) -> Inertia6 {
-        Inertia6 { a: m_add(g, &x.a, &y.a), b: m_add(g, &x.b, &y.b), c: m_add(g, &x.c, &y.c) }
+        Inertia6 {
+            a: m_add(g, &x.a, &y.a),
+            b: m_add(g, &x.b, &y.b),
+            c: m_add(g, &x.c, &y.c),
+        }
     }
 
     /// `I v`
@@ -389,7 +455,10 @@ impl Inertia6 {
         let b = m_vec(g, &self.b, v.lin);
         let bt = mt_vec(g, &self.b, v.ang);
         let c = m_vec(g, &self.c, v.lin);
-        Sv { ang: v_add(g, a, b), lin: v_add(g, bt, c) }
+        Sv {
+            ang: v_add(g, a, b),
+            lin: v_add(g, bt, c),
+        }
     }
 
     /// `I - u uᵀ k` (the articulated-inertia update with `k = 1/D`), symmetric blocks computed once.

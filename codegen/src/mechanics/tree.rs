@@ -98,7 +98,10 @@ pub struct Kinematics {
 impl Tree {
     /// Number of free coordinates (generalized speeds).
     pub fn n_free(&self) -> usize {
-        self.coords.iter().filter(|c| matches!(c.motion, Motion::Free { .. })).count()
+        self.coords
+            .iter()
+            .filter(|c| matches!(c.motion, Motion::Free { .. }))
+            .count()
     }
 
     /// The free coordinate index of link `i`, if its coordinate is free.
@@ -127,7 +130,11 @@ impl Tree {
                 ([[o, z, z], [z, o, z], [z, z, o]], None)
             }
         };
-        Xform { e, r: link.offset, about }
+        Xform {
+            e,
+            r: link.offset,
+            about,
+        }
     }
 
     /// The rigid-body spatial inertia of link `i` about its origin (zero if it carries no body).
@@ -157,13 +164,19 @@ impl Tree {
             let link = &self.links[i];
             let zero = Sv::zero(g);
             let s = match link.coord {
-                Some(_) => Sv { ang: link.axis.map(|a| g.constant(a)), lin: zero.lin },
+                Some(_) => Sv {
+                    ang: link.axis.map(|a| g.constant(a)),
+                    lin: zero.lin,
+                },
                 None => zero,
             };
             let (vel, bias) = match link.coord {
                 Some(c) => {
                     let coord = &self.coords[c];
-                    let vj = Sv { ang: v_scale(g, coord.qd, s.ang), lin: zero.lin };
+                    let vj = Sv {
+                        ang: v_scale(g, coord.qd, s.ang),
+                        lin: zero.lin,
+                    };
                     let vel = Sv::add(g, carried, vj);
                     let mut bias = Sv::cross_motion(g, vel, vj);
                     if !matches!(coord.motion, Motion::Free { .. }) {
@@ -185,6 +198,9 @@ impl Tree {
     /// The spatial acceleration of the base frame.
     pub fn base_acceleration(&self, g: &mut Graph) -> Sv {
         let z = g.zero();
-        Sv { ang: [z; 3], lin: self.base_accel }
+        Sv {
+            ang: [z; 3],
+            lin: self.base_accel,
+        }
     }
 }
