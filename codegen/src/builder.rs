@@ -26,6 +26,7 @@ pub struct Builder {
     dirs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     runtime_impl: bool,
+    linearization: bool,
     cargo_output: bool,
 }
 
@@ -57,6 +58,7 @@ impl Builder {
             dirs: Vec::new(),
             out_dir: None,
             runtime_impl: true,
+            linearization: true,
             cargo_output: true,
         }
     }
@@ -84,6 +86,13 @@ impl Builder {
     /// modules depend on nothing.
     pub fn runtime_impl(mut self, yes: bool) -> Builder {
         self.runtime_impl = yes;
+        self
+    }
+
+    /// Whether to emit the linearization (`jacobians`, `output_jacobians`, sparsity patterns;
+    /// default true). Without it only the right-hand side and its companions are emitted.
+    pub fn linearization(mut self, yes: bool) -> Builder {
+        self.linearization = yes;
         self
     }
 
@@ -145,6 +154,7 @@ impl Builder {
             let opts = EmitOptions {
                 source: display_path(&path),
                 runtime_impl: self.runtime_impl,
+                linearization: self.linearization,
             };
             let code = emit_module(&model, &opts)?;
             let file = out.join(format!("{}.rs", model.name));

@@ -4,7 +4,7 @@
 use gimbalgen_spec::Spec;
 
 use crate::error::CodegenError;
-use crate::expr::Tape;
+use crate::expr::{Entry, Id, Tape};
 use crate::model::DerivedModel;
 
 /// A model's functions as tapes, with parameter values.
@@ -19,6 +19,8 @@ pub struct Evaluator {
     mass_matrix: Tape,
     forcing: Tape,
     energy: Tape,
+    jacobians: Tape,
+    output_jacobians: Tape,
 }
 
 /// Scratch memory for evaluator calls: one slot array per function. Make one per thread with
@@ -26,7 +28,8 @@ pub struct Evaluator {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     vars: Vec<f64>,
-    work: [Vec<f64>; 5],
+    work: [Vec<f64>; 7],
+    entries: Vec<f64>,
 }
 
 #[derive(Clone, Copy)]
@@ -36,6 +39,8 @@ enum Func {
     MassMatrix = 2,
     Forcing = 3,
     Energy = 4,
+    Jacobians = 5,
+    OutputJacobians = 6,
 }
 
 impl Evaluator {
@@ -54,6 +59,8 @@ impl Evaluator {
             mass_matrix: Tape::compile(g, &model.mass_matrix_flat()),
             forcing: Tape::compile(g, &model.forcing),
             energy: Tape::compile(g, &[model.energy]),
+            jacobians: Tape::compile(g, &entries(&[&model.jac_a, &model.jac_b])),
+            output_jacobians: Tape::compile(g, &entries(&[&model.jac_c, &model.jac_d])),
             model,
         }
     }
@@ -69,29 +76,29 @@ impl Evaluator {
         }
     }
 
-    /// A workspace for this evaluator's calls.
-    pub fn workspace(&self) -> Workspace {
-        Workspace {
-            vars: Vec::with_capacity(self.model.layout.n_vars()),
-            work: [
-                &self.rhs,
-                &self.outputs,
-                &self.mass_matrix,
-                &self.forcing,
-                &self.energy,
-            ]
-            .map(|t| t.workspace()),
-        }
-    }
-
-    fn run(&self, f: Func, t: f64, x: &[f64], u: &[f64], out: &mut [f64], ws: &mut Workspace) {
-        let tape = [
+    fn tapes(&self) -> [&Tape; 7] {
+        [
             &self.rhs,
             &self.outputs,
             &self.mass_matrix,
             &self.forcing,
             &self.energy,
-        ][f as usize];
+            &self.jacobians,
+            &self.output_jacobians,
+        ]
+    }
+
+    /// A workspace for this evaluator's calls.
+    pub fn workspace(&self) -> Workspace {
+        Workspace {
+            vars: Vec::with_capacity(self.model.layout.n_vars()),
+            work: self.tapes().map(|t| t.workspace()),
+            entries: Vec::new(),
+        }
+    }
+
+    fn run(&self, f: Func, t: f64, x: &[f64], u: &[f64], out: &mut [f64], ws: &mut Workspace) {
+        let tape = self.tapes()[f as usize];
         self.model.layout.pack(t, x, u, &self.params, &mut ws.vars);
         tape.eval(&ws.vars, out, &mut ws.work[f as usize]);
     }
@@ -121,5 +128,83 @@ impl Evaluator {
         let mut e = [0.0];
         self.run(Func::Energy, t, x, u, &mut e, ws);
         e[0]
+    }
+}
+
+fn entries(sets: &[&Vec<Entry>]) -> Vec<Id> {
+    sets.iter().flat_map(|s| s.iter().map(|e| e.2)).collect()
+}
+
+impl Evaluator {
+    /// `A = ∂f/∂x` (row-major `n_states²`) and `B = ∂f/∂u` (row-major `n_states × n_inputs`).
+    pub fn jacobians(
+        &self,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        a: &mut [f64],
+        b: &mut [f64],
+        ws: &mut Workspace,
+    ) {
+        let m = &self.model;
+        self.dense(
+            Func::Jacobians,
+            t,
+            x,
+            u,
+            [
+                (&m.jac_a, a, m.layout.states.len()),
+                (&m.jac_b, b, m.layout.inputs.len()),
+            ],
+            ws,
+        );
+    }
+
+    /// `C = ∂h/∂x` (row-major `n_outputs × n_states`) and `D = ∂h/∂u`.
+    pub fn output_jacobians(
+        &self,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        c: &mut [f64],
+        d: &mut [f64],
+        ws: &mut Workspace,
+    ) {
+        let m = &self.model;
+        self.dense(
+            Func::OutputJacobians,
+            t,
+            x,
+            u,
+            [
+                (&m.jac_c, c, m.layout.states.len()),
+                (&m.jac_d, d, m.layout.inputs.len()),
+            ],
+            ws,
+        );
+    }
+
+    fn dense(
+        &self,
+        f: Func,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        mats: [(&Vec<Entry>, &mut [f64], usize); 2],
+        ws: &mut Workspace,
+    ) {
+        let n: usize = mats.iter().map(|m| m.0.len()).sum();
+        let mut vals = std::mem::take(&mut ws.entries);
+        vals.resize(n, 0.0);
+        self.run(f, t, x, u, &mut vals, ws);
+        let mut k = 0;
+        for (entries, out, cols) in mats {
+            out.fill(0.0);
+            for &(i, j, _) in entries.iter() {
+                out[i * cols + j] = vals[k];
+                k += 1;
+            }
+        }
+        ws.entries = vals;
     }
 }

@@ -4,7 +4,7 @@
 use gimbalgen_spec::Spec;
 
 use crate::error::CodegenError;
-use crate::expr::{Graph, Id, OpCount};
+use crate::expr::{Entry, Graph, Id, OpCount};
 use crate::lower::lower;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
 
@@ -131,6 +131,14 @@ pub struct DerivedModel {
     pub output_exprs: Vec<Id>,
     /// Total energy: kinetic + gravitational + springs.
     pub energy: Id,
+    /// `A = ∂f/∂x`, structurally nonzero entries in row-major order.
+    pub jac_a: Vec<Entry>,
+    /// `B = ∂f/∂u`.
+    pub jac_b: Vec<Entry>,
+    /// `C = ∂h/∂x`.
+    pub jac_c: Vec<Entry>,
+    /// `D = ∂h/∂u`.
+    pub jac_d: Vec<Entry>,
 }
 
 impl DerivedModel {
@@ -150,6 +158,16 @@ impl DerivedModel {
         let potential = energy::gravitational(&mut graph, tree);
         let e = graph.add(kinetic, potential);
         let energy = graph.add(e, lowered.spring_energy);
+        let state_vars: Vec<u32> = (0..lowered.layout.states.len())
+            .map(|i| lowered.layout.state_var(i))
+            .collect();
+        let input_vars: Vec<u32> = (0..lowered.layout.inputs.len())
+            .map(|i| lowered.layout.input_var(i))
+            .collect();
+        let jac_a = graph.jacobian(&rhs, &state_vars);
+        let jac_b = graph.jacobian(&rhs, &input_vars);
+        let jac_c = graph.jacobian(&lowered.outputs, &state_vars);
+        let jac_d = graph.jacobian(&lowered.outputs, &input_vars);
         let outputs = spec
             .outputs
             .iter()
@@ -171,12 +189,21 @@ impl DerivedModel {
             forcing,
             output_exprs: lowered.outputs,
             energy,
+            jac_a,
+            jac_b,
+            jac_c,
+            jac_d,
         })
     }
 
     /// Operation count of the right-hand side.
     pub fn rhs_ops(&self) -> OpCount {
         OpCount::of(&self.graph, &self.rhs)
+    }
+
+    /// The expressions of a Jacobian's nonzero entries.
+    pub fn entry_exprs(entries: &[Entry]) -> Vec<Id> {
+        entries.iter().map(|e| e.2).collect()
     }
 
     /// The mass matrix entries, row-major.

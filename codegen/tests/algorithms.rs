@@ -60,6 +60,7 @@ fn generating_a_model_twice_yields_identical_bytes() {
         let opts = EmitOptions {
             source: "x.json".into(),
             runtime_impl: true,
+            ..Default::default()
         };
         let a = emit_module(&DerivedModel::derive(&spec).unwrap(), &opts).unwrap();
         let b = emit_module(&DerivedModel::derive(&spec).unwrap(), &opts).unwrap();

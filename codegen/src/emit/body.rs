@@ -18,13 +18,22 @@ enum Prec {
     Atom,
 }
 
-/// Statements computing `roots` and assigning root `k` to `dest[k]` (tokens of an lvalue or a
-/// `let` pattern prefix); `var` renders a variable.
-pub fn statements(
+/// The computation of a set of roots: shared subexpressions as temporaries in evaluation order,
+/// and one (possibly inline) expression per root.
+pub struct Body {
+    /// Temporary `k`'s expression, in order; later ones refer to earlier ones.
+    pub temps: Vec<TokenStream>,
+    /// The value of each root.
+    pub values: Vec<TokenStream>,
+}
+
+/// Lowers `roots` to a [`Body`]: `var` renders a variable, `temp` a reference to temporary `k`.
+pub fn body(
     graph: &Graph,
     roots: &[Id],
     var: &dyn Fn(u32) -> TokenStream,
-) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    temp: &dyn Fn(usize) -> TokenStream,
+) -> Body {
     let order = graph.reachable(roots);
     let mut uses = vec![0usize; graph.len()];
     for &id in &order {
@@ -33,20 +42,17 @@ pub fn statements(
         }
     }
     for r in roots {
-        uses[r.index()] += 2;
+        uses[r.index()] += 1;
     }
     let mut rendered: Vec<Option<(TokenStream, Prec, usize)>> = vec![None; graph.len()];
-    let mut stmts = Vec::new();
-    let mut next = 0usize;
+    let mut temps = Vec::new();
     for &id in &order {
         let node = graph.node(id);
         let (tokens, prec, depth) = render(node, var, &rendered);
         let leaf = matches!(node, Node::Const(_) | Node::Var(_));
         if !leaf && (uses[id.index()] > 1 || depth > MAX_INLINE_DEPTH) {
-            let name = format_ident!("v{}", next);
-            next += 1;
-            stmts.push(quote! { let #name = #tokens; });
-            rendered[id.index()] = Some((quote! { #name }, Prec::Atom, 0));
+            rendered[id.index()] = Some((temp(temps.len()), Prec::Atom, 0));
+            temps.push(tokens);
         } else {
             rendered[id.index()] = Some((tokens, prec, depth));
         }
@@ -60,7 +66,12 @@ pub fn statements(
                 .unwrap_or_default()
         })
         .collect();
-    (stmts, values)
+    Body { temps, values }
+}
+
+/// A `let`-bound temporary's name.
+pub fn temp_ident(k: usize) -> proc_macro2::Ident {
+    format_ident!("v{}", k)
 }
 
 /// A float literal (non-finite values as `f64` constants).

@@ -5,7 +5,7 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::body::{float, statements};
+use super::body::{Body, body, float, temp_ident};
 use crate::error::CodegenError;
 use crate::expr::{Graph, Id, Node, OpCount, Unary};
 use crate::model::{DerivedModel, VarKind};
@@ -17,6 +17,8 @@ pub struct EmitOptions {
     pub source: String,
     /// Implement `gimbalgen_runtime::Model` for `System` (needs the runtime crate).
     pub runtime_impl: bool,
+    /// Emit the linearization: `jacobians`, `output_jacobians` and the sparsity patterns.
+    pub linearization: bool,
 }
 
 impl Default for EmitOptions {
@@ -24,6 +26,7 @@ impl Default for EmitOptions {
         EmitOptions {
             source: String::new(),
             runtime_impl: true,
+            linearization: true,
         }
     }
 }
@@ -97,16 +100,6 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let output_ops = OpCount::of(g, &m.output_exprs);
     let energy_ops = OpCount::of(g, &[m.energy]);
 
-    let rhs_body = assign(g, &m.rhs, &var, |i| quote! { xdot[#i] });
-    let mass_body = assign(g, &mass_flat, &var, |k| {
-        let (i, j) = (k / nq.max(1), k % nq.max(1));
-        quote! { m[#i][#j] }
-    });
-    let forcing_body = assign(g, &m.forcing, &var, |i| quote! { f[#i] });
-    let outputs_body = assign(g, &m.output_exprs, &var, |i| quote! { y[#i] });
-    let (estmts, evals) = statements(g, &[m.energy], &var);
-    let evalue = &evals[0];
-
     let fields: Vec<TokenStream> = l
         .params
         .iter()
@@ -175,6 +168,155 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let energy_doc = format!(
         " Total energy: kinetic (relative to the base frame) + gravitational + springs.\n\n Cost: {energy_ops}."
     );
+
+    let mut functions = Vec::new();
+    let out = |ty: TokenStream| Some(ty);
+    let fun = |name: &str,
+               doc: String,
+               out: Option<TokenStream>,
+               prelude: TokenStream,
+               roots: &[Id],
+               dest: &dyn Fn(usize) -> TokenStream| {
+        function(
+            g,
+            &var,
+            FnSpec {
+                name,
+                doc,
+                out,
+                prelude,
+                roots,
+                dest,
+            },
+        )
+    };
+    functions.push(fun(
+        "rhs",
+        rhs_doc,
+        out(quote! { xdot: &mut [f64; N_STATES] }),
+        quote! {},
+        &m.rhs,
+        &|i| quote! { xdot[#i] },
+    ));
+    functions.push(fun(
+        "mass_matrix",
+        mass_doc,
+        out(quote! { m: &mut [[f64; N_SPEEDS]; N_SPEEDS] }),
+        quote! {},
+        &mass_flat,
+        &|k| {
+            let (i, j) = (k / nq.max(1), k % nq.max(1));
+            quote! { m[#i][#j] }
+        },
+    ));
+    functions.push(fun(
+        "forcing",
+        forcing_doc,
+        out(quote! { f: &mut [f64; N_SPEEDS] }),
+        quote! {},
+        &m.forcing,
+        &|i| quote! { f[#i] },
+    ));
+    functions.push(fun(
+        "outputs",
+        outputs_doc,
+        out(quote! { y: &mut [f64; N_OUTPUTS] }),
+        quote! {},
+        &m.output_exprs,
+        &|i| quote! { y[#i] },
+    ));
+    functions.push(fun(
+        "energy",
+        energy_doc,
+        None,
+        quote! {},
+        &[m.energy],
+        &|_| quote! {},
+    ));
+    if opts.linearization {
+        let entries = |e: &[crate::expr::Entry]| e.iter().map(|x| x.2).collect::<Vec<_>>();
+        let (a, b, c, d) = (
+            entries(&m.jac_a),
+            entries(&m.jac_b),
+            entries(&m.jac_c),
+            entries(&m.jac_d),
+        );
+        let mut ab = a.clone();
+        ab.extend(&b);
+        let mut cd = c.clone();
+        cd.extend(&d);
+        let (na, nc) = (a.len(), c.len());
+        let jac_ops = OpCount::of(g, &ab);
+        let out_jac_ops = OpCount::of(g, &cd);
+        let pos = |e: &[crate::expr::Entry], k: usize| (e[k].0, e[k].1);
+        functions.push(fun(
+            "jacobians",
+            format!(
+                " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the\n structurally nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.\n\n Cost: {jac_ops}."
+            ),
+            out(quote! { a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; N_INPUTS]; N_STATES] }),
+            quote! { *a = [[0.0; N_STATES]; N_STATES]; *b = [[0.0; N_INPUTS]; N_STATES]; },
+            &ab,
+            &|k| {
+                if k < na {
+                    let (i, j) = pos(&m.jac_a, k);
+                    quote! { a[#i][#j] }
+                } else {
+                    let (i, j) = pos(&m.jac_b, k - na);
+                    quote! { b[#i][#j] }
+                }
+            },
+        ));
+        functions.push(fun(
+            "output_jacobians",
+            format!(
+                " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).\n\n Cost: {out_jac_ops}."
+            ),
+            out(quote! { c: &mut [[f64; N_STATES]; N_OUTPUTS], d: &mut [[f64; N_INPUTS]; N_OUTPUTS] }),
+            quote! { *c = [[0.0; N_STATES]; N_OUTPUTS]; *d = [[0.0; N_INPUTS]; N_OUTPUTS]; },
+            &cd,
+            &|k| {
+                if k < nc {
+                    let (i, j) = pos(&m.jac_c, k);
+                    quote! { c[#i][#j] }
+                } else {
+                    let (i, j) = pos(&m.jac_d, k - nc);
+                    quote! { d[#i][#j] }
+                }
+            },
+        ));
+        for (name, e, doc) in [
+            (
+                "A_SPARSITY",
+                &m.jac_a,
+                "Structurally nonzero `(row, column)` entries of `A = ∂f/∂x`.",
+            ),
+            (
+                "B_SPARSITY",
+                &m.jac_b,
+                "Structurally nonzero entries of `B = ∂f/∂u`.",
+            ),
+            (
+                "C_SPARSITY",
+                &m.jac_c,
+                "Structurally nonzero entries of `C = ∂h/∂x`.",
+            ),
+            (
+                "D_SPARSITY",
+                &m.jac_d,
+                "Structurally nonzero entries of `D = ∂h/∂u`.",
+            ),
+        ] {
+            let id = format_ident!("{}", name);
+            let n = e.len();
+            let rows = e.iter().map(|x| x.0);
+            let cols = e.iter().map(|x| x.1);
+            functions.push(quote! {
+                #[doc = #doc]
+                pub const #id: [(usize, usize); #n] = [#((#rows, #cols)),*];
+            });
+        }
+    }
 
     let uses_sign = [
         &m.rhs[..],
@@ -300,36 +442,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                 }
             }
 
-            #[doc = #rhs_doc]
-            #[allow(unused_variables)]
-            pub fn rhs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, xdot: &mut [f64; N_STATES]) {
-                #rhs_body
-            }
-
-            #[doc = #mass_doc]
-            #[allow(unused_variables)]
-            pub fn mass_matrix(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, m: &mut [[f64; N_SPEEDS]; N_SPEEDS]) {
-                #mass_body
-            }
-
-            #[doc = #forcing_doc]
-            #[allow(unused_variables)]
-            pub fn forcing(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, f: &mut [f64; N_SPEEDS]) {
-                #forcing_body
-            }
-
-            #[doc = #outputs_doc]
-            #[allow(unused_variables)]
-            pub fn outputs(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, y: &mut [f64; N_OUTPUTS]) {
-                #outputs_body
-            }
-
-            #[doc = #energy_doc]
-            #[allow(unused_variables)]
-            pub fn energy(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params) -> f64 {
-                #(#estmts)*
-                #evalue
-            }
+            #(#functions)*
 
             #sign_fn
 
@@ -342,20 +455,6 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
 
             #runtime
         }
-}
-
-fn assign(
-    g: &Graph,
-    roots: &[Id],
-    var: &dyn Fn(u32) -> TokenStream,
-    dest: impl Fn(usize) -> TokenStream,
-) -> TokenStream {
-    let (stmts, values) = statements(g, roots, var);
-    let sets = values.iter().enumerate().map(|(i, v)| {
-        let d = dest(i);
-        quote! { #d = #v; }
-    });
-    quote! { #(#stmts)* #(#sets)* }
 }
 
 fn unit_suffix(unit: &str) -> String {
@@ -432,4 +531,101 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
         d.push(format!(" | [`{f}`] | {c} |"));
     }
     d
+}
+
+/// Temporaries beyond this count go to a work array filled by several functions, so that rustc
+/// does not face one huge function.
+const MAX_LET_TEMPS: usize = 2500;
+/// Temporaries per part function when split.
+const PART_TEMPS: usize = 1500;
+
+/// One generated function over `(t, x, u, p)`.
+struct FnSpec<'a> {
+    name: &'a str,
+    doc: String,
+    /// The output parameter, or `None` for a function returning its single root.
+    out: Option<TokenStream>,
+    /// Statements before the assignments (zeroing dense outputs).
+    prelude: TokenStream,
+    roots: &'a [Id],
+    dest: &'a dyn Fn(usize) -> TokenStream,
+}
+
+fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStream {
+    let name = format_ident!("{}", f.name);
+    let doc = f.doc;
+    let prelude = f.prelude;
+    let sig_out = f.out.map(|o| quote! { , #o });
+    let ret = if sig_out.is_none() {
+        quote! { -> f64 }
+    } else {
+        quote! {}
+    };
+    let finish = |b: &Body| {
+        if sig_out.is_none() {
+            let v = &b.values[0];
+            quote! { #v }
+        } else {
+            let sets = b.values.iter().enumerate().map(|(i, v)| {
+                let d = (f.dest)(i);
+                quote! { #d = #v; }
+            });
+            quote! { #(#sets)* }
+        }
+    };
+    let lets = body(g, f.roots, var, &|k| {
+        let id = temp_ident(k);
+        quote! { #id }
+    });
+    if lets.temps.len() <= MAX_LET_TEMPS {
+        let binds = lets.temps.iter().enumerate().map(|(k, e)| {
+            let id = temp_ident(k);
+            quote! { let #id = #e; }
+        });
+        let end = finish(&lets);
+        return quote! {
+            #[doc = #doc]
+            #[allow(unused_variables)]
+            pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
+                #prelude
+                #(#binds)*
+                #end
+            }
+        };
+    }
+    // Split: temporaries live in a stack array `w`, filled part by part.
+    let split = body(g, f.roots, var, &|k| quote! { w[#k] });
+    let n = split.temps.len();
+    let mut parts = Vec::new();
+    let mut calls = Vec::new();
+    for (pi, chunk) in split.temps.chunks(PART_TEMPS).enumerate() {
+        let part = format_ident!("{}_part{}", f.name, pi);
+        let base = pi * PART_TEMPS;
+        let sets = chunk.iter().enumerate().map(|(k, e)| {
+            let k = base + k;
+            quote! { w[#k] = #e; }
+        });
+        let pdoc = format!(" Temporaries {base}.. of [`{}`].", f.name);
+        parts.push(quote! {
+            #[doc = #pdoc]
+            #[inline(never)]
+            #[allow(unused_variables)]
+            fn #part(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &mut [f64; #n]) {
+                #(#sets)*
+            }
+        });
+        calls.push(quote! { #part(t, x, u, p, &mut w); });
+    }
+    let end = finish(&split);
+    quote! {
+        #[doc = #doc]
+        #[allow(unused_variables)]
+        pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
+            #prelude
+            let mut w = [0.0f64; #n];
+            #(#calls)*
+            #end
+        }
+        #(#parts)*
+    }
 }
