@@ -44,6 +44,46 @@ pub struct Spec {
     /// Outputs `y = h(t, x, u, p)`, in order.
     #[serde(default)]
     pub outputs: Vec<Output>,
+    /// User-chosen generalized speeds, one per free coordinate. Omitted: the free coordinates'
+    /// rates, named `<coordinate>_dot`.
+    #[serde(default)]
+    pub speeds: Vec<Speed>,
+    /// The state-vector order, by name (free coordinates, speeds, auxiliary states such as a
+    /// Dahl friction torque). Omitted: coordinates, then speeds, then auxiliary states.
+    #[serde(default)]
+    pub states: Option<Vec<String>>,
+}
+
+/// A generalized speed: the rate of one free coordinate, or a component of a body's angular
+/// velocity (relative to the base frame, in the body's axes) — what a rate gyro on it measures.
+/// Give exactly one of `rate_of` and `body_rate`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Speed {
+    /// Name, unique in the model.
+    pub name: String,
+    /// The free coordinate whose rate this speed is.
+    #[serde(default)]
+    pub rate_of: Option<String>,
+    /// The body angular-rate component this speed is.
+    #[serde(default)]
+    pub body_rate: Option<BodyRate>,
+    /// Unit, free text (default `rad/s`).
+    #[serde(default)]
+    pub unit: String,
+    /// What it is.
+    #[serde(default)]
+    pub doc: String,
+}
+
+/// A component of a body's angular velocity in its own axes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BodyRate {
+    /// The body.
+    pub body: String,
+    /// The body axis the component is taken along.
+    pub axis: Axis,
 }
 
 /// Unit system of a model.
@@ -368,6 +408,29 @@ pub enum Force {
         /// Torque, a formula (usually an input name).
         torque: Scalar,
     },
+    /// Dahl solid friction on a joint (Dahl 1976): an auxiliary state `T`, the friction torque,
+    /// with `dT/dt = σ (1 - (T/T_c) sgn q̇)^n q̇`, acting as `-T` on the coordinate. Its
+    /// small-motion limit (`T = σ q` from rest at `q = 0`) is a spring of stiffness σ: the
+    /// balloon report's `T_fA = J_A θ_P1`; `form: "linear"` uses that limit (no state).
+    Dahl {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Name of the auxiliary state (the friction torque).
+        state: String,
+        /// Rest stiffness σ (torque per radian).
+        stiffness: Scalar,
+        /// Coulomb (breakaway) torque `T_c`.
+        breakaway: Scalar,
+        /// Shape exponent `n` (the report's square law: 2).
+        #[serde(default = "two")]
+        exponent: Scalar,
+        /// `nonlinear` (default: the auxiliary state) or `linear` (the spring limit).
+        #[serde(default)]
+        form: DahlForm,
+        /// Initial friction torque (default 0).
+        #[serde(default)]
+        initial: Option<f64>,
+    },
     /// A free-form generalized force on a coordinate.
     GeneralizedForce {
         /// The coordinate it acts on.
@@ -389,6 +452,21 @@ pub enum Force {
         #[serde(default)]
         reaction: Option<String>,
     },
+}
+
+fn two() -> Scalar {
+    Scalar::Number(2.0)
+}
+
+/// Which Dahl model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum DahlForm {
+    /// The full model with its auxiliary state.
+    #[default]
+    Nonlinear,
+    /// The small-motion limit: a spring of the rest stiffness.
+    Linear,
 }
 
 /// The axes a body torque is written in.

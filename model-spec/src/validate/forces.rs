@@ -29,6 +29,21 @@ impl Checker<'_> {
                 Force::Actuator { coordinate, torque } => {
                     ("an actuator", coordinate, vec![("torque", torque)])
                 }
+                Force::Dahl {
+                    coordinate,
+                    stiffness,
+                    breakaway,
+                    exponent,
+                    ..
+                } => (
+                    "Dahl friction",
+                    coordinate,
+                    vec![
+                        ("stiffness", stiffness),
+                        ("breakaway", breakaway),
+                        ("exponent", exponent),
+                    ],
+                ),
                 Force::GeneralizedForce { coordinate, value } => {
                     ("a generalized force", coordinate, vec![("value", value)])
                 }
