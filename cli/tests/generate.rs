@@ -1,5 +1,5 @@
 //! `gimbalgen generate`: writes the emitted module, with or without the runtime's `Model`
-//! implementation, and the same bytes as the module `gimbalgen-models` compiles.
+//! implementation, the same bytes every time, and fails cleanly on an unwritable path.
 
 mod common;
 

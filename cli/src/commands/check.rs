@@ -8,7 +8,7 @@ use clap::Args;
 use gimbalgen_codegen::DerivedModel;
 use gimbalgen_codegen::expr::OpCount;
 use gimbalgen_codegen::model::Signal;
-use gimbalgen_spec::{Axis, Force, JointKind, Motion, Scalar, Spec, UnitSystem};
+use gimbalgen_spec::{Axis, DahlForm, Force, JointKind, Motion, Scalar, Spec, UnitSystem};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -45,6 +45,7 @@ pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
     bodies(&spec, out)?;
     coordinates(&spec, out)?;
     forces(&spec, out)?;
+    speeds(&spec, out)?;
     signals("states", &model.layout.states, out)?;
     signals("inputs", &model.layout.inputs, out)?;
     signals("outputs", &model.outputs, out)?;
@@ -101,14 +102,12 @@ fn coordinates(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
             ),
             Motion::Locked(angle) => format!("locked at {}", angle.text()),
         };
-        let axis = match c.axis {
-            Axis::Named(name) => name.clone(),
-            Axis::Vector(v) => format!("[{}, {}, {}]", v[0], v[1], v[2]),
-        };
         writeln!(
             out,
-            "  {}: body {}, axis {axis}, {motion}",
-            c.name, spec.bodies[c.body].name
+            "  {}: body {}, axis {}, {motion}",
+            c.name,
+            spec.bodies[c.body].name,
+            axis_text(c.axis)
         )?;
     }
     Ok(())
@@ -134,6 +133,26 @@ fn forces(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
             Force::Actuator { coordinate, torque } => {
                 format!("actuator on {coordinate}: torque {}", torque.text())
             }
+            Force::Dahl {
+                coordinate,
+                state,
+                stiffness,
+                breakaway,
+                exponent,
+                form,
+                ..
+            } => {
+                let form = match form {
+                    DahlForm::Nonlinear => format!("state {state}"),
+                    DahlForm::Linear => "linear limit, no state".to_string(),
+                };
+                format!(
+                    "Dahl friction on {coordinate} ({form}): stiffness {}, breakaway {}, exponent {}",
+                    stiffness.text(),
+                    breakaway.text(),
+                    exponent.text()
+                )
+            }
             Force::GeneralizedForce { coordinate, value } => {
                 format!("generalized force on {coordinate}: {}", value.text())
             }
@@ -151,6 +170,27 @@ fn forces(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
             }
         };
         writeln!(out, "  {line}")?;
+    }
+    Ok(())
+}
+
+/// The user-chosen generalized speeds, if the spec names any (else they are the joint rates).
+fn speeds(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
+    if spec.speeds.is_empty() {
+        return Ok(());
+    }
+    writeln!(out, "generalized speeds ({}):", spec.speeds.len())?;
+    for s in &spec.speeds {
+        let what = match (&s.rate_of, &s.body_rate) {
+            (Some(coordinate), _) => format!("rate of {coordinate}"),
+            (None, Some(rate)) => format!(
+                "angular rate of {} about its {} axis",
+                rate.body,
+                axis_text(&rate.axis)
+            ),
+            (None, None) => "undefined".to_string(),
+        };
+        writeln!(out, "  {}: {what}", s.name)?;
     }
     Ok(())
 }
@@ -200,6 +240,13 @@ fn op_counts(model: &DerivedModel, out: &mut dyn Write) -> Result<(), CliError> 
         writeln!(out, "  {name:<12} {count}")?;
     }
     Ok(())
+}
+
+fn axis_text(axis: &Axis) -> String {
+    match axis {
+        Axis::Named(name) => name.clone(),
+        Axis::Vector(v) => format!("[{}, {}, {}]", v[0], v[1], v[2]),
+    }
 }
 
 fn vector(v: &[Scalar; 3]) -> String {

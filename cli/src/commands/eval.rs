@@ -9,6 +9,7 @@ use crate::spec_model::set_params;
 use clap::Args;
 use gimbalgen_codegen::Evaluator;
 use gimbalgen_codegen::model::Signal;
+use gimbalgen_spec::Motion;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::io::Write;
 use std::path::PathBuf;
@@ -106,6 +107,11 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     )?;
 
     let nq = layout.n_speeds;
+    let free_coordinates = spec
+        .coordinates()
+        .into_iter()
+        .filter(|c| matches!(c.motion, Motion::Free))
+        .map(|c| c.name.to_string());
     let mut ws = eval.workspace();
     let mut xdot = vec![0.0; x.len()];
     let mut mass = vec![0.0; nq * nq];
@@ -121,8 +127,8 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
         model: &m.name,
         t: args.t,
         rhs: Named::new(state_names.iter().map(|n| format!("d/dt {n}")), &xdot),
-        // The forcing has one entry per free coordinate: the first `nq` states.
-        forcing: Named::new(state_names[..nq].iter().cloned(), &forcing),
+        // `M q̈ = f`: one row per free coordinate, in tree order.
+        forcing: Named::new(free_coordinates, &forcing),
         state: Named::new(state_names, &x),
         input: Named::new(input_names, &u),
         params: Named::new(layout.params.iter().map(|p| p.name.clone()), &eval.params),

@@ -1,5 +1,5 @@
-//! `gimbalgen generate SPEC -o FILE.rs`: writes the Rust module a spec generates — the same
-//! code `gimbalgen-models` compiles — for use in another crate.
+//! `gimbalgen generate SPEC -o FILE.rs`: writes the Rust module a spec generates — what
+//! `gimbalgen-models` compiles, with the linearization — for use in another crate.
 
 use super::derive;
 use crate::error::CliError;
@@ -28,6 +28,7 @@ pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let opts = EmitOptions {
         source: args.spec.display().to_string(),
         runtime_impl: !args.no_runtime,
+        ..EmitOptions::default()
     };
     let code = emit_module(&model, &opts)?;
     let write_error = |source| CliError::Write {
