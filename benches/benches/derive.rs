@@ -16,8 +16,7 @@ fn derive_and_emit(text: &str, file: &str) -> Result<String, CodegenError> {
         &model,
         &EmitOptions {
             source: file.to_string(),
-            runtime_impl: true,
-        },
+            runtime_impl: true, ..Default::default() },
     )
 }
 

@@ -5,7 +5,8 @@
 use std::collections::HashMap;
 
 use gimbalgen_spec::{
-    Ast, Axis, BinOp, Coordinate, Force, Func, JointKind, Scalar, Spec, TorqueFrame, parse_formula,
+    Ast, Axis, BinOp, Coordinate, DahlForm, Force, Func, JointKind, Scalar, Spec, TorqueFrame,
+    parse_formula,
 };
 
 use crate::error::CodegenError;
@@ -27,6 +28,225 @@ pub struct Lowered {
     pub outputs: Vec<Id>,
     /// Potential energy of the springs.
     pub spring_energy: Id,
+    /// The generalized speeds, in speed order.
+    pub speeds: Vec<SpeedInfo>,
+    /// State index of each free coordinate, speed and auxiliary state.
+    pub coordinate_state: Vec<usize>,
+    /// State index of each speed.
+    pub speed_state: Vec<usize>,
+    /// State index and rate expression of each auxiliary state.
+    pub aux: Vec<(usize, Id)>,
+    /// The placeholder variables standing for the free coordinates' rates.
+    pub qd_vars: Vec<u32>,
+}
+
+/// How a generalized speed is defined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpeedDef {
+    /// The rate of free coordinate number `.0`.
+    RateOf(usize),
+    /// The component along the unit `axis` of link `link`'s angular velocity, in its axes.
+    BodyRate {
+        /// The link carrying the body.
+        link: usize,
+        /// Unit axis in the body's axes.
+        axis: [f64; 3],
+    },
+}
+
+/// A generalized speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedInfo {
+    /// Its name (a state).
+    pub name: String,
+    /// Its definition.
+    pub def: SpeedDef,
+}
+
+/// The state vector: which name sits where, and what each speed is.
+struct StatePlan {
+    signals: Vec<Signal>,
+    initial: Vec<f64>,
+    coordinate: Vec<usize>,
+    speed: Vec<usize>,
+    aux: Vec<usize>,
+    speeds: Vec<SpeedInfo>,
+    aux_names: Vec<String>,
+}
+
+impl StatePlan {
+    fn new(
+        spec: &Spec,
+        pending: &[PendingCoord],
+        free: &[usize],
+        body_link: &HashMap<&str, usize>,
+    ) -> Result<StatePlan, CodegenError> {
+        let speeds: Vec<SpeedInfo> = if spec.speeds.is_empty() {
+            free.iter()
+                .enumerate()
+                .map(|(k, &i)| SpeedInfo {
+                    name: format!("{}_dot", pending[i].name),
+                    def: SpeedDef::RateOf(k),
+                })
+                .collect()
+        } else {
+            let mut out = Vec::with_capacity(spec.speeds.len());
+            for (si, sp) in spec.speeds.iter().enumerate() {
+                let path = format!("speeds[{si}]");
+                let def = match (&sp.rate_of, &sp.body_rate) {
+                    (Some(c), None) => {
+                        let k = free
+                            .iter()
+                            .position(|&i| &pending[i].name == c)
+                            .ok_or_else(|| {
+                                CodegenError::field(
+                                    format!("{path}.rate_of"),
+                                    format!("`{c}` is not a free coordinate"),
+                                )
+                            })?;
+                        SpeedDef::RateOf(k)
+                    }
+                    (None, Some(br)) => {
+                        let link = *body_link.get(br.body.as_str()).ok_or_else(|| {
+                            CodegenError::field(
+                                format!("{path}.body_rate.body"),
+                                format!("unknown body `{}`", br.body),
+                            )
+                        })?;
+                        let axis = unit_axis(&br.axis).map_err(|m| {
+                            CodegenError::field(format!("{path}.body_rate.axis"), m)
+                        })?;
+                        SpeedDef::BodyRate { link, axis }
+                    }
+                    _ => {
+                        return Err(CodegenError::field(
+                            path,
+                            "give exactly one of `rate_of` and `body_rate`",
+                        ));
+                    }
+                };
+                out.push(SpeedInfo {
+                    name: sp.name.clone(),
+                    def,
+                });
+            }
+            if out.len() != free.len() {
+                return Err(CodegenError::field(
+                    "speeds".into(),
+                    format!(
+                        "{} speeds for {} free coordinates; give one per free coordinate",
+                        out.len(),
+                        free.len()
+                    ),
+                ));
+            }
+            out
+        };
+        let mut signals = Vec::new();
+        let mut initial = Vec::new();
+        for &i in free {
+            signals.push(Signal {
+                name: pending[i].name.clone(),
+                unit: "rad".into(),
+                doc: "joint angle".into(),
+            });
+            initial.push(match pending[i].spec {
+                Coordinate::Detailed(d) => d.initial.unwrap_or(0.0),
+                Coordinate::Free(_) => 0.0,
+            });
+        }
+        for (k, sp) in speeds.iter().enumerate() {
+            let (unit, doc) = match spec.speeds.get(k) {
+                Some(s) => (
+                    if s.unit.is_empty() {
+                        "rad/s".to_string()
+                    } else {
+                        s.unit.clone()
+                    },
+                    s.doc.clone(),
+                ),
+                None => ("rad/s".into(), "joint rate".into()),
+            };
+            let doc = if doc.is_empty() {
+                "generalized speed".into()
+            } else {
+                doc
+            };
+            signals.push(Signal {
+                name: sp.name.clone(),
+                unit,
+                doc,
+            });
+            initial.push(0.0);
+        }
+        let mut aux_names = Vec::new();
+        for f in &spec.forces {
+            if let Force::Dahl {
+                state,
+                form: DahlForm::Nonlinear,
+                initial: init,
+                ..
+            } = f
+            {
+                aux_names.push(state.clone());
+                signals.push(Signal {
+                    name: state.clone(),
+                    unit: String::new(),
+                    doc: "Dahl friction torque".into(),
+                });
+                initial.push(init.unwrap_or(0.0));
+            }
+        }
+        let n = signals.len();
+        let nf = free.len();
+        let mut order: Vec<usize> = (0..n).collect();
+        if let Some(names) = &spec.states {
+            let mut perm = Vec::with_capacity(n);
+            for (k, name) in names.iter().enumerate() {
+                let i = signals
+                    .iter()
+                    .position(|s| &s.name == name)
+                    .ok_or_else(|| {
+                        CodegenError::field(
+                            format!("states[{k}]"),
+                            format!("`{name}` is not a state of this model"),
+                        )
+                    })?;
+                if perm.contains(&i) {
+                    return Err(CodegenError::field(
+                        format!("states[{k}]"),
+                        format!("`{name}` is listed twice"),
+                    ));
+                }
+                perm.push(i);
+            }
+            if perm.len() != n {
+                let missing: Vec<&str> = (0..n)
+                    .filter(|i| !perm.contains(i))
+                    .map(|i| signals[i].name.as_str())
+                    .collect();
+                return Err(CodegenError::field(
+                    "states".into(),
+                    format!("missing states: {}", missing.join(", ")),
+                ));
+            }
+            order = perm;
+        }
+        // order[pos] = natural index; position of natural index i:
+        let mut pos = vec![0; n];
+        for (p, &i) in order.iter().enumerate() {
+            pos[i] = p;
+        }
+        Ok(StatePlan {
+            signals: order.iter().map(|&i| signals[i].clone()).collect(),
+            initial: order.iter().map(|&i| initial[i]).collect(),
+            coordinate: (0..nf).map(|k| pos[k]).collect(),
+            speed: (0..nf).map(|k| pos[nf + k]).collect(),
+            aux: (0..aux_names.len()).map(|k| pos[2 * nf + k]).collect(),
+            speeds,
+            aux_names,
+        })
+    }
 }
 
 /// A joint coordinate before lowering its formulas.
@@ -112,27 +332,7 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         .filter(|&i| is_free(pending[i].spec))
         .collect();
     let nf = free.len();
-    let mut states = Vec::with_capacity(2 * nf);
-    let mut initial = Vec::with_capacity(2 * nf);
-    for &i in &free {
-        states.push(Signal {
-            name: pending[i].name.clone(),
-            unit: "rad".into(),
-            doc: "joint angle".into(),
-        });
-        initial.push(match pending[i].spec {
-            Coordinate::Detailed(d) => d.initial.unwrap_or(0.0),
-            Coordinate::Free(_) => 0.0,
-        });
-    }
-    for &i in &free {
-        states.push(Signal {
-            name: format!("{}_dot", pending[i].name),
-            unit: "rad/s".into(),
-            doc: "joint rate".into(),
-        });
-        initial.push(0.0);
-    }
+    let states = StatePlan::new(spec, &pending, &free, &body_link)?;
     let inputs: Vec<Signal> = spec
         .inputs
         .iter()
@@ -160,12 +360,15 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         })
         .collect();
     let layout = Layout {
-        states,
+        states: states.signals.clone(),
         inputs,
         params,
-        initial,
+        initial: states.initial.clone(),
         n_speeds: nf,
     };
+    // Placeholder variables for the free coordinates' rates, past the layout: the derivation
+    // replaces them by the rates the generalized speeds give.
+    let qd_vars: Vec<u32> = (0..nf).map(|k| (layout.n_vars() + k) as u32).collect();
 
     // Parameters in declaration order; formulas see the ones before them.
     let mut k = 0;
@@ -193,8 +396,8 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
             Some(index) => Coord {
                 name: pc.name.clone(),
                 motion: Motion::Free { index },
-                q: cx.graph.var(layout.state_var(index)),
-                qd: cx.graph.var(layout.state_var(nf + index)),
+                q: cx.graph.var(layout.state_var(states.coordinate[index])),
+                qd: cx.graph.var(qd_vars[index]),
                 qdd: zero,
                 link: pc.link,
             },
@@ -215,6 +418,16 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     {
         cx.names.insert(c.name.clone(), c.q);
         cx.names.insert(format!("{}_dot", c.name), c.qd);
+    }
+    for (k, speed) in states.speeds.iter().enumerate() {
+        let v = cx.graph.var(layout.state_var(states.speed[k]));
+        cx.names.insert(speed.name.clone(), v);
+    }
+    let aux_vars: Vec<Id> = (0..states.aux.len())
+        .map(|k| cx.graph.var(layout.state_var(states.aux[k])))
+        .collect();
+    for (k, name) in states.aux_names.iter().enumerate() {
+        cx.names.insert(name.clone(), aux_vars[k]);
     }
     for (i, pc) in pending.iter().enumerate() {
         let Coordinate::Detailed(d) = pc.spec else {
@@ -287,6 +500,7 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     };
 
     let mut spring_energy = z;
+    let mut aux: Vec<(usize, Id)> = Vec::new();
     for (fi, force) in spec.forces.iter().enumerate() {
         let path = format!("forces[{fi}]");
         match force {
@@ -313,6 +527,34 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                 let c = cx.coord(&tree, coordinate, &path)?;
                 let v = cx.scalar(torque, &format!("{path}.torque"))?;
                 forces::joint_torque::apply(&mut cx.graph, &mut tree, c, v);
+            }
+            Force::Dahl {
+                coordinate,
+                stiffness,
+                breakaway,
+                exponent,
+                form,
+                state,
+                ..
+            } => {
+                let c = cx.coord(&tree, coordinate, &path)?;
+                let sigma = cx.scalar(stiffness, &format!("{path}.stiffness"))?;
+                match form {
+                    DahlForm::Linear => {
+                        let zero = cx.graph.zero();
+                        let e = forces::spring::apply(&mut cx.graph, &mut tree, c, sigma, zero);
+                        spring_energy = cx.graph.add(spring_energy, e);
+                    }
+                    DahlForm::Nonlinear => {
+                        let tc = cx.scalar(breakaway, &format!("{path}.breakaway"))?;
+                        let n = cx.scalar(exponent, &format!("{path}.exponent"))?;
+                        let k = aux.len();
+                        let torque = cx.names[state.as_str()];
+                        let rate =
+                            forces::dahl::apply(&mut cx.graph, &mut tree, c, torque, sigma, tc, n);
+                        aux.push((states.aux[k], rate));
+                    }
+                }
             }
             Force::GeneralizedForce { coordinate, value } => {
                 let c = cx.coord(&tree, coordinate, &path)?;
@@ -355,6 +597,11 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         tree,
         outputs,
         spring_energy,
+        speeds: states.speeds,
+        coordinate_state: states.coordinate,
+        speed_state: states.speed,
+        aux,
+        qd_vars,
     })
 }
 

@@ -5,7 +5,12 @@ use gimbalgen_spec::Spec;
 
 use crate::error::CodegenError;
 use crate::expr::{Entry, Graph, Id, OpCount};
-use crate::lower::lower;
+use std::collections::HashMap;
+
+use crate::expr::Tape;
+use crate::lower::{Lowered, SpeedDef, lower};
+use crate::mechanics::spatial::{v_const, v_dot};
+use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
 
 /// A named signal (state, input or output) with its unit.
@@ -144,30 +149,95 @@ pub struct DerivedModel {
 impl DerivedModel {
     /// Derives the equations of motion of a (validated) spec.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
-        let lowered = lower(spec)?;
-        let mut graph = lowered.graph;
+        let mut lowered = lower(spec)?;
+        let mut graph = std::mem::take(&mut lowered.graph);
         let tree = &lowered.tree;
-        let qdd = aba(&mut graph, tree);
+        let layout = &lowered.layout;
         let nf = tree.n_free();
-        let mut rhs = Vec::with_capacity(2 * nf);
-        rhs.extend((0..nf).map(|i| graph.var(lowered.layout.state_var(nf + i))));
-        rhs.extend(qdd);
-        let mass_matrix = mass_matrix(&mut graph, tree);
+
+        // Everything below is in the free coordinates' rates (placeholder variables) first.
+        let (qdd, acc) = aba(&mut graph, tree);
+        let kin = tree.kinematics(&mut graph);
+        let mut speed_expr = Vec::with_capacity(nf);
+        let mut speed_rate = Vec::with_capacity(nf);
+        for sp in &lowered.speeds {
+            match sp.def {
+                SpeedDef::RateOf(k) => {
+                    speed_expr.push(graph.var(lowered.qd_vars[k]));
+                    speed_rate.push(qdd[k]);
+                }
+                SpeedDef::BodyRate { link, axis } => {
+                    let a = v_const(&mut graph, axis);
+                    speed_expr.push(v_dot(&mut graph, kin.vel[link].ang, a));
+                    speed_rate.push(v_dot(&mut graph, acc[link].ang, a));
+                }
+            }
+        }
+        let speed_vars: Vec<Id> = lowered
+            .speed_state
+            .iter()
+            .map(|&i| graph.var(layout.state_var(i)))
+            .collect();
+        let rates = solve_rates(&mut graph, &lowered, &speed_expr, &speed_vars)?;
+
+        let mass = mass_matrix(&mut graph, tree);
         let forcing = forcing(&mut graph, tree);
         let kinetic = energy::kinetic(&mut graph, tree);
         let potential = energy::gravitational(&mut graph, tree);
         let e = graph.add(kinetic, potential);
         let energy = graph.add(e, lowered.spring_energy);
-        let state_vars: Vec<u32> = (0..lowered.layout.states.len())
-            .map(|i| lowered.layout.state_var(i))
+
+        // Replace the placeholder rates by what the speeds give, in every expression at once.
+        let map: HashMap<u32, Id> = lowered
+            .qd_vars
+            .iter()
+            .copied()
+            .zip(rates.iter().copied())
             .collect();
-        let input_vars: Vec<u32> = (0..lowered.layout.inputs.len())
-            .map(|i| lowered.layout.input_var(i))
+        let mut roots: Vec<Id> = Vec::new();
+        roots.extend(&rates);
+        roots.extend(&speed_rate);
+        roots.extend(lowered.aux.iter().map(|a| a.1));
+        roots.extend(&lowered.outputs);
+        roots.extend(mass.iter().flatten());
+        roots.extend(&forcing);
+        roots.push(energy);
+        let sub = graph.substitute(&roots, &map);
+        let mut it = sub.into_iter();
+        let mut take = |n: usize| it.by_ref().take(n).collect::<Vec<Id>>();
+        let rates = take(nf);
+        let speed_rate = take(nf);
+        let aux_rate = take(lowered.aux.len());
+        let output_exprs = take(lowered.outputs.len());
+        let mass_flat = take(nf * nf);
+        let forcing = take(nf);
+        let energy = take(1)[0];
+
+        let zero = graph.zero();
+        let mut rhs = vec![zero; layout.states.len()];
+        for k in 0..nf {
+            rhs[lowered.coordinate_state[k]] = rates[k];
+            rhs[lowered.speed_state[k]] = speed_rate[k];
+        }
+        for (k, &(i, _)) in lowered.aux.iter().enumerate() {
+            rhs[i] = aux_rate[k];
+        }
+        let mass_matrix: Vec<Vec<Id>> = mass_flat
+            .chunks(nf.max(1))
+            .map(|r| r.to_vec())
+            .take(nf)
+            .collect();
+
+        let state_vars: Vec<u32> = (0..layout.states.len())
+            .map(|i| layout.state_var(i))
+            .collect();
+        let input_vars: Vec<u32> = (0..layout.inputs.len())
+            .map(|i| layout.input_var(i))
             .collect();
         let jac_a = graph.jacobian(&rhs, &state_vars);
         let jac_b = graph.jacobian(&rhs, &input_vars);
-        let jac_c = graph.jacobian(&lowered.outputs, &state_vars);
-        let jac_d = graph.jacobian(&lowered.outputs, &input_vars);
+        let jac_c = graph.jacobian(&output_exprs, &state_vars);
+        let jac_d = graph.jacobian(&output_exprs, &input_vars);
         let outputs = spec
             .outputs
             .iter()
@@ -187,7 +257,7 @@ impl DerivedModel {
             rhs,
             mass_matrix,
             forcing,
-            output_exprs: lowered.outputs,
+            output_exprs,
             energy,
             jac_a,
             jac_b,
@@ -210,4 +280,96 @@ impl DerivedModel {
     pub fn mass_matrix_flat(&self) -> Vec<Id> {
         self.mass_matrix.iter().flatten().copied().collect()
     }
+}
+
+/// The free coordinates' rates in terms of the speed states: solves `Y(q) q̇ = w - z(q, t)`,
+/// where `w_j = Y_j· q̇ + z_j` are the speeds' definitions, by Gaussian elimination over the
+/// graph with pivots chosen where the spec's initial state makes them largest.
+fn solve_rates(
+    graph: &mut Graph,
+    lowered: &Lowered,
+    speed_expr: &[Id],
+    speed_vars: &[Id],
+) -> Result<Vec<Id>, CodegenError> {
+    let n = speed_expr.len();
+    let qd = &lowered.qd_vars;
+    // The common case: each speed is one coordinate's rate.
+    let direct: Option<Vec<Id>> = (0..n)
+        .map(|k| {
+            lowered
+                .speeds
+                .iter()
+                .position(|s| s.def == SpeedDef::RateOf(k))
+                .map(|j| speed_vars[j])
+        })
+        .collect();
+    if let Some(rates) = direct {
+        return Ok(rates);
+    }
+    let zeros: HashMap<u32, Id> = qd.iter().map(|&v| (v, graph.zero())).collect();
+    let z = graph.substitute(speed_expr, &zeros);
+    let mut a: Vec<Vec<Id>> = speed_expr
+        .iter()
+        .map(|&w| qd.iter().map(|&v| graph.diff(w, v)).collect())
+        .collect();
+    let mut b: Vec<Id> = (0..n).map(|j| graph.sub(speed_vars[j], z[j])).collect();
+
+    let layout = &lowered.layout;
+    let mut reference = vec![0.0; layout.n_vars() + n];
+    for (i, &v) in layout.initial.iter().enumerate() {
+        reference[layout.state_var(i) as usize] = v;
+    }
+    for (i, p) in layout.params.iter().enumerate() {
+        reference[layout.param_var(i) as usize] = p.default;
+    }
+    let value = |graph: &Graph, id: Id| {
+        let tape = Tape::compile(graph, &[id]);
+        let mut out = [0.0];
+        tape.eval(&reference, &mut out, &mut tape.workspace());
+        out[0]
+    };
+    for col in 0..n {
+        let (best, size) = (col..n)
+            .map(|r| (r, value(graph, a[r][col]).abs()))
+            .fold((col, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
+        if !(size > 1e-9) {
+            return Err(CodegenError::field(
+                "speeds".into(),
+                format!(
+                    "the speeds do not determine the rate of `{}` at the initial state (the map from \
+                     coordinate rates to speeds is singular there); choose speeds that are independent",
+                    lowered
+                        .tree
+                        .coords
+                        .iter()
+                        .find(|c| c.motion == Motion::Free { index: col })
+                        .map_or("?", |c| c.name.as_str())
+                ),
+            ));
+        }
+        a.swap(col, best);
+        b.swap(col, best);
+        for r in col + 1..n {
+            if graph.is_const(a[r][col], 0.0) {
+                continue;
+            }
+            let f = graph.div(a[r][col], a[col][col]);
+            for j in col + 1..n {
+                let p = graph.mul(f, a[col][j]);
+                a[r][j] = graph.sub(a[r][j], p);
+            }
+            let p = graph.mul(f, b[col]);
+            b[r] = graph.sub(b[r], p);
+        }
+    }
+    let mut x = vec![graph.zero(); n];
+    for i in (0..n).rev() {
+        let mut acc = b[i];
+        for j in i + 1..n {
+            let p = graph.mul(a[i][j], x[j]);
+            acc = graph.sub(acc, p);
+        }
+        x[i] = graph.div(acc, a[i][i]);
+    }
+    Ok(x)
 }

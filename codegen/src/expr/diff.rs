@@ -162,14 +162,16 @@ impl Graph {
     /// The Jacobian of `fs` with respect to the variables `vars`, as its structurally nonzero
     /// entries in row-major order. Work is shared across rows through one memo per variable.
     pub fn jacobian(&mut self, fs: &[Id], vars: &[u32]) -> Vec<Entry> {
+        // One topological pass over everything the rows need, per variable.
+        let order = self.reachable(fs);
         let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
         for &v in vars {
-            let mut memo = HashMap::new();
-            let col = fs
-                .iter()
-                .map(|&f| self.diff_memo(f, v, &mut memo))
-                .collect();
-            cols.push(col);
+            let mut memo = HashMap::with_capacity(order.len());
+            for &id in &order {
+                let d = self.diff_node(id, v, &memo);
+                memo.insert(id, d);
+            }
+            cols.push(fs.iter().map(|f| memo[f]).collect());
         }
         let mut out = Vec::new();
         for i in 0..fs.len() {

@@ -2,6 +2,7 @@
 //! [`Tree`](crate::mechanics::tree::Tree) and returns any potential energy it stores.
 
 pub mod body_torque;
+pub mod dahl;
 pub mod damper;
 pub mod joint_torque;
 pub mod spring;

@@ -10,8 +10,9 @@ use super::spatial::{Inertia6, Sv};
 use super::tree::Tree;
 use crate::expr::{Graph, Id};
 
-/// The accelerations of the free coordinates, in free-coordinate order.
-pub fn aba(g: &mut Graph, tree: &Tree) -> Vec<Id> {
+/// The accelerations of the free coordinates, in free-coordinate order, and the spatial
+/// acceleration of every link in its own axes.
+pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
     let n = tree.links.len();
     let kin = tree.kinematics(g);
 
@@ -91,5 +92,5 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> Vec<Id> {
         };
         acc.push(a);
     }
-    qdd
+    (qdd, acc)
 }
