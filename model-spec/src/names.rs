@@ -1,10 +1,11 @@
 //! Views of a spec for the code generator: the coordinates in tree order with their motion,
-//! what each name in a formula refers to, body and parent indices, axis directions.
+//! the speeds and the state order, what each name in a formula refers to, body and parent
+//! indices, axis directions.
 //!
 //! These read the spec as written; on a spec that passed [`crate::validate`] they are complete
 //! and unambiguous (every name declared once, parents before children).
 
-use crate::types::{Axis, Coordinate, Joint, JointKind, Prescribed, Scalar, Spec};
+use crate::types::{Axis, Coordinate, DahlForm, Force, Joint, JointKind, Prescribed, Scalar, Spec};
 
 /// The suffix that names a coordinate's rate in formulas: `theta_dot`.
 pub const RATE_SUFFIX: &str = "_dot";
@@ -48,7 +49,7 @@ impl CoordinateInfo<'_> {
 }
 
 /// What a name in a formula refers to. Indices count in declaration order; coordinate indices
-/// count in [`Spec::coordinates`] order.
+/// count in [`Spec::coordinates`] order, speed indices in `speeds`, force indices in `forces`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NameRef {
     /// `g`, the gravity constant of the unit system.
@@ -63,6 +64,11 @@ pub enum NameRef {
     Coordinate(usize),
     /// A coordinate's rate, `<coordinate>_dot`.
     Rate(usize),
+    /// A user-chosen generalized speed, `speeds[i]`.
+    Speed(usize),
+    /// The friction-torque state of the Dahl friction `forces[i]`. Usable in formulas only when
+    /// its form is nonlinear (the linear form has no state).
+    DahlState(usize),
     /// A body (not usable in formulas).
     Body(usize),
     /// An output (not usable in formulas).
@@ -187,7 +193,8 @@ impl Spec {
     }
 
     /// Every declared name with the field that declares it, in file order: parameters,
-    /// inputs, bodies (each followed by its coordinates), outputs.
+    /// inputs, bodies (each followed by its coordinates), Dahl friction states, outputs,
+    /// speeds.
     pub fn declarations(&self) -> Vec<Declaration<'_>> {
         let mut out = Vec::new();
         for (i, p) in self.parameters.iter().enumerate() {
@@ -224,6 +231,15 @@ impl Spec {
                 k += 1;
             }
         }
+        for (i, force) in self.forces.iter().enumerate() {
+            if let Force::Dahl { state, .. } = force {
+                out.push(Declaration {
+                    name: state,
+                    path: format!("forces[{i}].state"),
+                    what: NameRef::DahlState(i),
+                });
+            }
+        }
         for (i, output) in self.outputs.iter().enumerate() {
             out.push(Declaration {
                 name: &output.name,
@@ -231,11 +247,84 @@ impl Spec {
                 what: NameRef::Output(i),
             });
         }
+        for (i, speed) in self.speeds.iter().enumerate() {
+            out.push(Declaration {
+                name: &speed.name,
+                path: format!("speeds[{i}].name"),
+                what: NameRef::Speed(i),
+            });
+        }
         out
     }
 
+    /// Whether `forces[i]` is a Dahl friction of the nonlinear form (one with a state).
+    pub fn is_nonlinear_dahl(&self, i: usize) -> bool {
+        matches!(
+            self.forces.get(i),
+            Some(Force::Dahl {
+                form: DahlForm::Nonlinear,
+                ..
+            })
+        )
+    }
+
+    /// The names of the generalized speeds, in order: the `speeds` when given, else the rates
+    /// `<coordinate>_dot` of the free coordinates in tree order.
+    pub fn speed_names(&self) -> Vec<String> {
+        if self.speeds.is_empty() {
+            self.coordinates()
+                .iter()
+                .filter(|c| c.motion == Motion::Free)
+                .map(CoordinateInfo::rate_name)
+                .collect()
+        } else {
+            self.speeds.iter().map(|s| s.name.clone()).collect()
+        }
+    }
+
+    /// The auxiliary states, in force order, each with the index in `forces` of the force that
+    /// declares it: the `state` of every nonlinear Dahl friction.
+    pub fn auxiliary_states(&self) -> Vec<(usize, &str)> {
+        self.forces
+            .iter()
+            .enumerate()
+            .filter_map(|(i, force)| match force {
+                Force::Dahl {
+                    state,
+                    form: DahlForm::Nonlinear,
+                    ..
+                } => Some((i, state.as_str())),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The state names in the default order: the free coordinates in tree order, then the
+    /// speeds ([`Spec::speed_names`]), then the auxiliary states.
+    pub fn default_state_order(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .coordinates()
+            .iter()
+            .filter(|c| c.motion == Motion::Free)
+            .map(|c| c.name.to_string())
+            .collect();
+        out.extend(self.speed_names());
+        out.extend(self.auxiliary_states().iter().map(|(_, s)| s.to_string()));
+        out
+    }
+
+    /// The state vector's names in order: `states` when given, else
+    /// [`Spec::default_state_order`]. (On a valid spec the two hold the same names.)
+    pub fn state_names(&self) -> Vec<String> {
+        match &self.states {
+            Some(states) => states.clone(),
+            None => self.default_state_order(),
+        }
+    }
+
     /// What `name` refers to in a formula: `t`, `g`, a declared name (the first, should it be
-    /// declared twice) or a coordinate rate `<coordinate>_dot`.
+    /// declared twice: a parameter, input, coordinate, speed, Dahl state, body or output) or a
+    /// coordinate rate `<coordinate>_dot`.
     pub fn lookup_name(&self, name: &str) -> Option<NameRef> {
         match name {
             "t" => return Some(NameRef::Time),

@@ -1,5 +1,6 @@
-//! Feeds truncated and mutated shipped specs, and mutated formulas, to the loader, validator and
-//! formula parser: every input must give a value or an error, never a panic.
+//! Feeds truncated and mutated specs (the shipped ones, and one with speeds, a state order and
+//! Dahl friction), and mutated formulas, to the loader, validator and formula parser: every
+//! input must give a value or an error, never a panic.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::Path;
@@ -86,6 +87,11 @@ fn interesting_value(rng: &mut Rng) -> Value {
         "fixed",
         "gimbal",
         "universal",
+        "linear",
+        "nonlinear",
+        "w_p1",
+        "az",
+        "payload",
     ];
     match rng.below(6) {
         0 => Value::from(*rng.pick(&texts)),
@@ -99,7 +105,8 @@ fn interesting_value(rng: &mut Rng) -> Value {
     }
 }
 
-fn shipped_specs() -> Vec<(String, String)> {
+/// The shipped specs and the test spec that uses speeds, a state order and Dahl friction.
+fn fuzzed_specs() -> Vec<(String, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
     let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
         .unwrap()
@@ -114,6 +121,10 @@ fn shipped_specs() -> Vec<(String, String)> {
         .collect();
     out.sort();
     assert!(out.len() >= 5);
+    out.push((
+        "tests/data/instrument_rates.json".to_string(),
+        include_str!("data/instrument_rates.json").to_string(),
+    ));
     out
 }
 
@@ -126,6 +137,18 @@ fn load_without_panic(text: &str, what: &str) {
             assert!(values.iter().all(|(_, v)| v.is_finite()));
             for c in spec.coordinates() {
                 let _ = spec.lookup_name(&c.rate_name());
+            }
+            let states = spec.state_names();
+            let mut sorted = states.clone();
+            sorted.sort();
+            let mut default = spec.default_state_order();
+            default.sort();
+            assert_eq!(sorted, default, "a valid spec's states are a permutation");
+            for name in spec.speed_names() {
+                assert!(spec.lookup_name(&name).is_some(), "speed {name} resolves");
+            }
+            for (_, name) in spec.auxiliary_states() {
+                assert!(spec.lookup_name(name).is_some(), "state {name} resolves");
             }
             serde_json::to_string(&spec).expect("a spec serializes");
         }
@@ -185,7 +208,7 @@ fn pointers(value: &Value, here: String, out: &mut Vec<String>) {
 
 #[test]
 fn truncated_specs_never_panic() {
-    for (file, text) in shipped_specs() {
+    for (file, text) in fuzzed_specs() {
         for end in (0..text.len()).step_by(7) {
             if let Some(prefix) = text.get(..end) {
                 load_without_panic(prefix, &format!("{file} cut at byte {end}"));
@@ -197,7 +220,7 @@ fn truncated_specs_never_panic() {
 #[test]
 fn byte_mutated_specs_never_panic() {
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
-    for (file, text) in shipped_specs() {
+    for (file, text) in fuzzed_specs() {
         for round in 0..1000 {
             let mut bytes = text.clone().into_bytes();
             for _ in 0..1 + rng.below(3) {
@@ -231,7 +254,7 @@ fn byte_mutated_specs_never_panic() {
 #[test]
 fn structurally_mutated_specs_never_panic() {
     let mut rng = Rng(0xdead_beef_cafe_f00d);
-    for (file, text) in shipped_specs() {
+    for (file, text) in fuzzed_specs() {
         let original: Value = serde_json::from_str(&text).unwrap();
         let mut all = Vec::new();
         pointers(&original, String::new(), &mut all);
@@ -255,7 +278,7 @@ fn structurally_mutated_specs_never_panic() {
 fn mutated_formulas_never_panic() {
     let mut rng = Rng(0x1234_5678_9abc_def1);
     let mut formulas = Vec::new();
-    for (_, text) in shipped_specs() {
+    for (_, text) in fuzzed_specs() {
         strings(&serde_json::from_str(&text).unwrap(), &mut formulas);
     }
     formulas

@@ -243,3 +243,12 @@ fn shipped_models_serialize_back_to_the_same_spec() {
         assert_eq!(spec, again, "{}", path.display());
     }
 }
+
+#[test]
+fn speeds_state_order_and_dahl_serialize_back_to_the_same_spec() {
+    let text = include_str!("data/instrument_rates.json");
+    let spec = from_str(text, "instrument_rates.json").unwrap_or_else(|e| panic!("{e}"));
+    let again = serde_json::to_string_pretty(&spec).unwrap();
+    let reread = from_str(&again, "roundtrip.json").unwrap_or_else(|e| panic!("{e}\n{again}"));
+    assert_eq!(spec, reread);
+}

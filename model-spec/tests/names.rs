@@ -1,5 +1,5 @@
 //! The spec views the code generator uses: coordinates in tree order with their motion, name
-//! lookup, declarations, parents, axis directions.
+//! lookup, declarations, speeds and the state order, parents, axis directions.
 
 use gimbalgen_spec::{Axis, Motion, NameRef, Spec, from_str};
 
@@ -120,4 +120,60 @@ fn joint_axes_and_coordinates_pair_up() {
         );
     }
     assert!(spec.bodies[2].joint.axes().is_empty());
+}
+
+/// A gondola with an instrument whose rate gyro measures two of the speeds, and Dahl friction
+/// in both forms.
+fn instrument() -> Spec {
+    let text = include_str!("data/instrument_rates.json");
+    from_str(text, "instrument_rates.json").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn declarations_include_dahl_states_and_speeds() {
+    let spec = instrument();
+    let declared: Vec<(&str, String, NameRef)> = spec
+        .declarations()
+        .into_iter()
+        .map(|d| (d.name, d.path, d.what))
+        .collect();
+    let tail: Vec<(&str, &str, NameRef)> = declared[8..]
+        .iter()
+        .map(|(n, p, w)| (*n, p.as_str(), *w))
+        .collect();
+    assert_eq!(
+        tail,
+        [
+            ("T_az", "forces[0].state", NameRef::DahlState(0)),
+            ("T_el", "forces[1].state", NameRef::DahlState(1)),
+            ("gyro_x", "outputs[0].name", NameRef::Output(0)),
+            ("bearing", "outputs[1].name", NameRef::Output(1)),
+            ("w_az", "speeds[0].name", NameRef::Speed(0)),
+            ("w_p1", "speeds[1].name", NameRef::Speed(1)),
+            ("w_p2", "speeds[2].name", NameRef::Speed(2)),
+        ]
+    );
+}
+
+#[test]
+fn state_order_is_the_given_one_and_only_nonlinear_dahl_has_a_state() {
+    let spec = instrument();
+    assert!(spec.is_nonlinear_dahl(0));
+    assert!(!spec.is_nonlinear_dahl(1));
+    assert!(!spec.is_nonlinear_dahl(2));
+    assert!(!spec.is_nonlinear_dahl(7));
+    assert_eq!(spec.auxiliary_states(), [(0, "T_az")]);
+    assert_eq!(spec.speed_names(), ["w_az", "w_p1", "w_p2"]);
+    assert_eq!(
+        spec.state_names(),
+        ["w_az", "w_p1", "w_p2", "az", "el", "roll", "T_az"]
+    );
+    assert_eq!(
+        spec.default_state_order(),
+        ["az", "el", "roll", "w_az", "w_p1", "w_p2", "T_az"]
+    );
+    assert_eq!(spec.lookup_name("w_p2"), Some(NameRef::Speed(2)));
+    assert_eq!(spec.lookup_name("T_el"), Some(NameRef::DahlState(1)));
+    assert_eq!(spec.lookup_name("roll_dot"), Some(NameRef::Rate(2)));
+    assert_eq!(spec.lookup_name("w_p1_dot"), None);
 }

@@ -37,6 +37,8 @@ fn schema_describes_every_top_level_field() {
         "bodies",
         "forces",
         "outputs",
+        "speeds",
+        "states",
     ] {
         assert!(properties.contains_key(field), "schema lacks `{field}`");
     }

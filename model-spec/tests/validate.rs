@@ -1,7 +1,10 @@
 //! One test per validation rule: a spec breaking it is rejected, and the message names the
 //! field path and says what is wrong.
 
-use gimbalgen_spec::{Axis, Scalar, SpecError, from_str, parameter_values, validate};
+use gimbalgen_spec::{
+    Axis, BodyRate, DahlForm, Force, NameRef, Scalar, SpecError, from_str, parameter_values,
+    validate,
+};
 use serde_json::{Value, json};
 
 /// A valid spec that uses every feature, for the tests to break one rule at a time.
@@ -59,9 +62,21 @@ fn base() -> Value {
             { "type": "damper", "coordinate": "q2", "coefficient": 0.2 },
             { "type": "actuator", "coordinate": "q5", "torque": "u" },
             { "type": "generalized_force", "coordinate": "q6", "value": "-0.1 * q6_dot" },
-            { "type": "body_torque", "body": "head", "torque": ["0", "0", "sin(t)"], "reaction": "fork" }
+            { "type": "body_torque", "body": "head", "torque": ["0", "0", "sin(t)"], "reaction": "fork" },
+            { "type": "dahl", "coordinate": "q5", "state": "T_f", "stiffness": "k", "breakaway": 0.5, "initial": 0.1 },
+            { "type": "dahl", "coordinate": "q2", "state": "T_lin", "stiffness": 2, "breakaway": "l", "form": "linear" }
         ],
-        "outputs": [{ "name": "y1", "value": "q1 + q5_dot" }]
+        "outputs": [
+            { "name": "y1", "value": "q1 + q5_dot" },
+            { "name": "y2", "value": "w_y + T_f - 0.1 * w_arm" }
+        ],
+        "speeds": [
+            { "name": "w_arm", "rate_of": "q1" },
+            { "name": "w_y", "body_rate": { "body": "head", "axis": "y" } },
+            { "name": "w_fork", "rate_of": "q2" },
+            { "name": "w_n", "body_rate": { "body": "head", "axis": [0.6, 0, 0.8] }, "unit": "rad/s" }
+        ],
+        "states": ["q1", "w_arm", "q2", "w_fork", "q5", "q6", "w_y", "w_n", "T_f"]
     })
 }
 
@@ -645,5 +660,481 @@ fn parameter_values_reports_bad_parameters() {
         err.to_string()
             .starts_with("parameters[1].value: unknown name `mm`"),
         "{err}"
+    );
+}
+
+#[test]
+fn spec_with_speeds_state_order_and_dahl_friction_loads() {
+    let spec = from_str(&base().to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(spec.speeds[0].rate_of.as_deref(), Some("q1"));
+    assert_eq!(
+        spec.speeds[1].body_rate,
+        Some(BodyRate {
+            body: "head".into(),
+            axis: Axis::Named("y".into())
+        })
+    );
+    assert_eq!(spec.speeds[3].unit, "rad/s");
+    assert_eq!(
+        spec.speed_names(),
+        ["w_arm", "w_y", "w_fork", "w_n"].map(String::from)
+    );
+    // The given order, and the default one: free coordinates, speeds, Dahl states.
+    assert_eq!(
+        spec.state_names(),
+        [
+            "q1", "w_arm", "q2", "w_fork", "q5", "q6", "w_y", "w_n", "T_f"
+        ]
+        .map(String::from)
+    );
+    assert_eq!(
+        spec.default_state_order(),
+        [
+            "q1", "q2", "q5", "q6", "w_arm", "w_y", "w_fork", "w_n", "T_f"
+        ]
+        .map(String::from)
+    );
+    // Only the nonlinear Dahl friction has a state.
+    assert_eq!(spec.auxiliary_states(), [(5, "T_f")]);
+    let Force::Dahl {
+        exponent,
+        form,
+        initial,
+        ..
+    } = &spec.forces[5]
+    else {
+        panic!("forces[5] is a Dahl friction")
+    };
+    assert_eq!(
+        (exponent, *form, *initial),
+        (&Scalar::Number(2.0), DahlForm::Nonlinear, Some(0.1))
+    );
+    assert!(matches!(
+        spec.forces[6],
+        Force::Dahl {
+            form: DahlForm::Linear,
+            ..
+        }
+    ));
+    assert_eq!(spec.lookup_name("w_fork"), Some(NameRef::Speed(2)));
+    assert_eq!(spec.lookup_name("T_f"), Some(NameRef::DahlState(5)));
+    assert_eq!(spec.lookup_name("T_lin"), Some(NameRef::DahlState(6)));
+    // The coordinate rates stay usable in formulas alongside the speeds.
+    assert_eq!(spec.lookup_name("q5_dot"), Some(NameRef::Rate(4)));
+}
+
+#[test]
+fn without_speeds_the_speeds_are_the_free_coordinate_rates() {
+    let spec = with(&[
+        ("/speeds", json!([])),
+        (
+            "/states",
+            json!([
+                "T_f", "q6_dot", "q5_dot", "q2_dot", "q1_dot", "q6", "q5", "q2", "q1"
+            ]),
+        ),
+        ("/outputs/1/value", json!("q6_dot + T_f")),
+    ]);
+    let spec = from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        spec.speed_names(),
+        ["q1_dot", "q2_dot", "q5_dot", "q6_dot"].map(String::from)
+    );
+    assert_eq!(spec.state_names()[..2], ["T_f", "q6_dot"].map(String::from));
+    // Without `states` the order is the default.
+    let spec = with(&[("/speeds", json!([])), ("/outputs/1/value", json!("T_f"))]);
+    let mut spec: gimbalgen_spec::Spec = serde_json::from_value(spec).unwrap();
+    spec.states = None;
+    validate(&spec, "test.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        spec.state_names(),
+        [
+            "q1", "q2", "q5", "q6", "q1_dot", "q2_dot", "q5_dot", "q6_dot", "T_f"
+        ]
+        .map(String::from)
+    );
+}
+
+#[test]
+fn speeds_must_be_one_per_free_coordinate() {
+    let three = json!([
+        { "name": "w_arm", "rate_of": "q1" },
+        { "name": "w_y", "body_rate": { "body": "head", "axis": "y" } },
+        { "name": "w_fork", "rate_of": "q2" }
+    ]);
+    rejected(
+        &with(&[("/speeds", three)]),
+        "speeds",
+        &[
+            "3 speeds given",
+            "4 free coordinates (`q1`, `q2`, `q5`, `q6`)",
+            "exactly one speed per free coordinate",
+            "omit `speeds`",
+        ],
+    );
+    let mut five = base()["speeds"].clone();
+    five.as_array_mut()
+        .unwrap()
+        .push(json!({ "name": "w_x", "body_rate": { "body": "head", "axis": "x" } }));
+    rejected(
+        &with(&[("/speeds", five)]),
+        "speeds",
+        &["5 speeds given", "4 free coordinates"],
+    );
+}
+
+#[test]
+fn speed_gives_exactly_one_of_rate_of_and_body_rate() {
+    rejected(
+        &with(&[("/speeds/0", json!({ "name": "w_arm" }))]),
+        "speeds[0]",
+        &["`w_arm` gives neither `rate_of` nor `body_rate`"],
+    );
+    rejected(
+        &with(&[("/speeds/0/body_rate", json!({ "body": "arm", "axis": "z" }))]),
+        "speeds[0]",
+        &["gives both `rate_of` and `body_rate`", "remove the other"],
+    );
+}
+
+#[test]
+fn rate_of_names_a_free_coordinate() {
+    rejected(
+        &with(&[("/speeds/0/rate_of", json!("qq1"))]),
+        "speeds[0].rate_of",
+        &["unknown coordinate `qq1`", "did you mean `q1`?"],
+    );
+    rejected(
+        &with(&[("/speeds/0/rate_of", json!("q3"))]),
+        "speeds[0].rate_of",
+        &["`q3` is locked", "names a free coordinate"],
+    );
+    rejected(
+        &with(&[("/speeds/0/rate_of", json!("q4"))]),
+        "speeds[0].rate_of",
+        &["`q4` is prescribed"],
+    );
+    rejected(
+        &with(&[("/speeds/0/rate_of", json!("arm"))]),
+        "speeds[0].rate_of",
+        &["`arm` is a body", "\"body_rate\": { \"body\": \"arm\""],
+    );
+    rejected(
+        &with(&[("/speeds/0/rate_of", json!("q1_dot"))]),
+        "speeds[0].rate_of",
+        &["the rate of `q1`", "the coordinate itself: \"q1\""],
+    );
+}
+
+#[test]
+fn each_coordinate_rate_is_a_speed_at_most_once() {
+    rejected(
+        &with(&[("/speeds/2/rate_of", json!("q1"))]),
+        "speeds[2].rate_of",
+        &["already speeds[0] (`w_arm`)", "at most once"],
+    );
+}
+
+#[test]
+fn body_rate_names_a_body_a_free_coordinate_turns() {
+    rejected(
+        &with(&[("/speeds/1/body_rate/body", json!("base"))]),
+        "speeds[1].body_rate.body",
+        &["the base does not turn", "name a body"],
+    );
+    rejected(
+        &with(&[("/speeds/1/body_rate/body", json!("hed"))]),
+        "speeds[1].body_rate.body",
+        &["unknown body `hed`", "did you mean `head`?"],
+    );
+    // With q1 locked no free coordinate turns the arm.
+    let spec = with(&[
+        (
+            "/bodies/0/joint/coordinate",
+            json!({ "name": "q1", "locked": 0 }),
+        ),
+        ("/speeds/1/body_rate/body", json!("arm")),
+    ]);
+    rejected(
+        &spec,
+        "speeds[1].body_rate.body",
+        &[
+            "no free coordinate turns `arm`",
+            "fixed, locked or prescribed",
+        ],
+    );
+}
+
+#[test]
+fn body_rate_axis_is_a_valid_axis() {
+    rejected(
+        &with(&[("/speeds/1/body_rate/axis", json!("Y"))]),
+        "speeds[1].body_rate.axis",
+        &["unknown axis \"Y\"", "did you mean `y`?"],
+    );
+    rejected(
+        &with(&[("/speeds/1/body_rate/axis", json!([0, 0, 0]))]),
+        "speeds[1].body_rate.axis",
+        &["zero-length axis"],
+    );
+}
+
+#[test]
+fn body_rate_components_of_one_body_are_independent() {
+    rejected(
+        &with(&[("/speeds/3/body_rate/axis", json!([0, -2, 0]))]),
+        "speeds[3].body_rate.axis",
+        &[
+            "parallel to that of speeds[1] (`w_y`)",
+            "would not determine",
+        ],
+    );
+    let head = |axis: Value| json!({ "body": "head", "axis": axis });
+    let spec = with(&[
+        (
+            "/speeds/2",
+            json!({ "name": "w_fork", "body_rate": head(json!([1, 1, 0])) }),
+        ),
+        ("/speeds/3/body_rate", head(json!("x"))),
+    ]);
+    rejected(
+        &spec,
+        "speeds[3].body_rate.axis",
+        &["in the plane of the axes of speeds[1] (`w_y`) and speeds[2] (`w_fork`)"],
+    );
+    let spec = with(&[
+        (
+            "/speeds/0",
+            json!({ "name": "w_arm", "body_rate": head(json!("x")) }),
+        ),
+        (
+            "/speeds/2",
+            json!({ "name": "w_fork", "body_rate": head(json!("z")) }),
+        ),
+        ("/speeds/3/body_rate", head(json!([1, 1, 1]))),
+    ]);
+    rejected(
+        &spec,
+        "speeds[3].body_rate.axis",
+        &[
+            "`head` already has three rate speeds",
+            "only three components",
+        ],
+    );
+}
+
+#[test]
+fn speed_and_dahl_state_names_are_declarations() {
+    rejected(
+        &with(&[("/speeds/0/name", json!("k"))]),
+        "speeds[0].name",
+        &["duplicate name `k`", "parameters[2].name"],
+    );
+    rejected(
+        &with(&[("/speeds/0/name", json!("t"))]),
+        "speeds[0].name",
+        &["reserved"],
+    );
+    rejected(
+        &with(&[("/speeds/0/name", json!("q1_dot"))]),
+        "speeds[0].name",
+        &["rate of coordinate `q1`"],
+    );
+    rejected(
+        &with(&[("/forces/6/state", json!("T_f"))]),
+        "forces[6].state",
+        &["duplicate name `T_f`", "forces[5].state"],
+    );
+    rejected(
+        &with(&[("/forces/5/state", json!("q5_dot"))]),
+        "forces[5].state",
+        &["rate of coordinate `q5`"],
+    );
+    rejected(
+        &with(&[("/speeds/1/name", json!("T_f"))]),
+        "speeds[1].name",
+        &["duplicate name `T_f`", "forces[5].state"],
+    );
+}
+
+#[test]
+fn speeds_and_nonlinear_dahl_states_are_usable_only_with_the_state() {
+    let spec = with(&[("/forces/2/torque", json!("u - 0.1 * w_fork - T_f"))]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+    rejected(
+        &with(&[("/bodies/0/mass", json!("w_arm"))]),
+        "bodies[0].mass",
+        &["`w_arm`", "a speed (speeds[0].name)"],
+    );
+    rejected(
+        &with(&[(
+            "/bodies/2/joint/coordinates/0/prescribed/rate",
+            json!("T_f"),
+        )]),
+        "bodies[2].joint.coordinates[0].prescribed.rate",
+        &[
+            "a Dahl friction state (forces[5].state)",
+            "prescribed motion",
+        ],
+    );
+    rejected(
+        &with(&[("/outputs/1/value", json!("w_ar"))]),
+        "outputs[1].value",
+        &["unknown name `w_ar`", "did you mean `w_arm`?"],
+    );
+}
+
+#[test]
+fn linear_dahl_state_is_not_usable_in_formulas() {
+    rejected(
+        &with(&[("/outputs/1/value", json!("2 * T_lin"))]),
+        "outputs[1].value",
+        &[
+            "state of a linear Dahl friction (forces[6].state)",
+            "no state",
+            "`stiffness * <coordinate>`",
+        ],
+    );
+}
+
+#[test]
+fn states_must_list_every_state() {
+    let spec = with(&[(
+        "/states",
+        json!(["q1", "w_arm", "q2", "w_fork", "q5", "w_y", "w_n"]),
+    )]);
+    rejected(
+        &spec,
+        "states",
+        &[
+            "missing states `q6`, `T_f`",
+            "lists every state once",
+            "`q1`, `q2`, `q5`, `q6`, `w_arm`, `w_y`, `w_fork`, `w_n`, `T_f`",
+        ],
+    );
+}
+
+#[test]
+fn states_names_each_state_once() {
+    let spec = with(&[("/states/8", json!("w_arm"))]);
+    rejected(
+        &spec,
+        "states[8]",
+        &["`w_arm` is listed twice (also states[1])"],
+    );
+    rejected(&spec, "states", &["missing state `T_f`"]);
+}
+
+#[test]
+fn unknown_state_suggests_one() {
+    rejected(
+        &with(&[("/states/1", json!("w_amr"))]),
+        "states[1]",
+        &[
+            "unknown state `w_amr`",
+            "did you mean `w_arm`?",
+            "the states are",
+        ],
+    );
+}
+
+#[test]
+fn states_rejects_names_that_are_not_states() {
+    for (name, why) in [
+        ("q3", "`q3` is a locked coordinate, not a state"),
+        ("q4", "`q4` is a prescribed coordinate"),
+        (
+            "q1_dot",
+            "the model gives `speeds`, so the speeds are `w_arm`, `w_y`",
+        ),
+        ("q4_dot", "the rate of `q4`, which is not free"),
+        (
+            "T_lin",
+            "linear Dahl friction forces[6], which has no state",
+        ),
+        ("m", "`m` is a parameter, not a state"),
+        ("arm", "`arm` is a body, not a state"),
+    ] {
+        rejected(&with(&[("/states/8", json!(name))]), "states[8]", &[why]);
+    }
+    // Without `speeds` the rates are the speeds, and the speed names are gone.
+    let spec = with(&[("/speeds", json!([])), ("/outputs/1/value", json!("T_f"))]);
+    rejected(&spec, "states[1]", &["unknown state `w_arm`"]);
+    rejected(&spec, "states", &["missing states `q1_dot`"]);
+}
+
+#[test]
+fn dahl_friction_acts_on_a_free_coordinate() {
+    rejected(
+        &with(&[("/forces/5/coordinate", json!("q3"))]),
+        "forces[5].coordinate",
+        &["Dahl friction on `q3` has no effect", "locked"],
+    );
+    rejected(
+        &with(&[("/forces/5/coordinate", json!("q55"))]),
+        "forces[5].coordinate",
+        &["unknown coordinate `q55`", "did you mean `q5`?"],
+    );
+}
+
+#[test]
+fn dahl_stiffness_and_breakaway_are_positive() {
+    rejected(
+        &with(&[("/forces/5/stiffness", json!("-k"))]),
+        "forces[5].stiffness",
+        &["rest stiffness", "> 0", "got -3"],
+    );
+    rejected(
+        &with(&[("/forces/5/breakaway", json!(0))]),
+        "forces[5].breakaway",
+        &["breakaway torque", "> 0", "got 0"],
+    );
+    rejected(
+        &with(&[("/forces/6/breakaway", json!("m - l"))]),
+        "forces[6].breakaway",
+        &["got -1"],
+    );
+}
+
+#[test]
+fn dahl_exponent_is_at_least_one() {
+    rejected(
+        &with(&[("/forces/5/exponent", json!("0.5 * m"))]),
+        "forces[5].exponent",
+        &["shape exponent must be >= 1", "got 0.5"],
+    );
+    let spec = with(&[("/forces/5/exponent", json!(1))]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn dahl_initial_torque_is_inside_the_breakaway_band() {
+    rejected(
+        &with(&[("/forces/5/initial", json!(0.5))]),
+        "forces[5].initial",
+        &["0.5 is outside the breakaway band", "< breakaway = 0.5"],
+    );
+    rejected(
+        &with(&[("/forces/5/initial", json!(-0.7))]),
+        "forces[5].initial",
+        &["-0.7 is outside"],
+    );
+    let spec = with(&[("/forces/5/initial", json!(-0.49))]);
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+    let mut spec: gimbalgen_spec::Spec = serde_json::from_value(base()).unwrap();
+    if let Force::Dahl { initial, .. } = &mut spec.forces[5] {
+        *initial = Some(f64::NAN);
+    }
+    let err = validate(&spec, "test.json").unwrap_err();
+    assert!(err.has_path("forces[5].initial"), "{err}");
+    assert!(err.to_string().contains("not a finite number"), "{err}");
+}
+
+#[test]
+fn dahl_initial_torque_applies_only_to_the_nonlinear_form() {
+    rejected(
+        &with(&[("/forces/6/initial", json!(0.1))]),
+        "forces[6].initial",
+        &["only to the nonlinear form", "remove `initial`"],
     );
 }

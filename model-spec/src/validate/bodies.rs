@@ -158,8 +158,8 @@ impl Checker<'_> {
         }
     }
 
-    /// One axis; its unit direction when valid.
-    fn axis(&mut self, path: &str, axis: &Axis) -> Option<[f64; 3]> {
+    /// One axis (of a joint, or of a body-rate speed); its unit direction when valid.
+    pub(super) fn axis(&mut self, path: &str, axis: &Axis) -> Option<[f64; 3]> {
         let direction = axis.direction();
         if direction.is_some() {
             return direction;

@@ -1,10 +1,11 @@
-//! Force elements (on a free coordinate, or a torque on a body) and outputs.
+//! Force elements (on a free coordinate, or a torque on a body), the numbers of a Dahl
+//! friction, and outputs.
 
-use super::Checker;
 use super::formulas::Scope;
+use super::{Checker, short};
 use crate::names::{Motion, NameRef};
 use crate::suggest::did_you_mean;
-use crate::types::{Force, Scalar};
+use crate::types::{DahlForm, Force, Scalar};
 
 impl Checker<'_> {
     /// `forces[i]`: what each acts on, and its formulas.
@@ -34,16 +35,14 @@ impl Checker<'_> {
                     stiffness,
                     breakaway,
                     exponent,
+                    form,
+                    initial,
                     ..
-                } => (
-                    "Dahl friction",
-                    coordinate,
-                    vec![
-                        ("stiffness", stiffness),
-                        ("breakaway", breakaway),
-                        ("exponent", exponent),
-                    ],
-                ),
+                } => {
+                    self.force_coordinate(&path("coordinate"), "Dahl friction", coordinate);
+                    self.dahl(i, [stiffness, breakaway, exponent], *form, *initial);
+                    continue;
+                }
                 Force::GeneralizedForce { coordinate, value } => {
                     ("a generalized force", coordinate, vec![("value", value)])
                 }
@@ -67,8 +66,82 @@ impl Checker<'_> {
         }
     }
 
-    /// The coordinate a spring, damper, actuator or generalized force acts on: it exists and
-    /// is free.
+    /// `forces[i]`, a Dahl friction: its formulas, and at the default parameter values a
+    /// positive rest stiffness and breakaway torque, an exponent of at least 1, and an initial
+    /// friction torque (nonlinear form only) strictly inside the breakaway band.
+    fn dahl(&mut self, i: usize, numbers: [&Scalar; 3], form: DahlForm, initial: Option<f64>) {
+        let path = |field: &str| format!("forces[{i}].{field}");
+        let [stiffness, breakaway, exponent] = numbers;
+        let sigma = self.value(stiffness, &path("stiffness"), Scope::State);
+        let tc = self.value(breakaway, &path("breakaway"), Scope::State);
+        let n = self.value(exponent, &path("exponent"), Scope::State);
+        if let Some(sigma) = sigma
+            && sigma <= 0.0
+        {
+            self.report(
+                path("stiffness"),
+                format!(
+                    "the rest stiffness of a Dahl friction must be > 0 at the default parameter \
+                     values, got {}: it is the slope dT/dq of the friction torque at rest",
+                    short(sigma)
+                ),
+            );
+        }
+        if let Some(tc) = tc
+            && tc <= 0.0
+        {
+            self.report(
+                path("breakaway"),
+                format!(
+                    "the breakaway torque of a Dahl friction must be > 0 at the default \
+                     parameter values, got {}: it is the Coulomb torque the friction approaches \
+                     in steady sliding",
+                    short(tc)
+                ),
+            );
+        }
+        if let Some(n) = n
+            && n < 1.0
+        {
+            self.report(
+                path("exponent"),
+                format!(
+                    "the Dahl shape exponent must be >= 1 at the default parameter values, got \
+                     {}: below 1 the friction's rate is not differentiable at the breakaway \
+                     torque (use 1, or 2 for the square law)",
+                    short(n)
+                ),
+            );
+        }
+        let Some(t0) = initial else { return };
+        if !t0.is_finite() {
+            self.report(path("initial"), format!("{t0} is not a finite number"));
+        } else if form == DahlForm::Linear {
+            self.report(
+                path("initial"),
+                "`initial` applies only to the nonlinear form: the linear form has no state (its \
+                 friction torque is `stiffness * <coordinate>`); remove `initial` or use \
+                 `\"form\": \"nonlinear\"`",
+            );
+        } else if let Some(tc) = tc
+            && tc > 0.0
+            && t0.abs() >= tc
+        {
+            self.report(
+                path("initial"),
+                format!(
+                    "initial friction torque {} is outside the breakaway band: |initial| must be \
+                     < breakaway = {} (a Dahl friction torque never reaches the breakaway \
+                     torque)",
+                    short(t0),
+                    short(tc)
+                ),
+            );
+        }
+    }
+
+    /// The coordinate a spring, damper, actuator, Dahl friction or generalized force acts on:
+    /// it exists and is free.
     fn force_coordinate(&mut self, path: &str, kind: &str, name: &str) {
         let spec = self.spec;
         let coordinates = spec.coordinates();

@@ -8,7 +8,7 @@ use crate::eval::eval_ast;
 use crate::formula::parse_formula;
 use crate::names::NameRef;
 use crate::suggest::did_you_mean;
-use crate::types::Scalar;
+use crate::types::{Scalar, Spec};
 
 /// Where a formula stands, which decides the names it may use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,13 +20,14 @@ pub(super) enum Scope {
     Constant,
     /// Prescribed motion and base acceleration: parameters, inputs, `t`, `g`.
     Motion,
-    /// Forces and outputs: parameters, inputs, coordinates, rates, `t`, `g`.
+    /// Forces and outputs: parameters, inputs, coordinates, rates, speeds, nonlinear Dahl
+    /// states, `t`, `g`.
     State,
 }
 
 impl Scope {
-    /// Whether a formula here may use a name that refers to `what`.
-    fn allows(self, what: NameRef) -> bool {
+    /// Whether a formula here may use a name that refers to `what` in `spec`.
+    fn allows(self, what: NameRef, spec: &Spec) -> bool {
         match what {
             NameRef::Gravity => true,
             NameRef::Parameter(j) => match self {
@@ -34,7 +35,8 @@ impl Scope {
                 _ => true,
             },
             NameRef::Input(_) | NameRef::Time => matches!(self, Scope::Motion | Scope::State),
-            NameRef::Coordinate(_) | NameRef::Rate(_) => self == Scope::State,
+            NameRef::Coordinate(_) | NameRef::Rate(_) | NameRef::Speed(_) => self == Scope::State,
+            NameRef::DahlState(i) => self == Scope::State && spec.is_nonlinear_dahl(i),
             NameRef::Body(_) | NameRef::Output(_) => false,
         }
     }
@@ -55,7 +57,8 @@ impl Scope {
             }
             Scope::State => {
                 "forces and outputs may use parameters, inputs, coordinates, their rates \
-                 `<coordinate>_dot`, `t`, `g` and `pi`"
+                 `<coordinate>_dot`, speeds, the states of nonlinear Dahl frictions, `t`, `g` \
+                 and `pi`"
             }
         }
     }
@@ -66,8 +69,8 @@ impl Scope {
             Scope::Parameter(_) | Scope::Constant => "declare it in `parameters`",
             Scope::Motion => "declare it in `parameters` or `inputs`",
             Scope::State => {
-                "declare it in `parameters` or `inputs`, or use a coordinate or its rate \
-                 `<coordinate>_dot`"
+                "declare it in `parameters` or `inputs`, or use a coordinate, its rate \
+                 `<coordinate>_dot` or a speed"
             }
         }
     }
@@ -153,38 +156,33 @@ impl Checker<'_> {
             );
             return false;
         };
-        if scope.allows(what) {
+        if scope.allows(what, self.spec) {
             return true;
         }
         let at = declared_at.map(|p| format!(" ({p})")).unwrap_or_default();
-        let is = match what {
-            NameRef::Parameter(_) => {
-                let message = format!(
-                    "formula `{text}` uses `{name}`, which is declared later{at}; {}: move \
-                     `{name}` up",
-                    scope.rule()
-                );
-                self.report(path, message);
-                return false;
-            }
-            NameRef::Input(_) => "an input",
-            NameRef::Time => "time",
-            NameRef::Coordinate(_) => "a coordinate",
-            NameRef::Rate(_) => "a coordinate rate",
-            NameRef::Body(_) => "a body",
-            NameRef::Output(_) => "an output",
-            NameRef::Gravity => "the gravity constant",
+        let message = match what {
+            NameRef::Parameter(_) => format!(
+                "formula `{text}` uses `{name}`, which is declared later{at}; {}: move `{name}` \
+                 up",
+                scope.rule()
+            ),
+            NameRef::DahlState(_) if scope == Scope::State => format!(
+                "formula `{text}` uses `{name}`, which is the state of a linear Dahl friction{at}; \
+                 the linear form has no state (its friction torque is `stiffness * \
+                 <coordinate>`): write that, or make the friction `\"form\": \"nonlinear\"`"
+            ),
+            NameRef::Body(_) | NameRef::Output(_) => format!(
+                "formula `{text}` uses `{name}`, which is {}{at}; formulas cannot use body or \
+                 output names",
+                kind_of(what)
+            ),
+            _ => format!(
+                "formula `{text}` uses `{name}`, which is {}{at}; {}",
+                kind_of(what),
+                scope.rule()
+            ),
         };
-        let rule = match what {
-            NameRef::Body(_) | NameRef::Output(_) => {
-                "formulas cannot use body or output names".to_string()
-            }
-            _ => scope.rule().to_string(),
-        };
-        self.report(
-            path,
-            format!("formula `{text}` uses `{name}`, which is {is}{at}; {rule}"),
-        );
+        self.report(path, message);
         false
     }
 
@@ -192,20 +190,36 @@ impl Checker<'_> {
     fn names_in_scope(&self, scope: Scope) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for d in &self.declarations {
-            if scope.allows(d.what) {
+            if scope.allows(d.what, self.spec) {
                 out.push(d.name.to_string());
             }
             if let NameRef::Coordinate(k) = d.what
-                && scope.allows(NameRef::Rate(k))
+                && scope.allows(NameRef::Rate(k), self.spec)
             {
                 out.push(format!("{}{}", d.name, crate::names::RATE_SUFFIX));
             }
         }
         out.push("g".into());
-        if scope.allows(NameRef::Time) {
+        if scope.allows(NameRef::Time, self.spec) {
             out.push("t".into());
         }
         out
+    }
+}
+
+/// What a name refers to, for messages: "a parameter", "a speed", ...
+pub(super) fn kind_of(what: NameRef) -> &'static str {
+    match what {
+        NameRef::Gravity => "the gravity constant",
+        NameRef::Time => "time",
+        NameRef::Parameter(_) => "a parameter",
+        NameRef::Input(_) => "an input",
+        NameRef::Coordinate(_) => "a coordinate",
+        NameRef::Rate(_) => "a coordinate rate",
+        NameRef::Speed(_) => "a speed",
+        NameRef::DahlState(_) => "a Dahl friction state",
+        NameRef::Body(_) => "a body",
+        NameRef::Output(_) => "an output",
     }
 }
 

@@ -1,5 +1,6 @@
 //! Validation of a parsed spec: names, the body tree, joints, physical admissibility at the
-//! default parameter values, and every formula against the names in scope where it stands.
+//! default parameter values, force elements, speeds and the state order, and every formula
+//! against the names in scope where it stands.
 //! Every problem found is reported, each with its field path and what to do.
 
 mod bodies;
@@ -7,6 +8,8 @@ mod declarations;
 mod forces;
 mod formulas;
 mod inertia;
+mod speeds;
+mod states;
 
 use std::collections::HashMap;
 
@@ -19,7 +22,9 @@ use crate::types::Spec;
 /// Reports every problem found (unknown or duplicate names, a bad body tree, zero or unknown
 /// axes, negative mass, a non-physical inertia tensor, formulas that do not parse, use names
 /// not in scope or divide by a literal zero, contradictory coordinate motions, forces on
-/// unknown or non-free coordinates, ...), each naming its field path.
+/// unknown or non-free coordinates, Dahl friction numbers out of range, speeds that do not
+/// match the free coordinates, a state order that is not a permutation of the states, ...),
+/// each naming its field path.
 pub fn validate(spec: &Spec, file: &str) -> Result<(), SpecError> {
     let mut checker = Checker::new(spec);
     checker.model_name();
@@ -30,6 +35,8 @@ pub fn validate(spec: &Spec, file: &str) -> Result<(), SpecError> {
     checker.bodies();
     checker.forces();
     checker.outputs();
+    checker.speeds();
+    checker.states();
     checker.finish(file)
 }
 
