@@ -1,7 +1,9 @@
 //! The gimbalgen model spec: the JSON format that describes a mechanism (bodies on revolute,
-//! universal and gimbal joints, free, prescribed and locked coordinates, force elements,
-//! gravity, base acceleration, outputs), the parser for its formulas, validation with messages
-//! that name the place and say what to do, and its JSON Schema.
+//! universal and gimbal joints, free, prescribed and locked coordinates, force elements
+//! including Dahl friction with its own state, gravity, base acceleration, user-chosen
+//! generalized speeds such as body rates, the state order, outputs), the parser for its
+//! formulas, validation with messages that name the place and say what to do, and its JSON
+//! Schema.
 //!
 //! The format is documented in `model-spec/README.md`; the shipped models are in
 //! `model-spec/models/`.
