@@ -1,8 +1,9 @@
 //! The balloon report's reference model (`fixtures::balloon_report`) on its own: its linear
 //! algebra against matrices with known eigenvalues and solutions, and the rebuilt listing
-//! model against closed forms — the kinematic rows of eqs. (18)–(20) and (29)–(33), an
-//! independent Lagrangian derivation of the cable-and-gondola double pendulum, the cable's
-//! torsion mode, the rigid modes when the springs are removed, and the absence of damping.
+//! model against truths from outside it — the kinematic rows of eqs. (18)–(20) and
+//! (29)–(33), the frequencies of an independent Lagrangian of the report's system (and, with
+//! the springs removed, of the closed-form double pendulum and cable torsion mode), the
+//! static deflections under constant inputs, and co-rotation during a balloon spin-up.
 //!
 //! Run with `--nocapture` to see the A and B patterns and the eigenvalues.
 
@@ -504,4 +505,237 @@ fn namelist_model_is_undamped_and_its_slowest_pendulum_mode_is_near_sqrt_g_over_
         "gondola mode moved by {}",
         nearest(fast)
     );
+}
+
+/// ω² of every mode of the report's system from its own Lagrangian (no listing involved),
+/// in the coordinates `q = [θ_G1, φ_C2, φ_G2, φ_C3, φ_G3, ψ_1, ψ_2, ψ_3]`: φ_C the cable
+/// angles, φ_G = θ_C + θ_G the gondola's absolute tilts, ψ the instrument's absolute small
+/// rotations in gondola axes (ψ_1 = θ_G1 + θ_P1, ψ_2 = φ_G2 + θ_P2, ψ_3 = φ_G3 + θ_P3).
+/// `T = ½ Σ_planes [m_G (ℓφ̇_C + ρ_G φ̇_G)² + m_P (ℓφ̇_C + ρ_P φ̇_G)²] + ½ ω_Gᵀ I_G ω_G
+///    + ½ ψ̇ᵀ Rᵀ I_P R ψ̇`, with ω_G = (θ̇_G1, φ̇_G2, φ̇_G3) and `R` the coarse-elevation rotation
+/// of Appendix A (`v_P = R v_G`); `V = ½ Σ_planes g'[m_T ℓ φ_C² + m_T ρ_CM φ_G²] + ½ K_G/C θ_G1²
+///    + ½ J_A θ_P1² + ½ J_E θ_P2² + ½ J_R θ_P3²`, g' = g + a_B(LS1).
+fn lagrangian_omega2(p: &ReportParams, ab1: f64) -> Vec<f64> {
+    let (mg, mp, l, g) = (p.mg(), p.mp(), p.lc, p.g + ab1);
+    let mut m = [[0.0; 8]; 8];
+    let mut k = [[0.0; 8]; 8];
+    // The gondola's rotation ω_G = (q0, q2, q4).
+    let g_axes = [0, 2, 4];
+    for (a, &i) in g_axes.iter().enumerate() {
+        for (b, &j) in g_axes.iter().enumerate() {
+            m[i][j] += p.ig[a][b];
+        }
+    }
+    // The two pendulum planes: (cable, gondola) = (1, 2) and (3, 4).
+    for (c, gdl) in [(1, 2), (3, 4)] {
+        m[c][c] += (mg + mp) * l * l;
+        m[c][gdl] += (mg * p.rg + mp * p.rp) * l;
+        m[gdl][c] += (mg * p.rg + mp * p.rp) * l;
+        m[gdl][gdl] += mg * p.rg * p.rg + mp * p.rp * p.rp;
+        k[c][c] += (mg + mp) * g * l;
+        k[gdl][gdl] += (mg * p.rg + mp * p.rp) * g;
+    }
+    // The instrument: Rᵀ I_P R on ψ = (q5, q6, q7).
+    let (c, s) = (p.tce.cos(), p.tce.sin());
+    let r = [[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]];
+    for a in 0..3 {
+        for b in 0..3 {
+            let mut v = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    v += r[i][a] * p.ip[i][j] * r[j][b];
+                }
+            }
+            m[5 + a][5 + b] = v;
+        }
+    }
+    // Cable torsion on θ_G1; pivot springs on ψ_a − (gondola angle a).
+    k[0][0] += p.kgc;
+    for (a, (&gq, j)) in g_axes.iter().zip([p.tfa, p.tfe, p.tfr]).enumerate() {
+        let pq = 5 + a;
+        k[pq][pq] += j;
+        k[gq][gq] += j;
+        k[pq][gq] -= j;
+        k[gq][pq] -= j;
+    }
+    let w = solve(&m, &k).unwrap();
+    eigenvalues(&w).unwrap().iter().map(|e| e.0).collect()
+}
+
+#[test]
+fn full_model_has_the_frequencies_of_the_lagrangian_of_the_reports_assumptions() {
+    // All 16 eigenvalues, with every spring and (in the second set) products of inertia in
+    // both bodies: the listing's Newton–Euler rows against an energy derivation.
+    let products = ReportParams {
+        ip: [
+            [79.0, 20.0, -15.0],
+            [20.0, 1830.0, 30.0],
+            [-15.0, 30.0, 1830.0],
+        ],
+        ig: [
+            [3425.0, 150.0, -80.0],
+            [150.0, 1713.0, 60.0],
+            [-80.0, 60.0, 1713.0],
+        ],
+        ..ReportParams::default()
+    };
+    for p in [ReportParams::default(), products] {
+        for ab1 in [0.0, 3.0, -4.0] {
+            let omega2 = lagrangian_omega2(&p, ab1);
+            assert!(omega2.iter().all(|&w| w > 0.0), "{omega2:?}");
+            let (a, _) = report_state_space(&p, ab1).unwrap();
+            let computed = eigenvalues(&a).unwrap();
+            let expected = oscillators(&omega2, 0);
+            let top = omega2.iter().fold(0.0f64, |s, &w| s.max(w.sqrt()));
+            let err = worst_match(&computed, &expected);
+            assert!(
+                err < 1e-9 * top,
+                "ab1 = {ab1}: off by {err:e}\nlisting {computed:?}\nLagrangian {expected:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_printed_bearing_sign_would_make_the_instrument_unstable() {
+    // Eqs. (43)–(45) print T' = T + J θ; the listing's T' = T − J θ is what the fixture
+    // builds. Flipping J reproduces the printed sign: a negative spring, a real positive root.
+    let printed = ReportParams {
+        tfa: -11.0,
+        tfe: -4.5,
+        tfr: -4.5,
+        ..ReportParams::default()
+    };
+    let (a, _) = report_state_space(&printed, 0.0).unwrap();
+    let computed = eigenvalues(&a).unwrap();
+    let worst = computed.iter().fold(f64::NEG_INFINITY, |s, e| s.max(e.0));
+    // The elevation pivot alone: √(J_E / I_P22) is the growth rate, give or take the gondola.
+    let rate = (4.5f64 / 1830.0).sqrt();
+    assert!(
+        worst > 0.5 * rate,
+        "largest real part {worst} with the printed sign"
+    );
+}
+
+/// Products of inertia in both bodies (positive definite), for tests that must see them.
+fn with_products() -> ReportParams {
+    ReportParams {
+        ip: [
+            [79.0, 20.0, -15.0],
+            [20.0, 1830.0, 30.0],
+            [-15.0, 30.0, 1830.0],
+        ],
+        ig: [
+            [3425.0, 150.0, -80.0],
+            [150.0, 1713.0, 60.0],
+            [-80.0, 60.0, 1713.0],
+        ],
+        ..ReportParams::default()
+    }
+}
+
+/// The state `x` with `A x + B u = 0`.
+fn steady_state(p: &ReportParams, ab1: f64, u: &[f64; N_INPUTS]) -> [f64; N_STATES] {
+    let (a, b) = report_state_space(p, ab1).unwrap();
+    let rhs = mat_vec(&b, u).map(|v| [-v]);
+    solve(&a, &rhs).unwrap().map(|r| r[0])
+}
+
+/// Asserts `got` equals `want` entry by entry, to `tol` relative to the largest entry.
+fn assert_state(got: &[f64; N_STATES], want: &[f64; N_STATES], tol: f64, what: &str) {
+    let scale = want.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    for i in 0..N_STATES {
+        assert!(
+            (got[i] - want[i]).abs() <= tol * scale,
+            "{what}: {} = {:e}, expected {:e}",
+            STATE_NAMES[i],
+            got[i],
+            want[i]
+        );
+    }
+}
+
+#[test]
+fn constant_inputs_give_the_static_deflections_of_gravity_and_the_pivot_springs() {
+    // A constant gimbal torque winds only its own pivot spring (the reaction on the gondola
+    // cancels the spring's); a constant horizontal acceleration of the balloon tilts the whole
+    // system, cable and gondola alike, onto the effective gravity g' = g + a_B(LS1).
+    for p in [ReportParams::default(), with_products()] {
+        for ab1 in [0.0, 3.0] {
+            let g = p.g + ab1;
+            let cases: [(usize, usize, f64); 5] = [
+                (0, 13, 1.0 / p.tfa), // T_A → θ_P1 = T_A / J_A
+                (1, 14, 1.0 / p.tfe), // T_E → θ_P2 = T_E / J_E
+                (2, 15, 1.0 / p.tfr), // T_R → θ_P3 = T_R / J_R
+                (3, 9, 1.0 / g),      // a_B(LS2) → θ_C3 = a_B2 / g'
+                (4, 8, -1.0 / g),     // a_B(LS3) → θ_C2 = −a_B3 / g'
+            ];
+            for (input, state, value) in cases {
+                let mut u = [0.0; N_INPUTS];
+                u[input] = 1.0;
+                let mut want = [0.0; N_STATES];
+                want[state] = value;
+                let got = steady_state(&p, ab1, &u);
+                assert_state(&got, &want, 1e-9, INPUT_NAMES[input]);
+            }
+        }
+    }
+}
+
+#[test]
+fn balloon_spin_up_at_constant_rate_gives_the_co_rotating_deflections() {
+    // Ω_B1 = α t: everything co-rotates with the balloon, x(t) = x0 + t x1, the instrument's
+    // absolute rate growing along the vertical, i_G1 = cos θ_CE i_P1 + sin θ_CE i_P3, and the
+    // springs twisted by just the torques that spin the bodies up:
+    //   instrument: J θ_Pa = −α gₐᵀ I_P g₁ (gₐ the gondola axes in P axes),
+    //   cable:      K_G/C θ_G1 = J_A θ_P1 − α I_G11,
+    //   gondola tilt against the pendulum stiffness W_T ρ_CM:
+    //               W_T ρ_CM θ_G2 = J_E θ_P2 − α I_G21,  W_T ρ_CM θ_G3 = J_R θ_P3 − α I_G31.
+    let alpha = 1e-3;
+    for p in [ReportParams::default(), with_products()] {
+        let (a, b) = report_state_space(&p, 0.0).unwrap();
+        let (c, s) = (p.tce.cos(), p.tce.sin());
+        let axes = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]; // G1, G2, G3 in P axes
+        let quad = |x: &[f64; 3], y: &[f64; 3]| -> f64 {
+            (0..3)
+                .map(|i| (0..3).map(|j| x[i] * p.ip[i][j] * y[j]).sum::<f64>())
+                .sum()
+        };
+        let springs = [p.tfa, p.tfe, p.tfr];
+        let theta_p: [f64; 3] =
+            std::array::from_fn(|k| -alpha * quad(&axes[k], &axes[0]) / springs[k]);
+        let stiff = p.wt() * p.rcm();
+        let mut x0 = [0.0; N_STATES];
+        x0[10] = (p.tfa * theta_p[0] - alpha * p.ig[0][0]) / p.kgc;
+        x0[11] = (p.tfe * theta_p[1] - alpha * p.ig[1][0]) / stiff;
+        x0[12] = (p.tfr * theta_p[2] - alpha * p.ig[2][0]) / stiff;
+        x0[13..16].copy_from_slice(&theta_p);
+        let mut x1 = [0.0; N_STATES];
+        x1[5] = alpha * c;
+        x1[7] = alpha * s;
+        // ẋ = A(x0 + t x1) + B u(t), u = (0,…, α, α t): the constant and the t terms.
+        let mut u0 = [0.0; N_INPUTS];
+        u0[5] = alpha;
+        let mut u1 = [0.0; N_INPUTS];
+        u1[6] = alpha;
+        let constant: [f64; N_STATES] =
+            std::array::from_fn(|i| mat_vec(&a, &x0)[i] + mat_vec(&b, &u0)[i] - x1[i]);
+        let slope: [f64; N_STATES] =
+            std::array::from_fn(|i| mat_vec(&a, &x1)[i] + mat_vec(&b, &u1)[i]);
+        let tol = 1e-12 * alpha;
+        for i in 0..N_STATES {
+            assert!(
+                constant[i].abs() < tol,
+                "{}: constant term {:e}",
+                STATE_NAMES[i],
+                constant[i]
+            );
+            assert!(
+                slope[i].abs() < tol,
+                "{}: t term {:e}",
+                STATE_NAMES[i],
+                slope[i]
+            );
+        }
+    }
 }
