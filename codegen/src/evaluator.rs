@@ -21,6 +21,7 @@ pub struct Evaluator {
     energy: Tape,
     jacobians: Tape,
     output_jacobians: Tape,
+    descriptor: Tape,
 }
 
 /// Scratch memory for evaluator calls: one slot array per function. Make one per thread with
@@ -28,7 +29,7 @@ pub struct Evaluator {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     vars: Vec<f64>,
-    work: [Vec<f64>; 7],
+    work: [Vec<f64>; 8],
     entries: Vec<f64>,
 }
 
@@ -41,6 +42,7 @@ enum Func {
     Energy = 4,
     Jacobians = 5,
     OutputJacobians = 6,
+    Descriptor = 7,
 }
 
 impl Evaluator {
@@ -61,6 +63,7 @@ impl Evaluator {
             energy: Tape::compile(g, &[model.energy]),
             jacobians: Tape::compile(g, &entries(&[&model.jac_a, &model.jac_b])),
             output_jacobians: Tape::compile(g, &entries(&[&model.jac_c, &model.jac_d])),
+            descriptor: Tape::compile(g, &entries(&[&model.desc_m, &model.desc_k, &model.desc_c])),
             model,
         }
     }
@@ -76,7 +79,7 @@ impl Evaluator {
         }
     }
 
-    fn tapes(&self) -> [&Tape; 7] {
+    fn tapes(&self) -> [&Tape; 8] {
         [
             &self.rhs,
             &self.outputs,
@@ -85,6 +88,7 @@ impl Evaluator {
             &self.energy,
             &self.jacobians,
             &self.output_jacobians,
+            &self.descriptor,
         ]
     }
 
@@ -152,7 +156,7 @@ impl Evaluator {
             t,
             x,
             u,
-            [
+            &mut [
                 (&m.jac_a, a, m.layout.states.len()),
                 (&m.jac_b, b, m.layout.inputs.len()),
             ],
@@ -171,15 +175,38 @@ impl Evaluator {
         ws: &mut Workspace,
     ) {
         let m = &self.model;
+        let (ns, ni) = (m.layout.states.len(), m.layout.inputs.len());
         self.dense(
             Func::OutputJacobians,
             t,
             x,
             u,
-            [
-                (&m.jac_c, c, m.layout.states.len()),
-                (&m.jac_d, d, m.layout.inputs.len()),
-            ],
+            &mut [(&m.jac_c, c, ns), (&m.jac_d, d, ni)],
+            ws,
+        );
+    }
+
+    /// The descriptor form `M ẋ = K x + C u` of the linearization: `M`, `K` (row-major
+    /// `n_states²`) and `C` (`n_states × n_inputs`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn descriptor(
+        &self,
+        t: f64,
+        x: &[f64],
+        u: &[f64],
+        m: &mut [f64],
+        k: &mut [f64],
+        c: &mut [f64],
+        ws: &mut Workspace,
+    ) {
+        let d = &self.model;
+        let (ns, ni) = (d.layout.states.len(), d.layout.inputs.len());
+        self.dense(
+            Func::Descriptor,
+            t,
+            x,
+            u,
+            &mut [(&d.desc_m, m, ns), (&d.desc_k, k, ns), (&d.desc_c, c, ni)],
             ws,
         );
     }
@@ -190,7 +217,7 @@ impl Evaluator {
         t: f64,
         x: &[f64],
         u: &[f64],
-        mats: [(&Vec<Entry>, &mut [f64], usize); 2],
+        mats: &mut [(&Vec<Entry>, &mut [f64], usize)],
         ws: &mut Workspace,
     ) {
         let n: usize = mats.iter().map(|m| m.0.len()).sum();
@@ -198,8 +225,9 @@ impl Evaluator {
         vals.resize(n, 0.0);
         self.run(f, t, x, u, &mut vals, ws);
         let mut k = 0;
-        for (entries, out, cols) in mats {
+        for (entries, out, cols) in mats.iter_mut() {
             out.fill(0.0);
+            let cols = *cols;
             for &(i, j, _) in entries.iter() {
                 out[i * cols + j] = vals[k];
                 k += 1;

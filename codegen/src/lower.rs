@@ -365,6 +365,9 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         params,
         initial: states.initial.clone(),
         n_speeds: nf,
+        coordinate_states: states.coordinate.clone(),
+        speed_states: states.speed.clone(),
+        aux_states: states.aux.clone(),
     };
     // Placeholder variables for the free coordinates' rates, past the layout: the derivation
     // replaces them by the rates the generalized speeds give.

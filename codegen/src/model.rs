@@ -50,6 +50,12 @@ pub struct Layout {
     pub initial: Vec<f64>,
     /// Number of generalized speeds (free coordinates).
     pub n_speeds: usize,
+    /// The state index of each free coordinate, in free-coordinate (mass-matrix) order.
+    pub coordinate_states: Vec<usize>,
+    /// The state index of each generalized speed.
+    pub speed_states: Vec<usize>,
+    /// The state index of each auxiliary state (Dahl friction torques).
+    pub aux_states: Vec<usize>,
 }
 
 impl Layout {
@@ -144,6 +150,13 @@ pub struct DerivedModel {
     pub jac_c: Vec<Entry>,
     /// `D = ∂h/∂u`.
     pub jac_d: Vec<Entry>,
+    /// Descriptor form `M_d ẋ = K x + C u` of the linearization: `M_d`, with Kane's mass matrix
+    /// `Wᵀ M W` (`W = ∂q̇/∂w`) in the speed rows and identity elsewhere.
+    pub desc_m: Vec<Entry>,
+    /// `K = M_d A`.
+    pub desc_k: Vec<Entry>,
+    /// `C = M_d B`.
+    pub desc_c: Vec<Entry>,
 }
 
 impl DerivedModel {
@@ -238,6 +251,20 @@ impl DerivedModel {
         let jac_b = graph.jacobian(&rhs, &input_vars);
         let jac_c = graph.jacobian(&output_exprs, &state_vars);
         let jac_d = graph.jacobian(&output_exprs, &input_vars);
+        let speed_var_ids: Vec<u32> = lowered
+            .speed_state
+            .iter()
+            .map(|&i| layout.state_var(i))
+            .collect();
+        let (desc_m, desc_k, desc_c) = descriptor(
+            &mut graph,
+            &lowered,
+            &rates,
+            &speed_var_ids,
+            &mass_matrix,
+            &jac_a,
+            &jac_b,
+        );
         let outputs = spec
             .outputs
             .iter()
@@ -263,6 +290,9 @@ impl DerivedModel {
             jac_b,
             jac_c,
             jac_d,
+            desc_m,
+            desc_k,
+            desc_c,
         })
     }
 
@@ -372,4 +402,76 @@ fn solve_rates(
         x[i] = graph.div(acc, a[i][i]);
     }
     Ok(x)
+}
+
+/// The descriptor form of the linearization: `M_d` (Kane's `Wᵀ M W` on the speed rows and
+/// columns, identity on the others), `K = M_d A`, `C = M_d B`.
+fn descriptor(
+    graph: &mut Graph,
+    lowered: &Lowered,
+    rates: &[Id],
+    speed_vars: &[u32],
+    mass: &[Vec<Id>],
+    jac_a: &[Entry],
+    jac_b: &[Entry],
+) -> (Vec<Entry>, Vec<Entry>, Vec<Entry>) {
+    let ns = lowered.layout.states.len();
+    let ni = lowered.layout.inputs.len();
+    let nf = rates.len();
+    let zero = graph.zero();
+    let w: Vec<Vec<Id>> = rates
+        .iter()
+        .map(|&r| speed_vars.iter().map(|&v| graph.diff(r, v)).collect())
+        .collect();
+    // M W, then Wᵀ (M W)
+    let mw: Vec<Vec<Id>> = (0..nf)
+        .map(|i| {
+            (0..nf)
+                .map(|j| {
+                    let pairs: Vec<(Id, Id)> = (0..nf).map(|k| (mass[i][k], w[k][j])).collect();
+                    graph.dot(&pairs)
+                })
+                .collect()
+        })
+        .collect();
+    let mut md = vec![vec![zero; ns]; ns];
+    for (i, row) in md.iter_mut().enumerate() {
+        row[i] = graph.one();
+    }
+    for a in 0..nf {
+        for b in 0..nf {
+            let pairs: Vec<(Id, Id)> = (0..nf).map(|k| (w[k][a], mw[k][b])).collect();
+            md[lowered.speed_state[a]][lowered.speed_state[b]] = graph.dot(&pairs);
+        }
+    }
+    let dense = |e: &[Entry], cols: usize, zero: Id| {
+        let mut m = vec![vec![zero; cols]; ns];
+        for &(i, j, v) in e {
+            m[i][j] = v;
+        }
+        m
+    };
+    let (a, b) = (dense(jac_a, ns, zero), dense(jac_b, ni, zero));
+    let entries = |graph: &mut Graph, rhs: &[Vec<Id>], cols: usize| {
+        let mut out = Vec::new();
+        for (i, row) in md.iter().enumerate() {
+            for j in 0..cols {
+                let pairs: Vec<(Id, Id)> = (0..ns).map(|k| (row[k], rhs[k][j])).collect();
+                let v = graph.dot(&pairs);
+                if !graph.is_const(v, 0.0) {
+                    out.push((i, j, v));
+                }
+            }
+        }
+        out
+    };
+    let k = entries(graph, &a, ns);
+    let c = entries(graph, &b, ni);
+    let m: Vec<Entry> = md
+        .iter()
+        .enumerate()
+        .flat_map(|(i, row)| row.iter().enumerate().map(move |(j, &v)| (i, j, v)))
+        .filter(|e| !graph.is_const(e.2, 0.0))
+        .collect();
+    (m, k, c)
 }

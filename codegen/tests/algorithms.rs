@@ -1,14 +1,14 @@
-//! The three derivations agree: the articulated-body accelerations equal `M⁻¹ f` from the
+//! The three derivations agree: the articulated-body accelerations satisfy `M q̈ = f` with the
 //! composite-rigid-body mass matrix and the Newton–Euler forcing, for every shipped model.
 //! Also: the mass matrix is symmetric positive definite, and generation is deterministic.
 
 mod common;
 
-use common::{Rng, close, shipped_specs, solve};
+use common::{Rng, shipped_specs};
 use gimbalgen_codegen::{DerivedModel, EmitOptions, Evaluator, emit_module};
 
 #[test]
-fn articulated_body_accelerations_equal_mass_matrix_solve() {
+fn articulated_body_accelerations_satisfy_the_mass_matrix_equations() {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for path in shipped_specs() {
         let spec = gimbalgen_spec::load(&path).unwrap();
@@ -26,14 +26,28 @@ fn articulated_body_accelerations_equal_mass_matrix_solve() {
             eval.rhs(t, &x, &u, &mut xdot, &mut ws);
             eval.mass_matrix(t, &x, &u, &mut m, &mut ws);
             eval.forcing(t, &x, &u, &mut f, &mut ws);
-            let qdd = solve(m.clone(), f);
+            // q̈ from the right-hand side: the coordinates' rates q̇(x) differentiated along ẋ
+            let mut a = vec![0.0; ns * ns];
+            let mut b = vec![0.0; ns * ni];
+            eval.jacobians(t, &x, &u, &mut a, &mut b, &mut ws);
+            let udot = input_rates(&spec.name, &u);
+            let qdd: Vec<f64> = (0..nq)
+                .map(|i| {
+                    let row = l.coordinate_states[i];
+                    (0..ns).map(|j| a[row * ns + j] * xdot[j]).sum::<f64>()
+                        + (0..ni).map(|j| b[row * ni + j] * udot[j]).sum::<f64>()
+                })
+                .collect();
+            // M q̈ = f, as a backward error (well conditioned even where M is not: the balloon's
+            // cable pendulum makes M's condition number about 1e8)
             for i in 0..nq {
+                let terms: Vec<f64> = (0..nq).map(|j| m[i * nq + j] * qdd[j]).collect();
+                let residual = terms.iter().sum::<f64>() - f[i];
+                let scale = terms.iter().map(|v| v.abs()).sum::<f64>() + f[i].abs();
                 assert!(
-                    close(xdot[nq + i], qdd[i], 1e-9),
-                    "{}: q̈[{i}] ABA {} vs M⁻¹f {}",
-                    spec.name,
-                    xdot[nq + i],
-                    qdd[i]
+                    residual.abs() <= 1e-11 * scale.max(1e-300),
+                    "{}: row {i} of M q̈ - f = {residual:e} (scale {scale:e})",
+                    spec.name
                 );
                 for j in 0..nq {
                     assert_eq!(
@@ -51,6 +65,16 @@ fn articulated_body_accelerations_equal_mass_matrix_solve() {
             }
         }
     }
+}
+
+/// The rates of the inputs where a spec makes one input the derivative of another: the
+/// balloon's spin rate `Omega_B1` (input 6) has the spin acceleration `Omegadot_B1` (input 5).
+fn input_rates(model: &str, u: &[f64]) -> Vec<f64> {
+    let mut udot = vec![0.0; u.len()];
+    if model.starts_with("balloon_pointing") {
+        udot[6] = u[5];
+    }
+    udot
 }
 
 #[test]

@@ -118,6 +118,8 @@ fn jacobians_of_every_shipped_model_equal_finite_differences() {
     check_model!(double_pendulum, rng);
     check_model!(rate_gyro, rng);
     check_model!(gimbal_chain, rng);
+    check_model!(balloon_pointing, rng);
+    check_model!(balloon_pointing_dahl, rng);
 }
 
 #[test]

@@ -234,56 +234,35 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         &|_| quote! {},
     ));
     if opts.linearization {
-        let entries = |e: &[crate::expr::Entry]| e.iter().map(|x| x.2).collect::<Vec<_>>();
-        let (a, b, c, d) = (
-            entries(&m.jac_a),
-            entries(&m.jac_b),
-            entries(&m.jac_c),
-            entries(&m.jac_d),
+        let (ns_, ni_, no_) = (
+            quote! { N_STATES },
+            quote! { N_INPUTS },
+            quote! { N_OUTPUTS },
         );
-        let mut ab = a.clone();
-        ab.extend(&b);
-        let mut cd = c.clone();
-        cd.extend(&d);
-        let (na, nc) = (a.len(), c.len());
-        let jac_ops = OpCount::of(g, &ab);
-        let out_jac_ops = OpCount::of(g, &cd);
-        let pos = |e: &[crate::expr::Entry], k: usize| (e[k].0, e[k].1);
-        functions.push(fun(
+        let st = (ns_.clone(), ns_.clone());
+        let si = (ns_.clone(), ni_.clone());
+        let os = (no_.clone(), ns_.clone());
+        let oi = (no_, ni_);
+        functions.push(dense_function(
+            g,
+            &var,
             "jacobians",
-            format!(
-                " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the\n structurally nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.\n\n Cost: {jac_ops}."
-            ),
-            out(quote! { a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; N_INPUTS]; N_STATES] }),
-            quote! { *a = [[0.0; N_STATES]; N_STATES]; *b = [[0.0; N_INPUTS]; N_STATES]; },
-            &ab,
-            &|k| {
-                if k < na {
-                    let (i, j) = pos(&m.jac_a, k);
-                    quote! { a[#i][#j] }
-                } else {
-                    let (i, j) = pos(&m.jac_b, k - na);
-                    quote! { b[#i][#j] }
-                }
-            },
+            " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
+            &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
         ));
-        functions.push(fun(
+        functions.push(dense_function(
+            g,
+            &var,
             "output_jacobians",
-            format!(
-                " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).\n\n Cost: {out_jac_ops}."
-            ),
-            out(quote! { c: &mut [[f64; N_STATES]; N_OUTPUTS], d: &mut [[f64; N_INPUTS]; N_OUTPUTS] }),
-            quote! { *c = [[0.0; N_STATES]; N_OUTPUTS]; *d = [[0.0; N_INPUTS]; N_OUTPUTS]; },
-            &cd,
-            &|k| {
-                if k < nc {
-                    let (i, j) = pos(&m.jac_c, k);
-                    quote! { c[#i][#j] }
-                } else {
-                    let (i, j) = pos(&m.jac_d, k - nc);
-                    quote! { d[#i][#j] }
-                }
-            },
+            " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).",
+            &[("c", &m.jac_c, os), ("d", &m.jac_d, oi)],
+        ));
+        functions.push(dense_function(
+            g,
+            &var,
+            "descriptor",
+            " The linearization in descriptor form `M ẋ = K x + C u` at `(t, x, u)`, before inversion:\n `M` holds Kane's mass matrix `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and\n columns and the identity on the others; `K = M A` and `C = M B`.",
+            &[("m", &m.desc_m, st.clone()), ("k", &m.desc_k, st), ("c", &m.desc_c, si)],
         ));
         for (name, e, doc) in [
             (
@@ -628,4 +607,47 @@ fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStre
         }
         #(#parts)*
     }
+}
+
+/// A function writing dense matrices from their structurally nonzero entries.
+fn dense_function(
+    g: &Graph,
+    var: &dyn Fn(u32) -> TokenStream,
+    name: &str,
+    doc_head: &str,
+    mats: &[(&str, &Vec<crate::expr::Entry>, (TokenStream, TokenStream))],
+) -> TokenStream {
+    let roots: Vec<Id> = mats
+        .iter()
+        .flat_map(|(_, e, _)| e.iter().map(|x| x.2))
+        .collect();
+    let ops = OpCount::of(g, &roots);
+    let doc = format!("{doc_head}\n\n Cost: {ops}.");
+    let args = mats.iter().map(|(n, _, (rows, cols))| {
+        let id = format_ident!("{}", n);
+        quote! { #id: &mut [[f64; #cols]; #rows] }
+    });
+    let zeroing = mats.iter().map(|(n, _, (rows, cols))| {
+        let id = format_ident!("{}", n);
+        quote! { *#id = [[0.0; #cols]; #rows]; }
+    });
+    let targets: Vec<TokenStream> = mats
+        .iter()
+        .flat_map(|(n, e, _)| {
+            let id = format_ident!("{}", n);
+            e.iter().map(move |&(i, j, _)| quote! { #id[#i][#j] })
+        })
+        .collect();
+    function(
+        g,
+        var,
+        FnSpec {
+            name,
+            doc,
+            out: Some(quote! { #(#args),* }),
+            prelude: quote! { #(#zeroing)* },
+            roots: &roots,
+            dest: &|k| targets[k].clone(),
+        },
+    )
 }
