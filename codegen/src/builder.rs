@@ -10,15 +10,13 @@ use crate::model::DerivedModel;
 
 /// Generates model modules from spec files, for a crate's `build.rs`.
 ///
+/// In `build.rs` (and in `lib.rs`: `include!(concat!(env!("OUT_DIR"), "/models.rs"));`):
+///
 /// ```no_run
-/// // build.rs
-/// fn main() {
-///     if let Err(e) = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate() {
-///         eprintln!("{e}");
-///         std::process::exit(1);
-///     }
+/// if let Err(e) = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate() {
+///     eprintln!("{e}");
+///     std::process::exit(1);
 /// }
-/// // lib.rs: include!(concat!(env!("OUT_DIR"), "/models.rs"));
 /// ```
 #[derive(Debug, Clone)]
 pub struct Builder {

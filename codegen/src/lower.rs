@@ -644,7 +644,7 @@ pub fn unit_axis(a: &Axis) -> Result<[f64; 3], String> {
         Axis::Vector(v) => *v,
     };
     let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if !(norm > 1e-12) || !norm.is_finite() {
+    if norm.is_nan() || norm <= 1e-12 || !norm.is_finite() {
         return Err(format!(
             "zero-length axis {v:?}; give a direction such as \"z\" or [0, 0, 1]"
         ));

@@ -315,6 +315,8 @@ impl DerivedModel {
 /// The free coordinates' rates in terms of the speed states: solves `Y(q) q̇ = w - z(q, t)`,
 /// where `w_j = Y_j· q̇ + z_j` are the speeds' definitions, by Gaussian elimination over the
 /// graph with pivots chosen where the spec's initial state makes them largest.
+// Row operations index two rows of `a` at once.
+#[allow(clippy::needless_range_loop)]
 fn solve_rates(
     graph: &mut Graph,
     lowered: &Lowered,
@@ -362,7 +364,7 @@ fn solve_rates(
         let (best, size) = (col..n)
             .map(|r| (r, value(graph, a[r][col]).abs()))
             .fold((col, -1.0), |acc, x| if x.1 > acc.1 { x } else { acc });
-        if !(size > 1e-9) {
+        if size.is_nan() || size <= 1e-9 {
             return Err(CodegenError::field(
                 "speeds".into(),
                 format!(
@@ -406,6 +408,7 @@ fn solve_rates(
 
 /// The descriptor form of the linearization: `M_d` (Kane's `Wᵀ M W` on the speed rows and
 /// columns, identity on the others), `K = M_d A`, `C = M_d B`.
+#[allow(clippy::needless_range_loop)]
 fn descriptor(
     graph: &mut Graph,
     lowered: &Lowered,

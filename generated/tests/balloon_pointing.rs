@@ -154,6 +154,9 @@ fn descriptor_form_equals_the_reports_m_and_k_after_its_row_combination() {
     }
     let combine =
         |x: &[[f64; NS]; NS], i: usize, j: usize| (0..NS).map(|q| t[i][q] * x[q][j]).sum::<f64>();
+    let combine_c = |i: usize, j: usize| (0..NS).map(|q| t[i][q] * c[q][j]).sum::<f64>();
+    // index loops: each entry combines rows of several matrices
+    #[allow(clippy::needless_range_loop)]
     for i in 0..NS {
         let scale_m = r.m[i].iter().fold(0.0f64, |s, v| s.max(v.abs()));
         let scale_k = r.k[i]
@@ -174,9 +177,13 @@ fn descriptor_form_equals_the_reports_m_and_k_after_its_row_combination() {
                 scale_k,
             );
         }
-        for j in 0..7 {
-            let cij = (0..NS).map(|q| t[i][q] * c[q][j]).sum::<f64>();
-            assert_entry(&format!("C[{}][{}]", i + 1, j + 1), cij, r.c[i][j], scale_k);
+        for (j, &report) in r.c[i].iter().enumerate() {
+            assert_entry(
+                &format!("C[{}][{}]", i + 1, j + 1),
+                combine_c(i, j),
+                report,
+                scale_k,
+            );
         }
     }
 }

@@ -1,6 +1,9 @@
 //! The emitted exact Jacobians against sixth-order central differences of the emitted
 //! right-hand side and outputs (an independent path), and the linearized pendulum's ω² = g/l.
 
+// Models without outputs or inputs make some of the macro's loops empty.
+#![allow(clippy::reversed_empty_ranges)]
+
 use gimbalgen_models::{double_pendulum as dp, simple_pendulum as pendulum};
 
 struct Rng(u64);
@@ -158,8 +161,8 @@ fn linearization_at_nonzero_speeds_has_no_acceleration_terms() {
     };
     for j in 0..4 {
         let col = central(&f, &x, j);
-        for i in 0..4 {
-            check(&format!("A[{i}][{j}]"), a[i][j], col[i], 1.0);
+        for (i, row) in a.iter().enumerate() {
+            check(&format!("A[{i}][{j}]"), row[j], col[i], 1.0);
         }
     }
     // the speed columns of the acceleration rows are nonzero: Coriolis terms are present

@@ -552,10 +552,17 @@ fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStre
             quote! { #(#sets)* }
         }
     };
-    let lets = body(g, f.roots, var, &|k| {
+    let mut lets = body(g, f.roots, var, &|k| {
         let id = temp_ident(k);
         quote! { #id }
     });
+    // A function returning its last temporary returns that expression instead.
+    if sig_out.is_none()
+        && let Some(last) = lets.temps.len().checked_sub(1)
+        && lets.values[0].to_string() == temp_ident(last).to_string().as_str()
+    {
+        lets.values[0] = lets.temps.pop().unwrap_or_default();
+    }
     if lets.temps.len() <= MAX_LET_TEMPS {
         let binds = lets.temps.iter().enumerate().map(|(k, e)| {
             let id = temp_ident(k);

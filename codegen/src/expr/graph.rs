@@ -217,8 +217,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.as_const(a), self.as_const(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(x), _) if x == 0.0 => return b,
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return b,
+            (_, Some(0.0)) => return a,
             _ => {}
         }
         if let Node::Neg(x) = self.node(b) {
@@ -239,8 +239,8 @@ impl Graph {
     pub fn sub(&mut self, a: Id, b: Id) -> Id {
         match (self.as_const(a), self.as_const(b)) {
             (Some(x), Some(y)) => return self.constant(x - y),
-            (Some(x), _) if x == 0.0 => return self.neg(b),
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return self.neg(b),
+            (_, Some(0.0)) => return a,
             _ => {}
         }
         if a == b {

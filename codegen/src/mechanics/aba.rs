@@ -12,6 +12,8 @@ use crate::expr::{Graph, Id};
 
 /// The accelerations of the free coordinates, in free-coordinate order, and the spatial
 /// acceleration of every link in its own axes.
+// Link `i` indexes several per-link arrays at once; an index loop reads best.
+#[allow(clippy::needless_range_loop)]
 pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
     let n = tree.links.len();
     let kin = tree.kinematics(g);

@@ -6,6 +6,8 @@ use super::tree::Tree;
 use crate::expr::{Graph, Id};
 
 /// The symmetric mass matrix, row-major, `n_free × n_free`.
+// Link `i` indexes several per-link arrays at once; an index loop reads best.
+#[allow(clippy::needless_range_loop)]
 pub fn mass_matrix(g: &mut Graph, tree: &Tree) -> Vec<Vec<Id>> {
     let n = tree.links.len();
     let nf = tree.n_free();
