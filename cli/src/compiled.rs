@@ -1,9 +1,8 @@
 //! The models compiled into this binary (the `gimbalgen-models` crate), looked up by name for
 //! `simulate --model NAME`.
 //!
-//! The list below names every module of `gimbalgen-models`; a spec added to
-//! `model-spec/models/` is added here as well to be runnable with `--model` (any spec runs
-//! through the evaluator without it).
+//! `build.rs` lists every spec in `model-spec/models/` (each is a module of
+//! `gimbalgen-models`), so a spec added there is runnable with `--model` after a rebuild.
 
 use crate::assign::{self, Assignment, Target};
 use crate::error::CliError;
@@ -13,8 +12,10 @@ use gimbalgen_runtime::Model;
 pub struct Compiled {
     /// The model.
     pub model: Box<dyn Model>,
-    /// Number of generalized speeds: the first `n` states are coordinates, the next `n` rates.
-    pub n_speeds: usize,
+    /// Units of the states, in state order.
+    pub state_units: &'static [&'static str],
+    /// Units of the outputs, in output order.
+    pub output_units: &'static [&'static str],
     /// Parameter names and the values bound, in the model's order.
     pub params: Vec<(&'static str, f64)>,
 }
@@ -37,7 +38,8 @@ macro_rules! compiled_models {
                     assign::apply(settings, &m::PARAM_NAMES, &mut values, target)?;
                     Ok(Compiled {
                         model: Box::new(m::System { params: m::Params::from_array(&values) }),
-                        n_speeds: m::N_SPEEDS,
+                        state_units: &m::STATE_UNITS,
+                        output_units: &m::OUTPUT_UNITS,
                         params: m::PARAM_NAMES.iter().copied().zip(values).collect(),
                     })
                 })*
@@ -50,10 +52,4 @@ macro_rules! compiled_models {
     };
 }
 
-compiled_models!(
-    simple_pendulum,
-    pivot_accel_pendulum,
-    double_pendulum,
-    rate_gyro,
-    gimbal_chain,
-);
+include!(concat!(env!("OUT_DIR"), "/compiled_models.rs"));

@@ -27,10 +27,16 @@ impl SpecModel {
         }
     }
 
-    /// The number of generalized speeds (the first `n` states are coordinates, the next `n`
-    /// their rates).
-    pub fn n_speeds(&self) -> usize {
-        self.evaluator.model.layout.n_speeds
+    /// The units of the states, in state order.
+    pub fn state_units(&self) -> Vec<String> {
+        let states = &self.evaluator.model.layout.states;
+        states.iter().map(|s| s.unit.clone()).collect()
+    }
+
+    /// The units of the outputs, in output order.
+    pub fn output_units(&self) -> Vec<String> {
+        let outputs = &self.evaluator.model.outputs;
+        outputs.iter().map(|s| s.unit.clone()).collect()
     }
 }
 

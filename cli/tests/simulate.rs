@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Csv, MODELS, gimbalgen, spec, temp_dir};
+use common::{Csv, gimbalgen, shipped_models, spec, temp_dir};
 
 const PNG_SIGNATURE: &[u8] = b"\x89PNG\r\n\x1a\n";
 
@@ -81,38 +81,56 @@ fn final_row(dir: &std::path::Path, file: &str, args: &[&str]) -> Vec<f64> {
     Csv::read(&dir.join(file)).rows.pop().unwrap()
 }
 
-#[test]
-fn evaluator_and_compiled_model_reach_the_same_final_state() {
-    let dir = temp_dir("simulate-evaluator-vs-compiled");
-    // The chain is chaotic: rounding differences between the tape and the compiled code grow
-    // about fivefold per second, so it runs 2 s; the others run the default 10 s.
-    let runs: [(&str, &str, &[&str]); 5] = [
-        ("simple_pendulum", "10", &["--input", "tau=0.1"]),
-        ("pivot_accel_pendulum", "10", &["--input", "a_x=2"]),
-        (
-            "double_pendulum",
-            "10",
-            &["--input", "tau1=0.2", "--state", "theta2=1"],
-        ),
-        ("rate_gyro", "10", &["--input", "Omega=0.01"]),
-        ("gimbal_chain", "2", &[]),
-    ];
-    assert_eq!(runs.map(|r| r.0), MODELS);
-    for (model, duration, extra) in runs {
-        let path = spec(model);
-        let mut args = vec!["simulate", path.to_str().unwrap(), "--duration", duration];
-        args.extend_from_slice(extra);
-        let evaluated = final_row(&dir, &format!("{model}-eval.csv"), &args);
-        args.extend_from_slice(&["--model", model]);
-        let compiled = final_row(&dir, &format!("{model}-compiled.csv"), &args);
-        assert_eq!(evaluated.len(), compiled.len());
-        for (a, b) in evaluated.iter().zip(&compiled) {
-            assert!(
-                (a - b).abs() <= 1e-9 * a.abs().max(1.0),
-                "{model}: {evaluated:?} vs {compiled:?}"
-            );
-        }
+fn assert_same_state(model: &str, evaluated: &[f64], compiled: &[f64]) {
+    assert_eq!(evaluated.len(), compiled.len());
+    for (a, b) in evaluated.iter().zip(compiled) {
+        assert!(
+            (a - b).abs() <= 1e-9 * a.abs().max(1.0),
+            "{model}: {evaluated:?} vs {compiled:?}"
+        );
     }
+}
+
+#[test]
+fn evaluator_and_compiled_model_reach_the_same_final_state_for_every_shipped_spec() {
+    let dir = temp_dir("simulate-evaluator-vs-compiled");
+    let models = shipped_models();
+    assert!(models.len() >= 5);
+    for model in models {
+        let name = model.name.as_str();
+        let path = spec(name);
+        // Every input a small constant, so that prescribed motions and torques take part. 2 s:
+        // the chain is chaotic, and rounding differences between the tape and the compiled
+        // code grow about fivefold per second.
+        let inputs: Vec<String> = model.inputs.iter().map(|i| format!("{i}=0.01")).collect();
+        let mut args = vec!["simulate", path.to_str().unwrap(), "--duration", "2"];
+        for input in &inputs {
+            args.extend_from_slice(&["--input", input]);
+        }
+        let evaluated = final_row(&dir, &format!("{name}-eval.csv"), &args);
+        args.extend_from_slice(&["--model", name]);
+        let compiled = final_row(&dir, &format!("{name}-compiled.csv"), &args);
+        assert_same_state(name, &evaluated, &compiled);
+    }
+}
+
+#[test]
+fn evaluator_and_compiled_pendulum_agree_over_the_default_10_s() {
+    let dir = temp_dir("simulate-evaluator-vs-compiled-10s");
+    let path = spec("double_pendulum");
+    let mut args = vec![
+        "simulate",
+        path.to_str().unwrap(),
+        "--input",
+        "tau1=0.2",
+        "--state",
+        "theta2=1",
+    ];
+    let evaluated = final_row(&dir, "eval.csv", &args);
+    args.extend_from_slice(&["--model", "double_pendulum"]);
+    let compiled = final_row(&dir, "compiled.csv", &args);
+    assert_eq!(evaluated[0], 10.0);
+    assert_same_state("double_pendulum", &evaluated, &compiled);
 }
 
 #[test]
@@ -203,7 +221,7 @@ fn unknown_names_and_bad_options_fail_before_the_run() {
         ),
         (
             &["--model", "nope"],
-            "no compiled model `nope`; the compiled models are: simple_pendulum,",
+            "no compiled model `nope`; the compiled models are: ",
         ),
         (
             &["--model", "rate_gyro"],
@@ -217,4 +235,16 @@ fn unknown_names_and_bad_options_fail_before_the_run() {
         assert!(err.contains(message), "{extra:?}: {err}");
     }
     assert!(!dir.join("out").exists(), "a failed run wrote files");
+}
+
+#[test]
+fn every_shipped_spec_is_a_compiled_model() {
+    let dir = temp_dir("simulate-compiled-list");
+    let err = gimbalgen(&dir, ["simulate", "--model", "nope"])
+        .failed()
+        .stderr;
+    let listed = err.trim_end().rsplit(": ").next().unwrap();
+    let listed: Vec<&str> = listed.split(", ").collect();
+    let shipped: Vec<String> = shipped_models().into_iter().map(|m| m.name).collect();
+    assert_eq!(listed, shipped);
 }

@@ -75,8 +75,8 @@ pub struct SimulateArgs {
     /// The plot, PNG or SVG by extension [default: out/<model>.png].
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// Signals to plot in one panel, comma separated; repeat for more panels [default: the
-    /// coordinates, their rates, other states, and the outputs, one panel each].
+    /// Signals to plot in one panel, comma separated; repeat for more panels [default: one
+    /// panel per unit of the states, then per unit of the outputs].
     #[arg(long, value_name = "A,B,C")]
     pub signals: Vec<String>,
 }
@@ -96,10 +96,11 @@ const RK4_STEP: f64 = 1e-3;
 const RTOL: f64 = 1e-8;
 const ATOL: f64 = 1e-10;
 
-/// The model to run and where it came from.
+/// The model to run, the units of its signals, and where it came from.
 struct Runnable {
     model: Box<dyn Model>,
-    n_speeds: usize,
+    state_units: Vec<String>,
+    output_units: Vec<String>,
     /// `evaluator` or `compiled`.
     kind: &'static str,
 }
@@ -151,7 +152,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{name}.png")));
     check_plot_format(&plot)?;
-    let panels = panels(args, model, runnable.n_speeds)?;
+    let panels = panels(args, &runnable)?;
 
     let opts =
         SimOptions::new(0.0, args.duration, method).with_output_interval(args.output_interval);
@@ -230,7 +231,8 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
     set_params(&mut eval, &spec, &args.params)?;
     let model = SpecModel::new(eval);
     Ok(Runnable {
-        n_speeds: model.n_speeds(),
+        state_units: model.state_units(),
+        output_units: model.output_units(),
         model: Box::new(model),
         kind: "evaluator",
     })
@@ -243,9 +245,11 @@ fn from_compiled(name: &str, args: &SimulateArgs) -> Result<Runnable, CliError> 
         let (_, derived) = derive(path)?;
         check_same(&compiled::load(name, &[])?, &derived, path)?;
     }
+    let units = |u: &[&str]| u.iter().map(|s| s.to_string()).collect();
     Ok(Runnable {
+        state_units: units(compiled.state_units),
+        output_units: units(compiled.output_units),
         model: compiled.model,
-        n_speeds: compiled.n_speeds,
         kind: "compiled",
     })
 }
@@ -327,12 +331,10 @@ fn check_plot_format(path: &Path) -> Result<(), CliError> {
 }
 
 /// The plot panels: from `--signals`, checked against the model's names before the run, or
-/// the default grouping.
-fn panels(
-    args: &SimulateArgs,
-    model: &dyn Model,
-    n_speeds: usize,
-) -> Result<Vec<Vec<String>>, CliError> {
+/// by default one panel per state unit (angles, rates, a friction torque, ...) and one per
+/// output unit, so each panel's axis has one unit.
+fn panels(args: &SimulateArgs, runnable: &Runnable) -> Result<Vec<Vec<String>>, CliError> {
+    let model = runnable.model.as_ref();
     let states: Vec<String> = (0..model.n_states())
         .map(|i| model.state_name(i).to_string())
         .collect();
@@ -341,15 +343,9 @@ fn panels(
         .map(|i| model.output_name(i).to_string())
         .collect();
     if args.signals.is_empty() {
-        let nq = n_speeds.min(states.len());
-        let rates_end = (2 * nq).min(states.len());
-        let groups = [
-            states[..nq].to_vec(),
-            states[nq..rates_end].to_vec(),
-            states[rates_end..].to_vec(),
-            outputs,
-        ];
-        return Ok(groups.into_iter().filter(|g| !g.is_empty()).collect());
+        let mut panels = by_unit(&states, &runnable.state_units);
+        panels.extend(by_unit(&outputs, &runnable.output_units));
+        return Ok(panels);
     }
     let available: Vec<String> = std::iter::once("t".to_string())
         .chain(states)
@@ -379,6 +375,18 @@ fn panels(
         panels.push(panel);
     }
     Ok(panels)
+}
+
+/// `names` grouped by their `units`, groups in the order their unit first appears.
+fn by_unit(names: &[String], units: &[String]) -> Vec<Vec<String>> {
+    let mut groups: Vec<(&str, Vec<String>)> = Vec::new();
+    for (name, unit) in names.iter().zip(units) {
+        match groups.iter_mut().find(|(u, _)| u == unit) {
+            Some((_, group)) => group.push(name.clone()),
+            None => groups.push((unit, vec![name.clone()])),
+        }
+    }
+    groups.into_iter().map(|(_, group)| group).collect()
 }
 
 /// Prints the final state and, when every input is zero, the change of the total energy.

@@ -6,14 +6,40 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// Every shipped model.
-pub const MODELS: [&str; 5] = [
-    "simple_pendulum",
-    "pivot_accel_pendulum",
-    "double_pendulum",
-    "rate_gyro",
-    "gimbal_chain",
-];
+/// A shipped model: its name and its input names, read from its spec.
+pub struct Shipped {
+    pub name: String,
+    pub inputs: Vec<String>,
+}
+
+/// Every spec in `model-spec/models/`, sorted by file name.
+pub fn shipped_models() -> Vec<Shipped> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/models");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| {
+            let spec: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+            let inputs = spec["inputs"]
+                .as_array()
+                .map(Vec::as_slice)
+                .unwrap_or_default();
+            Shipped {
+                name: spec["name"].as_str().unwrap().to_string(),
+                inputs: inputs
+                    .iter()
+                    .map(|i| i["name"].as_str().unwrap().to_string())
+                    .collect(),
+            }
+        })
+        .collect()
+}
 
 /// The shipped spec of `model`.
 pub fn spec(model: &str) -> PathBuf {
