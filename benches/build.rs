@@ -38,10 +38,13 @@ fn run() -> Result<(), String> {
         write_if_changed(&path, &chain::chain_spec_json(n))?;
     }
 
+    // Without the linearization: the benches time `rhs`, and the Jacobians and descriptor
+    // form of the 16-link chain alone take rustc minutes at opt-level 3 (the rest: seconds).
     let made = gimbalgen_codegen::Builder::new()
         .spec_dir(&shipped)
         .spec_dir(&chains)
         .out_dir(&out)
+        .linearization(false)
         .cargo_output(false)
         .generate()
         .map_err(|e| e.to_string())?;

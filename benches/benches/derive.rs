@@ -1,23 +1,25 @@
 //! Derivation + emission time per generated model — shipped specs and chains: parse and
-//! validate the spec text, derive the equations of motion, print the Rust module.
+//! validate the spec text, derive the equations of motion, print the Rust module. Timed twice:
+//! `full` prints the whole module as `gimbalgen-models` does (with the linearization), and
+//! `no_linearization` prints what this crate's build does (`rhs` and its companions).
 
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gimbalgen_benches::MODELS;
 use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, emit_module};
 
-/// The work `build.rs` does for one spec, from its text to the module's source.
-fn derive_and_emit(text: &str, file: &str) -> Result<String, CodegenError> {
+/// The work a build script does for one spec, from its text to the module's source.
+fn derive_and_emit(text: &str, file: &str, linearization: bool) -> Result<String, CodegenError> {
     let spec = gimbalgen_spec::from_str(text, file)?;
     let model = DerivedModel::derive(&spec)?;
-    emit_module(
-        &model,
-        &EmitOptions {
-            source: file.to_string(),
-            runtime_impl: true, ..Default::default() },
-    )
+    let opts = EmitOptions {
+        source: file.to_string(),
+        linearization,
+        ..EmitOptions::default()
+    };
+    emit_module(&model, &opts)
 }
 
 fn derive(c: &mut Criterion) {
@@ -30,23 +32,27 @@ fn derive(c: &mut Criterion) {
                 std::process::exit(1);
             }
         };
-        if let Err(e) = derive_and_emit(&text, model.spec) {
-            eprintln!("error: {e}");
-            std::process::exit(1);
+        for (variant, linearization) in [("full", true), ("no_linearization", false)] {
+            if let Err(e) = derive_and_emit(&text, model.spec, linearization) {
+                eprintln!("error: {e}");
+                std::process::exit(1);
+            }
+            group.bench_function(BenchmarkId::new(variant, model.name), |b| {
+                b.iter(|| derive_and_emit(black_box(&text), model.spec, linearization))
+            });
         }
-        group.bench_function(model.name, |b| {
-            b.iter(|| derive_and_emit(black_box(&text), model.spec))
-        });
     }
     group.finish();
 }
 
 criterion_group! {
     name = benches;
+    // The 16-link chain takes on the order of a second per call: the fewest samples
+    // criterion allows keeps the run to a minute or two on two cores.
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3))
-        .sample_size(20);
+        .sample_size(10);
     targets = derive
 }
 criterion_main!(benches);

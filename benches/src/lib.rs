@@ -7,11 +7,13 @@
 //!   emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
 //!   same random state.
 //! * `benches/derive.rs` times derivation + emission (parse the spec, derive the equations,
-//!   print the Rust module) per shipped model and per chain.
+//!   print the Rust module) per shipped model and per chain, with and without the
+//!   linearization (`jacobians`, descriptor form).
 //!
 //! `build.rs` generates the code of all those models into this crate, one module per model
 //! (`gimbalgen_benches::chain_16::rhs`, `gimbalgen_benches::double_pendulum::rhs`, …), and
-//! [`registry`] lists them. `tests/chain_ops.rs` checks the chains' op counts and holds their
+//! [`registry`] lists them. It emits them without the linearization: only `rhs` is timed,
+//! and the 16-link chain's Jacobians alone would take rustc minutes to optimize. `tests/chain_ops.rs` checks the chains' op counts and holds their
 //! emitted code against the tape.
 //!
 //! ```
