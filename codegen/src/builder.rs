@@ -87,8 +87,10 @@ impl Builder {
         self
     }
 
-    /// Whether to emit the linearization (`jacobians`, `output_jacobians`, sparsity patterns;
-    /// default true). Without it only the right-hand side and its companions are emitted.
+    /// Whether to emit the linearization (`jacobians`, `output_jacobians`, `descriptor`, the
+    /// sparsity patterns, and `<model>.linearization.json` with the numeric A, B, C, D at the
+    /// spec's initial state and zero inputs; default true). Without it only the right-hand side
+    /// and its companions are emitted.
     pub fn linearization(mut self, yes: bool) -> Builder {
         self.linearization = yes;
         self
@@ -155,6 +157,22 @@ impl Builder {
                 linearization: self.linearization,
             };
             let code = emit_module(&model, &opts)?;
+            if self.linearization {
+                // The numeric linearization at the spec's operating point (its initial state,
+                // zero inputs, default parameters), for tools that read JSON.
+                let eval = crate::Evaluator::new(model.clone());
+                let x = model.layout.initial.clone();
+                let u = vec![0.0; model.layout.inputs.len()];
+                let lin =
+                    crate::linearize(&eval, 0.0, &x, &u).map_err(|e| CodegenError::InFile {
+                        file: path.clone(),
+                        source: Box::new(e),
+                    })?;
+                write_if_changed(
+                    &out.join(format!("{}.linearization.json", model.name)),
+                    &lin.to_json(),
+                )?;
+            }
             let file = out.join(format!("{}.rs", model.name));
             write_if_changed(&file, &code)?;
             let _ = writeln!(
