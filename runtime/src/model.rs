@@ -25,6 +25,13 @@ pub trait Model {
     fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]);
     /// Total energy (kinetic + gravity + springs) at `(t, x, u)`.
     fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64;
+    /// The exact Jacobian `∂f/∂x` at `(t, x, u)`, written row-major into `a` (`n_states²`
+    /// values). Returns `false` when the model has none (then implicit integrators fall back to
+    /// finite differences); generated models with their linearization return `true`.
+    fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
+        let _ = (t, x, u, a);
+        false
+    }
     /// The default initial state (from the spec's `initial` values).
     fn initial_state(&self) -> Vec<f64> {
         vec![0.0; self.n_states()]

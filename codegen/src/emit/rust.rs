@@ -321,6 +321,19 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
+    let jacobian_impl = if opts.linearization {
+        quote! {
+            fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
+                let mut dense = [[0.0; N_STATES]; N_STATES];
+                let mut b = [[0.0; N_INPUTS]; N_STATES];
+                jacobians(t, sized(x), sized(u), &self.params, &mut dense, &mut b);
+                a.copy_from_slice(dense.as_flattened());
+                true
+            }
+        }
+    } else {
+        quote! {}
+    };
     let runtime = if opts.runtime_impl {
         quote! {
             impl gimbalgen_runtime::Model for System {
@@ -341,6 +354,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                     energy(t, sized(x), sized(u), &self.params)
                 }
                 fn initial_state(&self) -> Vec<f64> { INITIAL_STATE.to_vec() }
+                #jacobian_impl
             }
 
             /// A slice of the length the model declares, as an array (the runtime guarantees it).
