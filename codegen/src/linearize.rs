@@ -38,6 +38,8 @@ pub struct Linearization {
     pub k: Vec<Vec<f64>>,
     /// Descriptor-form input matrix `C = M B`.
     pub c_u: Vec<Vec<f64>>,
+    /// Terms whose derivative is taken as zero (not differentiable at a switching surface).
+    pub nonsmooth: Vec<String>,
 }
 
 fn rows(flat: &[f64], cols: usize, n: usize) -> Vec<Vec<f64>> {
@@ -127,6 +129,7 @@ pub fn linearize(
         states,
         inputs,
         outputs,
+        nonsmooth: m.nonsmooth.clone(),
     })
 }
 

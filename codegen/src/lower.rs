@@ -38,6 +38,8 @@ pub struct Lowered {
     pub aux: Vec<(usize, Id)>,
     /// The placeholder variables standing for the free coordinates' rates.
     pub qd_vars: Vec<u32>,
+    /// Terms that are not differentiable everywhere (their derivative is taken as zero a.e.).
+    pub nonsmooth: Vec<String>,
 }
 
 /// How a generalized speed is defined.
@@ -504,6 +506,7 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
 
     let mut spring_energy = z;
     let mut aux: Vec<(usize, Id)> = Vec::new();
+    let mut nonsmooth: Vec<String> = Vec::new();
     for (fi, force) in spec.forces.iter().enumerate() {
         let path = format!("forces[{fi}]");
         match force {
@@ -549,6 +552,9 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                         spring_energy = cx.graph.add(spring_energy, e);
                     }
                     DahlForm::Nonlinear => {
+                        nonsmooth.push(format!(
+                            "Dahl friction on `{coordinate}` ({path}): sgn(q̇) at q̇ = 0"
+                        ));
                         let tc = cx.scalar(breakaway, &format!("{path}.breakaway"))?;
                         let n = cx.scalar(exponent, &format!("{path}.exponent"))?;
                         let k = aux.len();
@@ -558,6 +564,52 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                         aux.push((states.aux[k], rate));
                     }
                 }
+            }
+            Force::Coulomb {
+                coordinate,
+                torque,
+                smoothing,
+            } => {
+                let c = cx.coord(&tree, coordinate, &path)?;
+                let k = cx.scalar(torque, &format!("{path}.torque"))?;
+                let eps = match smoothing {
+                    Some(e) => Some(cx.scalar(e, &format!("{path}.smoothing"))?),
+                    None => {
+                        nonsmooth.push(format!(
+                            "Coulomb friction on `{coordinate}` ({path}): sgn(q̇) at q̇ = 0"
+                        ));
+                        None
+                    }
+                };
+                forces::coulomb::apply(&mut cx.graph, &mut tree, c, k, eps);
+            }
+            Force::WireDrive {
+                wheels,
+                segments,
+                pretension,
+            } => {
+                let mut ws = Vec::with_capacity(wheels.len());
+                for (k, w) in wheels.iter().enumerate() {
+                    let wp = format!("{path}.wheels[{k}]");
+                    ws.push(forces::wire_drive::Wheel {
+                        coord: cx.coord(&tree, &w.coordinate, &wp)?,
+                        radius: cx.scalar(&w.radius, &format!("{wp}.radius"))?,
+                        sense: w.sense,
+                    });
+                }
+                let mut ks = Vec::with_capacity(segments.len());
+                for (k, s) in segments.iter().enumerate() {
+                    ks.push(cx.scalar(s, &format!("{path}.segments[{k}]"))?);
+                }
+                if ks.len() != ws.len() || ws.len() < 2 {
+                    return Err(CodegenError::field(
+                        format!("{path}.segments"),
+                        "give one segment stiffness per wheel (at least two)",
+                    ));
+                }
+                let f0 = cx.scalar(pretension, &format!("{path}.pretension"))?;
+                let e = forces::wire_drive::apply(&mut cx.graph, &mut tree, &ws, &ks, f0);
+                spring_energy = cx.graph.add(spring_energy, e);
             }
             Force::GeneralizedForce { coordinate, value } => {
                 let c = cx.coord(&tree, coordinate, &path)?;
@@ -605,6 +657,7 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         speed_state: states.speed,
         aux,
         qd_vars,
+        nonsmooth,
     })
 }
 

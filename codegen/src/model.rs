@@ -157,6 +157,9 @@ pub struct DerivedModel {
     pub desc_k: Vec<Entry>,
     /// `C = M_d B`.
     pub desc_c: Vec<Entry>,
+    /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`): the linearization
+    /// takes their derivative as zero, valid away from the switching surface `q̇ = 0`.
+    pub nonsmooth: Vec<String>,
 }
 
 impl DerivedModel {
@@ -293,6 +296,7 @@ impl DerivedModel {
             desc_m,
             desc_k,
             desc_c,
+            nonsmooth: lowered.nonsmooth.clone(),
         })
     }
 

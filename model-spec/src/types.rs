@@ -431,6 +431,31 @@ pub enum Force {
         #[serde(default)]
         initial: Option<f64>,
     },
+    /// Coulomb friction on a joint, `-C sgn(q̇)` (with `sgn(0) = 0`), reacting on the parent;
+    /// with `smoothing` ε, `-C tanh(q̇/ε)` for integrators that need a smooth right-hand side.
+    /// Not differentiable at `q̇ = 0`: the linearization lists it in `NONSMOOTH`.
+    Coulomb {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Friction torque magnitude `C`.
+        torque: Scalar,
+        /// Smoothing rate ε (rad/s); omitted: the exact sign law.
+        #[serde(default)]
+        smoothing: Option<Scalar>,
+    },
+    /// A linear-elastic wire (belt) drive over wheels on joint coordinates: wheel `i` moves the
+    /// wire by `x_i = sense_i r_i q_i`; segment `k` runs from wheel `k` to wheel `k + 1` (the last
+    /// back to the first) with stiffness `K_k` (EA/S) and stretch `x_k - x_(k+1)`; tension
+    /// `F0 + K_k (x_k - x_(k+1))`. Energy `½ Σ K_k e_k²`; the pretension cancels around the loop.
+    WireDrive {
+        /// The wheels in loop order.
+        wheels: Vec<Wheel>,
+        /// Stiffness of each segment, `segments[k]` from wheel `k` to wheel `k + 1`.
+        segments: Vec<Scalar>,
+        /// Pretension `F0` of every segment (default 0).
+        #[serde(default = "zero")]
+        pretension: Scalar,
+    },
     /// A free-form generalized force on a coordinate.
     GeneralizedForce {
         /// The coordinate it acts on.
@@ -452,6 +477,23 @@ pub enum Force {
         #[serde(default)]
         reaction: Option<String>,
     },
+}
+
+/// A wheel of a wire drive.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Wheel {
+    /// The coordinate that turns the wheel.
+    pub coordinate: String,
+    /// Wheel radius.
+    pub radius: Scalar,
+    /// `1` or `-1`: which way the wire runs over it.
+    #[serde(default = "one")]
+    pub sense: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 fn two() -> Scalar {

@@ -93,6 +93,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         }
     };
 
+    let nonsmooth: Vec<&str> = m.nonsmooth.iter().map(String::as_str).collect();
+    let n_nonsmooth = nonsmooth.len();
     let rhs_ops = OpCount::of(g, &m.rhs);
     let mass_flat = m.mass_matrix_flat();
     let mass_ops = OpCount::of(g, &mass_flat);
@@ -408,6 +410,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             pub const RHS_OPS: usize = #rhs_total;
             /// Arithmetic operations in one [`mass_matrix`] call.
             pub const MASS_MATRIX_OPS: usize = #mass_total;
+        /// Terms that are not differentiable everywhere (Coulomb or Dahl friction's `sgn(q̇)`):
+        /// [`jacobians`] takes their derivative as zero, which holds away from `q̇ = 0`.
+        pub const NONSMOOTH: [&str; #n_nonsmooth] = [#(#nonsmooth),*];
 
             /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
             /// not fields: they are recomputed from these wherever they are used.

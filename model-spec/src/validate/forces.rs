@@ -43,6 +43,57 @@ impl Checker<'_> {
                     self.dahl(i, [stiffness, breakaway, exponent], *form, *initial);
                     continue;
                 }
+                Force::Coulomb {
+                    coordinate,
+                    torque,
+                    smoothing,
+                } => {
+                    let mut f = vec![("torque", torque)];
+                    if let Some(e) = smoothing {
+                        f.push(("smoothing", e));
+                    }
+                    ("Coulomb friction", coordinate, f)
+                }
+                Force::WireDrive {
+                    wheels,
+                    segments,
+                    pretension,
+                } => {
+                    if wheels.len() < 2 {
+                        self.report(path("wheels"), "a wire drive needs at least two wheels");
+                    }
+                    if segments.len() != wheels.len() {
+                        self.report(
+                            path("segments"),
+                            format!(
+                                "{} segments for {} wheels; give one stiffness per segment, \
+                                 segments[k] running from wheel k to wheel k + 1 (the last back to the first)",
+                                segments.len(),
+                                wheels.len()
+                            ),
+                        );
+                    }
+                    for (k, w) in wheels.iter().enumerate() {
+                        let wp = path(&format!("wheels[{k}]"));
+                        self.force_coordinate(
+                            &format!("{wp}.coordinate"),
+                            "a wire-drive wheel",
+                            &w.coordinate,
+                        );
+                        self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
+                        if w.sense != 1.0 && w.sense != -1.0 {
+                            self.report(
+                                format!("{wp}.sense"),
+                                format!("sense {} must be 1 or -1", w.sense),
+                            );
+                        }
+                    }
+                    for (k, s) in segments.iter().enumerate() {
+                        self.value(s, &path(&format!("segments[{k}]")), Scope::State);
+                    }
+                    self.value(pretension, &path("pretension"), Scope::State);
+                    continue;
+                }
                 Force::GeneralizedForce { coordinate, value } => {
                     ("a generalized force", coordinate, vec![("value", value)])
                 }
