@@ -8,7 +8,7 @@ use clap::Args;
 use gimbalgen_codegen::DerivedModel;
 use gimbalgen_codegen::expr::OpCount;
 use gimbalgen_codegen::model::Signal;
-use gimbalgen_spec::{Axis, DahlForm, Force, JointKind, Motion, Scalar, Spec, UnitSystem};
+use gimbalgen_spec::{Axis, Force, Motion, Scalar, Spec, UnitSystem};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -56,12 +56,10 @@ pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
 fn bodies(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
     writeln!(out, "bodies ({}):", spec.bodies.len())?;
     for b in &spec.bodies {
-        let joint = match &b.joint.kind {
-            JointKind::Revolute { .. } => "revolute",
-            JointKind::Universal { .. } => "universal",
-            JointKind::Gimbal { .. } => "gimbal",
-            JointKind::Fixed => "fixed",
-        };
+        let joint = serde_json::to_value(&b.joint.kind)?
+            .get("type")
+            .map(json_text)
+            .unwrap_or_default();
         let coords: Vec<&str> = b.joint.coordinates().iter().map(|c| c.name()).collect();
         let coords = if coords.is_empty() {
             String::new()
@@ -116,62 +114,44 @@ fn coordinates(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
 fn forces(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {
     writeln!(out, "forces ({}):", spec.forces.len())?;
     for f in &spec.forces {
-        let line = match f {
-            Force::Spring {
-                coordinate,
-                stiffness,
-                rest,
-            } => format!(
-                "spring on {coordinate}: stiffness {}, rest {}",
-                stiffness.text(),
-                rest.text()
-            ),
-            Force::Damper {
-                coordinate,
-                coefficient,
-            } => format!("damper on {coordinate}: coefficient {}", coefficient.text()),
-            Force::Actuator { coordinate, torque } => {
-                format!("actuator on {coordinate}: torque {}", torque.text())
-            }
-            Force::Dahl {
-                coordinate,
-                state,
-                stiffness,
-                breakaway,
-                exponent,
-                form,
-                ..
-            } => {
-                let form = match form {
-                    DahlForm::Nonlinear => format!("state {state}"),
-                    DahlForm::Linear => "linear limit, no state".to_string(),
-                };
-                format!(
-                    "Dahl friction on {coordinate} ({form}): stiffness {}, breakaway {}, exponent {}",
-                    stiffness.text(),
-                    breakaway.text(),
-                    exponent.text()
-                )
-            }
-            Force::GeneralizedForce { coordinate, value } => {
-                format!("generalized force on {coordinate}: {}", value.text())
-            }
-            Force::BodyTorque {
-                body,
-                torque,
-                reaction,
-                ..
-            } => {
-                let reaction = reaction
-                    .as_ref()
-                    .map(|r| format!(", reacting on {r}"))
-                    .unwrap_or_default();
-                format!("torque on {body}: {}{reaction}", vector(torque))
-            }
-        };
-        writeln!(out, "  {line}")?;
+        writeln!(out, "  {}", force_line(f)?)?;
     }
     Ok(())
+}
+
+/// One force element as `<type> on <coordinate or body>: <field> <value>, ...`, read from its
+/// JSON form so that every kind of force element shows all its fields.
+fn force_line(f: &Force) -> Result<String, CliError> {
+    let serde_json::Value::Object(mut fields) = serde_json::to_value(f)? else {
+        return Ok(format!("{f:?}"));
+    };
+    let kind = fields
+        .remove("type")
+        .map(|v| json_text(&v).replace('_', " "))
+        .unwrap_or_default();
+    let on = ["coordinate", "body"]
+        .iter()
+        .find_map(|key| fields.remove(*key))
+        .map(|v| format!(" on {}", json_text(&v)))
+        .unwrap_or_default();
+    let rest: Vec<String> = fields
+        .iter()
+        .filter(|(_, v)| !v.is_null())
+        .map(|(k, v)| format!("{k} {}", json_text(v)))
+        .collect();
+    Ok(format!("{kind}{on}: {}", rest.join(", ")))
+}
+
+/// A JSON value as the spec writes it, strings without quotes.
+fn json_text(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Array(items) => {
+            let items: Vec<String> = items.iter().map(json_text).collect();
+            format!("[{}]", items.join(", "))
+        }
+        other => other.to_string(),
+    }
 }
 
 /// The user-chosen generalized speeds, if the spec names any (else they are the joint rates).
