@@ -10,20 +10,31 @@ use std::cell::RefCell;
 
 /// An evaluated model with the scratch memory its calls need.
 ///
-/// The runtime calls [`Model`] methods through `&self`; the workspace sits in a [`RefCell`],
+/// The runtime calls [`Model`] methods through `&self`; the scratch sits in a [`RefCell`],
 /// borrowed for the duration of each call (calls never nest).
 pub struct SpecModel {
     evaluator: Evaluator,
-    workspace: RefCell<Workspace>,
+    scratch: RefCell<Scratch>,
+}
+
+/// Scratch memory of the evaluator calls.
+struct Scratch {
+    workspace: Workspace,
+    /// `∂f/∂u`, which [`Evaluator::jacobians`] writes beside `∂f/∂x`.
+    jacobian_b: Vec<f64>,
 }
 
 impl SpecModel {
     /// Wraps an evaluator (with its parameters already set).
     pub fn new(evaluator: Evaluator) -> Self {
-        let workspace = RefCell::new(evaluator.workspace());
+        let layout = &evaluator.model.layout;
+        let scratch = Scratch {
+            workspace: evaluator.workspace(),
+            jacobian_b: vec![0.0; layout.states.len() * layout.inputs.len()],
+        };
         SpecModel {
             evaluator,
-            workspace,
+            scratch: RefCell::new(scratch),
         }
     }
 
@@ -63,16 +74,22 @@ impl Model for SpecModel {
         &self.evaluator.model.outputs[i].name
     }
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
-        let mut ws = self.workspace.borrow_mut();
-        self.evaluator.rhs(t, x, u, xdot, &mut ws);
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator.rhs(t, x, u, xdot, &mut s.workspace);
     }
     fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
-        let mut ws = self.workspace.borrow_mut();
-        self.evaluator.outputs(t, x, u, y, &mut ws);
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator.outputs(t, x, u, y, &mut s.workspace);
     }
     fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        let mut ws = self.workspace.borrow_mut();
-        self.evaluator.energy(t, x, u, &mut ws)
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator.energy(t, x, u, &mut s.workspace)
+    }
+    fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator
+            .jacobians(t, x, u, a, &mut s.jacobian_b, &mut s.workspace);
+        true
     }
     fn initial_state(&self) -> Vec<f64> {
         self.evaluator.model.layout.initial.clone()
@@ -117,4 +134,50 @@ pub fn set_params(
     assign::apply(settings, &names, &mut values, target)?;
     evaluator.params = values;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gimbalgen_codegen::DerivedModel;
+
+    fn shipped(model: &str) -> (Spec, SpecModel) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../model-spec/models/{model}.json"));
+        let spec = gimbalgen_spec::load(&path).unwrap();
+        let evaluator = Evaluator::new(DerivedModel::derive(&spec).unwrap());
+        (spec, SpecModel::new(evaluator))
+    }
+
+    #[test]
+    fn pendulum_jacobian_is_the_closed_form() {
+        let (_, model) = shipped("simple_pendulum");
+        let (theta, g, l) = (0.3f64, 9.80665, 1.0);
+        let mut a = [f64::NAN; 4];
+        assert!(model.jacobian(0.0, &[theta, 0.7], &[0.2], &mut a));
+        let expected = [0.0, 1.0, -(g / l) * theta.cos(), 0.0];
+        for (got, want) in a.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-13, "{a:?} vs {expected:?}");
+        }
+    }
+
+    #[test]
+    fn evaluated_model_matches_the_compiled_one() {
+        use gimbalgen_models::double_pendulum as dp;
+        let (_, model) = shipped("double_pendulum");
+        let compiled = dp::System::default();
+        let (x, u) = ([0.4, -1.1, 0.3, 2.0], [0.5, -0.25]);
+        let (mut f1, mut f2) = ([0.0; 4], [0.0; 4]);
+        model.rhs(0.0, &x, &u, &mut f1);
+        compiled.rhs(0.0, &x, &u, &mut f2);
+        let (mut a1, mut a2) = ([0.0; 16], [0.0; 16]);
+        assert!(model.jacobian(0.0, &x, &u, &mut a1));
+        assert!(compiled.jacobian(0.0, &x, &u, &mut a2));
+        for (p, q) in f1.iter().chain(&a1).zip(f2.iter().chain(&a2)) {
+            assert!((p - q).abs() <= 1e-12 * p.abs().max(1.0), "{p} vs {q}");
+        }
+        let (e1, e2) = (model.energy(0.0, &x, &u), compiled.energy(0.0, &x, &u));
+        assert!((e1 - e2).abs() <= 1e-12 * e1.abs().max(1.0));
+        assert_eq!(model.initial_state(), compiled.initial_state());
+    }
 }

@@ -472,6 +472,9 @@ impl Model for Counted<'_> {
     fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
         self.inner.energy(t, x, u)
     }
+    fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
+        self.inner.jacobian(t, x, u, a)
+    }
     fn initial_state(&self) -> Vec<f64> {
         self.inner.initial_state()
     }
