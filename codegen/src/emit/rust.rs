@@ -262,10 +262,39 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         functions.push(dense_function(
             g,
             &var,
-            "descriptor",
-            " The linearization in descriptor form `M ẋ = K x + C u` at `(t, x, u)`, before inversion:\n `M` holds Kane's mass matrix `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and\n columns and the identity on the others; `K = M A` and `C = M B`.",
-            &[("m", &m.desc_m, st.clone()), ("k", &m.desc_k, st), ("c", &m.desc_c, si)],
+            "descriptor_mass",
+            " The mass matrix `M` of the descriptor form [`descriptor`]: Kane's mass matrix\n `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and columns, the identity on the others.",
+            &[("m", &m.desc_m, st.clone())],
         ));
+        functions.push(quote! {
+            /// The linearization in descriptor form `M ẋ = K x + C u` at `(t, x, u)`, before
+            /// inversion: `M` from [`descriptor_mass`], `K = M A` and `C = M B` with `A`, `B` from
+            /// [`jacobians`] (products taken numerically: the symbolic ones would only repeat
+            /// the Jacobians' code).
+            #[allow(clippy::needless_range_loop)]
+            pub fn descriptor(
+                t: f64,
+                x: &[f64; N_STATES],
+                u: &[f64; N_INPUTS],
+                p: &Params,
+                m: &mut [[f64; N_STATES]; N_STATES],
+                k: &mut [[f64; N_STATES]; N_STATES],
+                c: &mut [[f64; N_INPUTS]; N_STATES],
+            ) {
+                let mut a = [[0.0; N_STATES]; N_STATES];
+                let mut b = [[0.0; N_INPUTS]; N_STATES];
+                jacobians(t, x, u, p, &mut a, &mut b);
+                descriptor_mass(t, x, u, p, m);
+                for i in 0..N_STATES {
+                    for j in 0..N_STATES {
+                        k[i][j] = (0..N_STATES).map(|q| m[i][q] * a[q][j]).sum();
+                    }
+                    for j in 0..N_INPUTS {
+                        c[i][j] = (0..N_STATES).map(|q| m[i][q] * b[q][j]).sum();
+                    }
+                }
+            }
+        });
         for (name, e, doc) in [
             (
                 "A_SPARSITY",
