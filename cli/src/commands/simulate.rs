@@ -170,12 +170,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
 
     writeln!(
         out,
-        "simulated `{name}` ({}) for {} s with {}: {} samples, {} right-hand-side evaluations, {elapsed:.3} s",
+        "simulated `{name}` ({}) for {} s with {}: {} samples, {} right-hand-side evaluations, {:.3} ms",
         runnable.kind,
         args.duration,
         describe(method),
         traj.len(),
         counted.calls.get(),
+        elapsed * 1e3,
     )?;
     summary(&traj, model, &u, out)?;
     writeln!(out, "wrote {}", csv.display())?;
