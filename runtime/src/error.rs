@@ -104,6 +104,67 @@ pub enum SimError {
         /// The given model and sizes.
         model: String,
     },
+    /// The stiff (Rosenbrock) integrator cannot take a step from this time and state.
+    #[error(
+        "the Rosenbrock integrator cannot step on from t = {time} s (last step tried {step:e} s): \
+         {reason}; the state there: {state}"
+    )]
+    StiffStepFailed {
+        /// Time reached (s).
+        time: f64,
+        /// The last step size tried (s).
+        step: f64,
+        /// Why.
+        reason: StiffFailure,
+        /// The state at `time`, as `name = value` pairs.
+        state: String,
+    },
+}
+
+/// Why the stiff integrator stopped (the reason of [`SimError::StiffStepFailed`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StiffFailure {
+    /// The iteration matrix `I/(hγ) − J` had no usable pivot (zero, or only rounding error
+    /// of its row) for several step sizes in a row, halving the step each time.
+    #[error(
+        "the iteration matrix I/(h·gamma) - J stayed singular (no pivot in the column of \
+         `{column}`) for {attempts} step sizes in a row, halving the step each time; the \
+         Jacobian is degenerate or huge there: check the model's parameters and its jacobian"
+    )]
+    SingularMatrix {
+        /// The state whose column had no pivot.
+        column: String,
+        /// How many step sizes were tried.
+        attempts: usize,
+    },
+    /// An entry of `∂f/∂x` (or of `∂f/∂t`) is not finite.
+    #[error(
+        "the Jacobian entry d(d/dt {row})/d{column} is {value}; check the model's jacobian \
+         (or its right-hand side near this state)"
+    )]
+    NonFiniteJacobian {
+        /// The state whose derivative is differentiated.
+        row: String,
+        /// The state differentiated by, or `t`.
+        column: String,
+        /// The entry.
+        value: f64,
+    },
+    /// The step size fell below what the time axis can resolve.
+    #[error(
+        "the step size fell below the resolution of the time axis; the solution may be \
+         singular there, or the tolerances too tight"
+    )]
+    StepSizeTooSmall,
+    /// The step budget is used up.
+    #[error(
+        "the budget of {max_steps} step attempts is used up; loosen rtol/atol, shorten the run \
+         or raise max_steps"
+    )]
+    TooManySteps {
+        /// The budget.
+        max_steps: usize,
+    },
 }
 
 /// The message of [`SimError::NonFinite`], worded for the kind of quantity.

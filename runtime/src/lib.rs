@@ -2,9 +2,10 @@
 //!
 //! * [`Model`]: what a generated (or evaluated) model offers — sizes, names, the right-hand
 //!   side `xdot = f(t, x, u)`, outputs and energy.
-//! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], and adaptive Dormand–Prince 5(4)
-//!   [`Dopri5`] with Hairer's error control and order-4 dense output. Both are steppers a caller
-//!   can drive one step at a time.
+//! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], adaptive Dormand–Prince 5(4)
+//!   [`Dopri5`] with Hairer's error control and order-4 dense output, and for stiff models the
+//!   Rosenbrock method RODAS ([`Rosenbrock`], order 4(3), L-stable) with the model's exact
+//!   Jacobian and order-3 dense output. All are steppers a caller can drive one step at a time.
 //! * [`simulate()`]: a whole run from an initial state and an input function `u(t, x)` (which may
 //!   be a feedback law) into a [`Trajectory`], sampled every step or on a uniform time grid. A
 //!   state, derivative or input that stops being finite stops the run with
@@ -64,8 +65,11 @@ mod sample_grid;
 pub mod simulate;
 pub mod trajectory;
 
-pub use error::{OutputError, SimError};
-pub use integrate::{Dopri5, Dopri5Options, Dopri5Stats, InputFn, Rk4, zero_input};
+pub use error::{OutputError, SimError, StiffFailure};
+pub use integrate::{
+    Dopri5, Dopri5Options, Dopri5Stats, InputFn, JacobianSource, Rk4, Rosenbrock,
+    RosenbrockOptions, RosenbrockStats, zero_input,
+};
 pub use model::Model;
 pub use output::csv::{save_csv, write_csv};
 #[cfg(feature = "plot")]

@@ -1,11 +1,17 @@
-//! The integrators: fixed-step classical RK4 ([`Rk4`]) and adaptive Dormand–Prince 5(4) with
-//! dense output ([`Dopri5`]), both stepping a [`Model`](crate::Model) closed by an input function.
+//! The integrators: fixed-step classical RK4 ([`Rk4`]), adaptive Dormand–Prince 5(4) with
+//! dense output ([`Dopri5`]), and for stiff models the linearly implicit Rosenbrock method
+//! RODAS ([`Rosenbrock`]), all stepping a [`Model`](crate::Model) closed by an input function.
 
 pub mod dopri5;
+mod jacobian;
+mod lu;
 pub mod rk4;
+pub mod rosenbrock;
 mod system;
 
 pub use dopri5::{Dopri5, Dopri5Options, Dopri5Stats};
+pub use jacobian::JacobianSource;
 pub use rk4::Rk4;
+pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockStats};
 pub use system::{InputFn, zero_input};
 pub(crate) use system::{check_inputs, check_state_length};

@@ -41,6 +41,20 @@ impl<'a, M: Model + ?Sized> ClosedLoop<'a, M> {
         self.evaluations
     }
 
+    /// Writes the model's exact `∂f/∂x` at `(t, x, u(t, x))` into `a` (row-major), holding the
+    /// input at its value there; returns `false` when the model has no exact Jacobian. Fails on
+    /// a non-finite input.
+    pub(crate) fn exact_jacobian(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        a: &mut [f64],
+    ) -> Result<bool, SimError> {
+        (self.input)(t, x, &mut self.u);
+        check_inputs(self.model, t, &self.u)?;
+        Ok(self.model.jacobian(t, x, &self.u, a))
+    }
+
     /// Writes `xdot = f(t, x, u(t, x))`; fails on a non-finite state, input or derivative.
     pub(crate) fn eval(&mut self, t: f64, x: &[f64], xdot: &mut [f64]) -> Result<(), SimError> {
         check_state(self.model, t, x)?;
