@@ -2,7 +2,10 @@
 //! ([`Method`]) and samples the result into a [`Trajectory`].
 
 use crate::error::SimError;
-use crate::integrate::{Dopri5, Dopri5Options, InputFn, Rk4, check_inputs, check_state_length};
+use crate::integrate::{
+    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
+    check_state_length,
+};
 use crate::model::Model;
 use crate::sample_grid::SampleGrid;
 use crate::trajectory::Trajectory;
@@ -29,6 +32,17 @@ pub enum Method {
         /// Largest step (s), > 0; `f64::INFINITY` for no bound.
         max_step: f64,
     },
+    /// The linearly implicit Rosenbrock method RODAS, order 4(3), L-stable, for stiff models,
+    /// with the model's exact Jacobian when it has one (see [`RosenbrockOptions`] for the
+    /// other settings, which take their defaults here).
+    Rosenbrock {
+        /// Relative tolerance, > 0.
+        rtol: f64,
+        /// Absolute tolerance, > 0.
+        atol: f64,
+        /// Largest step (s), > 0; `f64::INFINITY` for no bound.
+        max_step: f64,
+    },
 }
 
 impl Method {
@@ -40,6 +54,15 @@ impl Method {
     /// Dormand–Prince 5(4) with these tolerances and no step bound.
     pub fn dopri5(rtol: f64, atol: f64) -> Self {
         Self::Dopri5 {
+            rtol,
+            atol,
+            max_step: f64::INFINITY,
+        }
+    }
+
+    /// Rosenbrock (RODAS) with these tolerances and no step bound.
+    pub fn rosenbrock(rtol: f64, atol: f64) -> Self {
+        Self::Rosenbrock {
             rtol,
             atol,
             max_step: f64::INFINITY,
@@ -65,7 +88,7 @@ pub struct SimOptions {
     pub method: Method,
     /// Sample every this many seconds from `t0` (and at `t_end`); `None` samples every step.
     ///
-    /// Dopri5 samples through its dense output; RK4 shortens its step so that a whole number
+    /// Dopri5 and Rosenbrock sample through their dense output; RK4 shortens its step so that a whole number
     /// of steps fits each interval, and samples at the interval ends.
     pub output_interval: Option<f64>,
 }
@@ -171,11 +194,22 @@ impl SimOptions {
                 atol,
                 max_step,
             } => self.dopri5_options(rtol, atol, max_step).validate(),
+            Method::Rosenbrock {
+                rtol,
+                atol,
+                max_step,
+            } => self.rosenbrock_options(rtol, atol, max_step).validate(),
         }
     }
 
     fn dopri5_options(&self, rtol: f64, atol: f64, max_step: f64) -> Dopri5Options {
         Dopri5Options::new(rtol, atol)
+            .with_max_step(max_step)
+            .with_t_end(self.t_end)
+    }
+
+    fn rosenbrock_options(&self, rtol: f64, atol: f64, max_step: f64) -> RosenbrockOptions {
+        RosenbrockOptions::new(rtol, atol)
             .with_max_step(max_step)
             .with_t_end(self.t_end)
     }
@@ -220,31 +254,86 @@ pub fn simulate<M: Model + ?Sized>(
             let dopts = opts.dopri5_options(rtol, atol, max_step);
             let mut dp = Dopri5::new(model, opts.t0, x0, input, &dopts)?;
             rec.record(opts.t0, x0)?;
-            match opts.output_interval {
-                None => {
-                    while !dp.is_finished() {
-                        dp.step()?;
-                        rec.record(dp.t(), dp.x())?;
-                    }
-                }
-                Some(dt) => {
-                    let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
-                    let mut x = vec![0.0; x0.len()];
-                    let mut j = 1;
-                    while j < grid.len() {
-                        dp.step()?;
-                        while j < grid.len() && grid.time(j) <= dp.t() {
-                            let t = grid.time(j);
-                            dp.interpolate(t, &mut x)?;
-                            rec.record(t, &x)?;
-                            j += 1;
-                        }
-                    }
+            sample_adaptive(&mut dp, &mut rec, opts)?;
+        }
+        Method::Rosenbrock {
+            rtol,
+            atol,
+            max_step,
+        } => {
+            let ropts = opts.rosenbrock_options(rtol, atol, max_step);
+            let mut rb = Rosenbrock::new(model, opts.t0, x0, input, &ropts)?;
+            rec.record(opts.t0, x0)?;
+            sample_adaptive(&mut rb, &mut rec, opts)?;
+        }
+    }
+    Ok(rec.trajectory)
+}
+
+/// What sampling needs of an adaptive stepper with dense output.
+trait Adaptive {
+    fn step(&mut self) -> Result<(), SimError>;
+    fn t(&self) -> f64;
+    fn x(&self) -> &[f64];
+    fn is_finished(&self) -> bool;
+    fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError>;
+}
+
+/// Implements [`Adaptive`] by the stepper's own methods of the same names.
+macro_rules! adaptive {
+    ($stepper:ident) => {
+        impl<M: Model + ?Sized> Adaptive for $stepper<'_, M> {
+            fn step(&mut self) -> Result<(), SimError> {
+                $stepper::step(self)
+            }
+            fn t(&self) -> f64 {
+                $stepper::t(self)
+            }
+            fn x(&self) -> &[f64] {
+                $stepper::x(self)
+            }
+            fn is_finished(&self) -> bool {
+                $stepper::is_finished(self)
+            }
+            fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
+                $stepper::interpolate(self, t, out)
+            }
+        }
+    };
+}
+adaptive!(Dopri5);
+adaptive!(Rosenbrock);
+
+/// Steps `stepper` to `opts.t_end`, recording every step, or the output grid through the
+/// dense output.
+fn sample_adaptive<M: Model + ?Sized>(
+    stepper: &mut impl Adaptive,
+    rec: &mut Recorder<'_, M>,
+    opts: &SimOptions,
+) -> Result<(), SimError> {
+    match opts.output_interval {
+        None => {
+            while !stepper.is_finished() {
+                stepper.step()?;
+                rec.record(stepper.t(), stepper.x())?;
+            }
+        }
+        Some(dt) => {
+            let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
+            let mut x = vec![0.0; stepper.x().len()];
+            let mut j = 1;
+            while j < grid.len() {
+                stepper.step()?;
+                while j < grid.len() && grid.time(j) <= stepper.t() {
+                    let t = grid.time(j);
+                    stepper.interpolate(t, &mut x)?;
+                    rec.record(t, &x)?;
+                    j += 1;
                 }
             }
         }
     }
-    Ok(rec.trajectory)
+    Ok(())
 }
 
 /// Builds the trajectory: evaluates the input and the outputs at each sample.
