@@ -381,7 +381,8 @@ fn van_der_pol_at_mu_1000_has_the_relaxation_period_of_the_asymptotic_formula() 
 
 #[test]
 fn robertson_kinetics_conserves_mass_and_matches_the_reference_at_t_40() {
-    // Reference values at t = 40 (Hairer & Wanner II, §IV.10, computed at tolerance 1e-14).
+    // The reference solution at t = 40 of the stiff test literature (Hairer & Wanner II,
+    // §IV.10), to 10 digits.
     let reference = [0.715_827_068_7, 9.185_534_765e-6, 0.284_163_745_7];
     let opts = RosenbrockOptions::new(1e-10, 1e-16);
     let mut rb = stepper(&Robertson, 0.0, &[1.0, 0.0, 0.0], 40.0, opts);
@@ -406,8 +407,8 @@ fn robertson_kinetics_conserves_mass_and_matches_the_reference_at_t_40() {
 
 #[test]
 fn robertson_runs_to_t_1e5_in_few_steps() {
-    // Stiffness grows with t; the step grows with it. Reference at t = 4e5 from the same
-    // literature run is not needed: conservation and positivity say the solution is sane.
+    // The stiffness grows with t and the step grows with it; conservation and positivity are
+    // the checks here (the t = 40 test compares with reference values).
     let opts = RosenbrockOptions::new(1e-6, 1e-12);
     let mut rb = stepper(&Robertson, 0.0, &[1.0, 0.0, 0.0], 1e5, opts);
     let x = run_to_end(&mut rb);

@@ -296,8 +296,8 @@ pub struct RosenbrockStats {
 ///
 /// A trial step whose stages or new state are not finite is rejected and retried with a step
 /// ten times shorter; only when the step can no longer shrink does the run stop with
-/// [`SimError::NonFinite`]. A singular iteration matrix halves the step, up to five times in
-/// a row. Every other failure is [`SimError::StiffStepFailed`], naming the time and the state.
+/// [`SimError::NonFinite`]. A singular iteration matrix halves the step; five in a row stop
+/// the run. Every other failure is [`SimError::StiffStepFailed`], naming the time and the state.
 pub struct Rosenbrock<'a, M: Model + ?Sized> {
     system: ClosedLoop<'a, M>,
     opts: RosenbrockOptions,
