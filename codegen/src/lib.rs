@@ -40,6 +40,7 @@ pub mod linearize;
 pub mod lower;
 pub mod mechanics;
 pub mod model;
+pub mod report;
 
 pub use builder::{Builder, GeneratedModel};
 pub use emit::{EmitOptions, emit_module};

@@ -2,6 +2,8 @@
 //! module ([`rust`]).
 
 pub mod body;
+pub mod latex;
+pub mod markdown;
 pub mod rust;
 
 pub use rust::{EmitOptions, emit_module};
