@@ -13,6 +13,14 @@
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
 //!   (`save_plot`). Crates that only implement [`Model`] depend on
 //!   this crate with `default-features = false`, which leaves out plotters.
+//! * Closed loops: sampled controllers ([`control`]: saturation, slew limits, anti-windup
+//!   integrators, PID loops, matrix gains, the balloon report's pointing law) run by
+//!   [`simulate_sampled`] with a zero-order hold; prescribed inputs as [`Profile`]s; a model's
+//!   linearization as a [`LinearPlant`] (with inputs that enter `A`, as the report's vertical
+//!   balloon acceleration); step-response numbers ([`summary`]).
+//! * With the default feature `scenario`: scenario files ([`scenario`](mod@scenario)) and
+//!   sweeps / Monte Carlo runs in parallel with shards and merging ([`sweep`](mod@sweep)), for
+//!   any generated model through [`generated_plant_factory!`].
 //!
 //! # Example
 //!
@@ -57,22 +65,37 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod control;
 pub mod error;
 pub mod integrate;
+pub mod linear_plant;
 pub mod model;
 pub mod output;
+pub mod plant_factory;
+pub mod profile;
+pub mod random;
 mod sample_grid;
+pub mod sampled;
+#[cfg(feature = "scenario")]
+pub mod scenario;
 pub mod simulate;
+pub mod summary;
+#[cfg(feature = "scenario")]
+pub mod sweep;
 pub mod trajectory;
 
+pub use control::{Controller, Measurement};
 pub use error::{OutputError, SimError, StiffFailure};
 pub use integrate::{
     Dopri5, Dopri5Options, Dopri5Stats, InputFn, JacobianSource, Rk4, Rosenbrock,
     RosenbrockOptions, RosenbrockStats, zero_input,
 };
+pub use linear_plant::LinearPlant;
 pub use model::Model;
 pub use output::csv::{save_csv, write_csv};
 #[cfg(feature = "plot")]
 pub use output::plot::{PlotOptions, save_plot};
+pub use profile::Profile;
+pub use sampled::{SampledOptions, SampledRun, simulate_sampled};
 pub use simulate::{Method, SimOptions, simulate};
 pub use trajectory::Trajectory;
