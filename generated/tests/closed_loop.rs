@@ -1,0 +1,371 @@
+//! The runtime's closed-loop balloon scenarios (`scenarios/`) against the report's own
+//! program: the Appendix D listing ported to Rust (`fixtures/appendix_d.rs`), on the listing's
+//! `A`, `B`; the runtime runs the scenario on the *generated* linearization
+//! (`balloon_pointing::jacobians` at rest, `a_B1` scheduled into `A`), so agreement checks the
+//! generated model, the sampled loop and the pointing law together. Then the nonlinear plant,
+//! the disturbance scenario, anti-windup and a small Monte Carlo sweep.
+//!
+//! Run with `--nocapture` for the measured differences; the 1,000-run Monte Carlo is
+//! `#[ignore]`d (`cargo test --release -p gimbalgen-models --test closed_loop -- --ignored`).
+
+#[path = "fixtures/appendix_d.rs"]
+mod appendix_d;
+mod fixtures;
+
+use appendix_d::{Namelist, Program, Record};
+use fixtures::balloon_report::{ReportParams, report_state_space};
+use gimbalgen_runtime::control::PointingGains;
+use gimbalgen_runtime::plant_factory::PlantFactory;
+use gimbalgen_runtime::scenario::{
+    ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
+};
+use gimbalgen_runtime::summary::compare;
+use gimbalgen_runtime::sweep::{Shard, SweepSpec, run_sweep};
+use gimbalgen_runtime::{PlotOptions, Trajectory, save_plot};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+fn factory() -> impl PlantFactory {
+    gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing)
+}
+
+fn load(name: &str) -> Scenario {
+    Scenario::load(&scenarios().join(name)).unwrap()
+}
+
+fn run(scenario: &Scenario, kind: PlantKind) -> ScenarioRun {
+    let f = factory();
+    let prepared = Prepared::new(scenario, &scenarios(), &f, Some(kind)).unwrap();
+    prepared.run(None, None).unwrap()
+}
+
+/// The listing's records for `namelist`.
+fn listing(namelist: Namelist) -> Vec<Record> {
+    Program::new(namelist).unwrap().run()
+}
+
+/// `max_k |a_k − b_k| / max_k |b_k|` over the first `n` samples.
+fn relative_difference(a: &[f64], b: &[f64], n: usize) -> f64 {
+    let scale = b[..n].iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    let diff = a[..n]
+        .iter()
+        .zip(&b[..n])
+        .fold(0.0f64, |s, (x, y)| s.max((x - y).abs()));
+    diff / scale
+}
+
+/// The relative differences of θ1..3 (all samples to 15 s) and of T_A, T_E, T_R (every sample
+/// the listing computes a torque at: it stops at `T.GE.TF` without one) between a runtime
+/// trajectory and the listing's records.
+fn compare_with_listing(traj: &Trajectory, records: &[Record]) -> [(String, f64); 6] {
+    let n = traj.len();
+    assert!(records.len() >= n, "{} records, {n} samples", records.len());
+    for (k, (t, r)) in traj.t.iter().zip(records).enumerate() {
+        assert!(
+            (t - r.t).abs() < 1e-12,
+            "sample {k}: t = {t} vs the listing's {}",
+            r.t
+        );
+    }
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for i in 0..3 {
+        let name = format!("theta_{}", i + 1);
+        let ours = traj.column(&name).unwrap();
+        let theirs: Vec<f64> = records.iter().map(|r| r.theta[i]).collect();
+        out.push((name, relative_difference(&ours, &theirs, n)));
+    }
+    for (i, name) in ["T_A", "T_E", "T_R"].iter().enumerate() {
+        let ours = traj.column(name).unwrap();
+        let theirs: Vec<f64> = records.iter().map(|r| r.u[i]).collect();
+        out.push((name.to_string(), relative_difference(&ours, &theirs, n - 1)));
+    }
+    out.try_into().unwrap()
+}
+
+#[test]
+fn the_ported_listing_builds_the_report_fixtures_a_and_b() {
+    let p = ReportParams::default();
+    let program = Program::new(Namelist::default()).unwrap();
+    for ab1 in [0.0, 3.0, -12.5] {
+        let (a, b) = report_state_space(&p, ab1).unwrap();
+        let ours = program.a_at(ab1);
+        for i in 0..16 {
+            let scale = a[i].iter().chain(&b[i]).fold(0.0f64, |s, v| s.max(v.abs()));
+            for j in 0..16 {
+                assert!(
+                    (ours[i][j] - a[i][j]).abs() <= 1e-13 * scale,
+                    "A[{i}][{j}] at {ab1}"
+                );
+            }
+            for j in 0..7 {
+                assert!(
+                    (program.b()[i][j] - b[i][j]).abs() <= 1e-13 * scale,
+                    "B[{i}][{j}]"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_ported_listing_has_converged_in_its_integration_steps() {
+    let coarse = listing(Namelist::default());
+    let fine = listing(Namelist {
+        substeps: 200,
+        ..Namelist::default()
+    });
+    for i in 0..3 {
+        let a: Vec<f64> = coarse.iter().map(|r| r.theta[i]).collect();
+        let b: Vec<f64> = fine.iter().map(|r| r.theta[i]).collect();
+        let d = relative_difference(&a, &b, a.len());
+        assert!(
+            d < 1e-11,
+            "theta_{}: 100 vs 200 RK4 steps per sample differ by {d:e}",
+            i + 1
+        );
+    }
+}
+
+#[test]
+fn the_runtime_gain_design_is_the_listings() {
+    let program = Program::new(Namelist::default()).unwrap();
+    let d = program.design();
+    let g = PointingGains::from_crossover(6.28, [65.0; 3], [79.0, 1830.0, 1830.0]).unwrap();
+    for i in 0..3 {
+        for (ours, theirs) in [(g.kp[i], d.kp[i]), (g.ki[i], d.ki[i]), (g.kr[i], d.kr[i])] {
+            assert!(
+                (ours - theirs).abs() <= 1e-14 * theirs.abs(),
+                "{ours} vs {theirs}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_balloon_step_on_the_generated_linear_plant_reproduces_the_listing_at_every_sample() {
+    let scenario = load("balloon_step.json");
+    let result = run(&scenario, PlantKind::Linear);
+    let traj = &result.run.trajectory;
+    assert_eq!(traj.len(), 301, "samples at 0, 0.05, ..., 15 s");
+    let records = listing(Namelist::default());
+    for (name, d) in compare_with_listing(traj, &records) {
+        println!("balloon step, linear plant vs listing: {name} differs by {d:.2e} of its peak");
+        assert!(d < 1e-8, "{name}: relative difference {d:e}");
+    }
+    // The report's figures: the elevation and roll torques saturate at times.
+    let limits = &result.summary.limits;
+    println!("{}", result.summary);
+    assert!(
+        limits
+            .iter()
+            .any(|l| l.name == "T_E" && l.time_at_limit > 0.0)
+    );
+    assert!(
+        limits
+            .iter()
+            .any(|l| l.name == "T_R" && l.time_at_limit > 0.0)
+    );
+}
+
+#[test]
+fn the_balloon_step_on_the_nonlinear_plant_stays_within_a_few_percent_of_the_linear() {
+    let scenario = load("balloon_step.json");
+    let linear = run(&scenario, PlantKind::Linear);
+    let nonlinear = run(&scenario, PlantKind::Nonlinear);
+    let names = ["theta_1", "theta_2", "theta_3", "T_A", "T_E", "T_R"];
+    let diffs = compare(&nonlinear.run.trajectory, &linear.run.trajectory, &names).unwrap();
+    for d in &diffs {
+        println!(
+            "balloon step, nonlinear vs linear plant: {} differs by {:.3e} ({:.3}% of its peak)",
+            d.name,
+            d.max_abs,
+            100.0 * d.relative
+        );
+    }
+    for d in diffs.iter().take(3) {
+        assert!(d.relative < 0.03, "{}: {:.2}%", d.name, 100.0 * d.relative);
+    }
+    // The overshoots agree as closely.
+    for (a, b) in nonlinear
+        .summary
+        .signals
+        .iter()
+        .zip(&linear.summary.signals)
+        .take(3)
+    {
+        assert!(
+            (a.overshoot_percent - b.overshoot_percent).abs() < 3.0,
+            "{}",
+            a.name
+        );
+    }
+}
+
+#[test]
+fn the_balloon_disturbance_scenario_reproduces_the_listing_and_plots() {
+    let scenario = load("balloon_disturbance.json");
+    let result = run(&scenario, PlantKind::Linear);
+    // The same inputs through the listing's UCALC (see the scenario's doc).
+    let records = listing(Namelist {
+        tc: [0.0; 3],
+        ab1: [0.0, 0.05],
+        tab1: [0.0, 20.0],
+        ab2: [0.0, 0.02],
+        tab2: [0.0, 20.0],
+        ab3: [0.0, -0.03],
+        tab3: [0.0, 20.0],
+        omb: [0.0, 5e-6],
+        omgab: 0.0,
+        tomb: [0.0, 20.0],
+        ..Namelist::default()
+    });
+    let traj = &result.run.trajectory;
+    for (name, d) in compare_with_listing(traj, &records) {
+        println!("balloon disturbance, linear plant vs listing: {name} differs by {d:.2e}");
+        assert!(d < 1e-8, "{name}: relative difference {d:e}");
+    }
+    // The disturbances move the instrument, and the loop brings it back.
+    println!("{}", result.summary);
+    let peak = |name: &str| {
+        let v = traj.column(name).unwrap();
+        v.iter().fold(0.0f64, |s, v| s.max(v.abs()))
+    };
+    // The cable swings by milliradians; the pointing loop holds the instrument far closer.
+    assert!(
+        peak("theta_C3") > 1e-4,
+        "theta_C3 peak {:e}",
+        peak("theta_C3")
+    );
+    assert!(peak("theta_2") < 1e-3 * peak("theta_C3"));
+    let dir = std::env::temp_dir().join(format!("gimbalgen-closed-loop-{}", std::process::id()));
+    for plot in &scenario.plots {
+        let path = dir.join(&plot.file);
+        save_plot(traj, &plot.panels, &path, &PlotOptions::default()).unwrap();
+        assert!(
+            std::fs::metadata(&path).unwrap().len() > 1000,
+            "{}",
+            path.display()
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    // The nonlinear plant runs the same disturbances.
+    let nonlinear = run(&scenario, PlantKind::Nonlinear);
+    let names = ["theta_1", "theta_2", "theta_3", "theta_C2", "theta_C3"];
+    for d in compare(&nonlinear.run.trajectory, traj, &names).unwrap() {
+        println!(
+            "balloon disturbance, nonlinear vs linear: {} differs by {:.3e} ({:.3}% of its peak)",
+            d.name,
+            d.max_abs,
+            100.0 * d.relative
+        );
+    }
+}
+
+/// The step scenario with a step of `step` rad and the integrator clamp on or off.
+fn with_anti_windup(on: bool, step: f64) -> ScenarioRun {
+    let mut scenario = load("balloon_step.json");
+    if let Some(ControllerSpec::PointingLaw(p)) = &mut scenario.controller {
+        p.anti_windup = on;
+        p.commands = [0, 1, 2].map(|_| ProfileSpec::Constant(step));
+    }
+    for s in &mut scenario.summary.signals {
+        s.target = s.target.map(|_| step);
+    }
+    run(&scenario, PlantKind::Linear)
+}
+
+#[test]
+fn without_the_integrator_clamp_the_balloon_step_overshoots_more() {
+    let clamped = with_anti_windup(true, 0.003);
+    let wound = with_anti_windup(false, 0.003);
+    let i_max = 0.000645 / Program::new(Namelist::default()).unwrap().design().ki[1];
+    let states = |r: &ScenarioRun| r.run.trajectory.column("integrator_2").unwrap();
+    // With the clamp the integrator state never leaves its limit; without, it winds past it.
+    assert!(
+        states(&clamped)
+            .iter()
+            .all(|s| s.abs() <= i_max * (1.0 + 1e-12))
+    );
+    let wound_peak = states(&wound).iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    assert!(
+        wound_peak > 2.0 * i_max,
+        "wound-up state {wound_peak:e} vs limit {i_max:e}"
+    );
+    for i in 0..3 {
+        let (a, b) = (&clamped.summary.signals[i], &wound.summary.signals[i]);
+        let (ta, tb) = (a.settling_time.unwrap(), b.settling_time.unwrap());
+        println!(
+            "{}: overshoot {:.2}% with the clamp, {:.2}% without; settles (2%) at {ta:.2} s \
+             with, {tb:.2} s without",
+            a.name, a.overshoot_percent, b.overshoot_percent
+        );
+        // The wound-up integrator holds its output at the limit after the error has reversed,
+        // so the angle runs on past the target and settles later.
+        assert!(b.overshoot_percent >= a.overshoot_percent, "{}", a.name);
+        assert!(
+            tb > ta + 1.0,
+            "{}: settles at {tb} s without the clamp, {ta} s with",
+            a.name
+        );
+    }
+    for i in [0, 2] {
+        let (a, b) = (&clamped.summary.signals[i], &wound.summary.signals[i]);
+        assert!(
+            b.overshoot_percent > a.overshoot_percent + 0.3,
+            "{}",
+            a.name
+        );
+    }
+}
+
+fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
+    let path = scenarios().join("balloon_step_monte_carlo.json");
+    let mut sweep = SweepSpec::load(&path).unwrap();
+    if let Some(mc) = &mut sweep.monte_carlo {
+        mc.runs = runs;
+    }
+    let scenario = Scenario::load(&scenarios().join(&sweep.scenario)).unwrap();
+    let f = factory();
+    let prepared = Prepared::new(&scenario, &scenarios(), &f, sweep.plant).unwrap();
+    let plan = sweep.plan(&prepared).unwrap();
+    let done = AtomicUsize::new(0);
+    let start = std::time::Instant::now();
+    let table = run_sweep(&prepared, &plan, Shard::ALL, &|| {
+        done.fetch_add(1, Ordering::Relaxed);
+    });
+    let elapsed = start.elapsed();
+    let mut csv = Vec::new();
+    table.write_csv(&mut csv).unwrap();
+    assert_eq!(String::from_utf8(csv).unwrap().lines().count(), runs + 1);
+    let stats = table.statistics();
+    let overshoot = stats
+        .iter()
+        .find(|s| s.name == "theta_2.overshoot_pct")
+        .unwrap();
+    println!(
+        "{runs} Monte Carlo runs in {elapsed:.2?}: theta_2 overshoot {:.2}% ± {:.2}% [{:.2}, {:.2}]",
+        overshoot.mean, overshoot.std_dev, overshoot.min, overshoot.max
+    );
+    (table.failures(), done.load(Ordering::Relaxed), elapsed)
+}
+
+#[test]
+fn a_small_monte_carlo_of_the_balloon_step_runs_every_draw() {
+    let (failures, done, _) = monte_carlo(20);
+    assert_eq!((failures, done), (0, 20));
+}
+
+#[test]
+#[ignore = "1,000 closed-loop runs: about a minute; run with --ignored and RAYON_NUM_THREADS=1 or 2"]
+fn a_thousand_run_monte_carlo_of_the_balloon_step_finishes() {
+    let (failures, done, elapsed) = monte_carlo(1000);
+    println!(
+        "RAYON_NUM_THREADS={}: 1000 runs in {elapsed:.2?}",
+        std::env::var("RAYON_NUM_THREADS").unwrap_or_else(|_| "(all cores)".into())
+    );
+    assert_eq!((failures, done), (0, 1000));
+}
