@@ -34,6 +34,7 @@ pub mod builder;
 pub mod emit;
 pub mod error;
 pub mod evaluator;
+pub mod export;
 pub mod expr;
 pub mod forces;
 pub mod linearize;
