@@ -248,3 +248,48 @@ fn every_shipped_spec_is_a_compiled_model() {
     let shipped: Vec<String> = shipped_models().into_iter().map(|m| m.name).collect();
     assert_eq!(listed, shipped);
 }
+
+#[test]
+fn rate_gyro_settles_at_h_omega_over_k_with_the_stiff_method_and_the_evaluator_jacobian() {
+    let dir = temp_dir("simulate-rate-gyro-rosenbrock");
+    let path = spec("rate_gyro");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rotor = json["bodies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["name"] == "rotor")
+        .unwrap();
+    let iyy = rotor["inertia"]["yy"].as_f64().unwrap();
+    let (spin, k, omega) = (2000.0, 0.5, 0.01);
+    // Damping C = 0.01 on the gimbal's inertia settles it within a few seconds.
+    let row = final_row(
+        &dir,
+        "gyro.csv",
+        &[
+            "simulate",
+            path.to_str().unwrap(),
+            "--method",
+            "rosenbrock",
+            "--rtol",
+            "1e-10",
+            "--atol",
+            "1e-13",
+            "--duration",
+            "30",
+            "--input",
+            "Omega=0.01",
+            "--param",
+            "spin=2000",
+            "--param",
+            "K=0.5",
+        ],
+    );
+    let beta = row[1];
+    let expected = iyy * spin * omega / k;
+    assert!(
+        ((beta - expected) / expected).abs() < 1e-5,
+        "beta = {beta}, H Ω / K = {expected}"
+    );
+}

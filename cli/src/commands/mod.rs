@@ -1,9 +1,13 @@
 //! The command line ([`Cli`]) and its subcommands, one module each; [`run`] dispatches.
 
 mod check;
+mod equations;
 mod eval;
 mod generate;
+mod linearize;
+mod run;
 mod simulate;
+mod sweep;
 
 use crate::error::CliError;
 use clap::{Parser, Subcommand};
@@ -35,6 +39,18 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Write the generated Rust module of a spec.
     Generate(generate::GenerateArgs),
+    /// Print A, B, C, D at an operating point with names, through the evaluator (no
+    /// rebuild): a table, or JSON, CSV, a MATLAB/Octave script, a python-control snippet.
+    Linearize(linearize::LinearizeArgs),
+    /// Write the derived equations for a reviewer (kinematics, mass matrix, forcing, rhs,
+    /// outputs, linearized matrices in the parameters) as Markdown or LaTeX.
+    Equations(equations::EquationsArgs),
+    /// Run a scenario file (closed loop, sampled controller) on a compiled model; write CSV
+    /// and plots, print the summary.
+    Run(run::RunArgs),
+    /// Run a sweep file (parameter grid or Monte Carlo) in parallel; write one summary row per
+    /// run; `--shard i/N` and `--merge` split and join large sweeps.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Runs `command`, writing its report to `out`.
@@ -44,6 +60,10 @@ pub fn run(command: Command, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Eval(args) => eval::run(&args, out),
         Command::Simulate(args) => simulate::run(&args, out),
         Command::Generate(args) => generate::run(&args, out),
+        Command::Linearize(args) => linearize::run(&args, out),
+        Command::Equations(args) => equations::run(&args, out),
+        Command::Run(args) => run::run(&args, out),
+        Command::Sweep(args) => sweep::run(&args, out),
     }
 }
 

@@ -41,13 +41,14 @@ pub struct SimulateArgs {
     /// The integrator.
     #[arg(long, value_enum, default_value_t = MethodName::Dopri5)]
     pub method: MethodName,
-    /// rk4: the fixed step (s), default 0.001. dopri5: the largest step (s), default none.
+    /// rk4: the fixed step (s), default 0.001. dopri5, rosenbrock: the largest step (s),
+    /// default none.
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub step: Option<f64>,
-    /// dopri5 relative tolerance [default: 1e-8].
+    /// Relative tolerance of dopri5 and rosenbrock [default: 1e-8].
     #[arg(long, value_name = "R", allow_negative_numbers = true)]
     pub rtol: Option<f64>,
-    /// dopri5 absolute tolerance [default: 1e-10].
+    /// Absolute tolerance of dopri5 and rosenbrock [default: 1e-10].
     #[arg(long, value_name = "A", allow_negative_numbers = true)]
     pub atol: Option<f64>,
     /// Sample the trajectory every DT seconds.
@@ -88,11 +89,14 @@ pub enum MethodName {
     Dopri5,
     /// Classical fixed-step Runge–Kutta 4.
     Rk4,
+    /// Linearly implicit Rosenbrock (RODAS 4(3)) for stiff models, with the model's exact
+    /// Jacobian.
+    Rosenbrock,
 }
 
 /// Default RK4 step (s).
 const RK4_STEP: f64 = 1e-3;
-/// Default Dopri5 tolerances.
+/// Default tolerances of the adaptive methods.
 const RTOL: f64 = 1e-8;
 const ATOL: f64 = 1e-10;
 
@@ -190,7 +194,8 @@ fn method(args: &SimulateArgs) -> Result<Method, CliError> {
         MethodName::Rk4 => {
             if args.rtol.is_some() || args.atol.is_some() {
                 return Err(CliError::usage(
-                    "--rtol and --atol set the error control of dopri5; rk4 takes a fixed --step",
+                    "--rtol and --atol set the error control of dopri5 and rosenbrock; rk4 takes \
+                     a fixed --step",
                 ));
             }
             Ok(Method::rk4(args.step.unwrap_or(RK4_STEP)))
@@ -200,24 +205,35 @@ fn method(args: &SimulateArgs) -> Result<Method, CliError> {
             atol: args.atol.unwrap_or(ATOL),
             max_step: args.step.unwrap_or(f64::INFINITY),
         }),
+        MethodName::Rosenbrock => Ok(Method::Rosenbrock {
+            rtol: args.rtol.unwrap_or(RTOL),
+            atol: args.atol.unwrap_or(ATOL),
+            max_step: args.step.unwrap_or(f64::INFINITY),
+        }),
     }
 }
 
 fn describe(method: Method) -> String {
+    let adaptive = |name: &str, rtol: f64, atol: f64, max_step: f64| {
+        let bound = if max_step.is_finite() {
+            format!(", max step {max_step} s")
+        } else {
+            String::new()
+        };
+        format!("{name} (rtol {rtol:e}, atol {atol:e}{bound})")
+    };
     match method {
         Method::Rk4 { step } => format!("rk4 (step {step} s)"),
         Method::Dopri5 {
             rtol,
             atol,
             max_step,
-        } => {
-            let bound = if max_step.is_finite() {
-                format!(", max step {max_step} s")
-            } else {
-                String::new()
-            };
-            format!("dopri5 (rtol {rtol:e}, atol {atol:e}{bound})")
-        }
+        } => adaptive("dopri5", rtol, atol, max_step),
+        Method::Rosenbrock {
+            rtol,
+            atol,
+            max_step,
+        } => adaptive("rosenbrock", rtol, atol, max_step),
     }
 }
 

@@ -1,0 +1,148 @@
+//! `gimbalgen linearize SPEC`: the linearized model at an operating point — `A = ∂f/∂x`,
+//! `B = ∂f/∂u`, `C = ∂h/∂x`, `D = ∂h/∂u` and the descriptor form, with the state, input and
+//! output names — through the evaluator, so any spec and point work without a rebuild. It
+//! prints a table by default and writes JSON, CSV, a MATLAB/Octave script or a python-control
+//! snippet on request. A singular mass matrix or a non-finite entry at the point is an error
+//! that says so.
+
+use super::derive;
+use crate::assign::{self, Assignment, Target};
+use crate::error::CliError;
+use crate::spec_model::set_params;
+use clap::{Args, ValueEnum};
+use gimbalgen_codegen::{Evaluator, Linearization, linearize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `linearize`.
+#[derive(Debug, Args)]
+pub struct LinearizeArgs {
+    /// The spec file (JSON).
+    pub spec: PathBuf,
+    /// A state of the operating point, `name=value` (repeat for more). Unset states take the
+    /// spec's initial state, as the linearization the build writes does.
+    #[arg(long = "at", visible_alias = "state", value_name = "NAME=VALUE")]
+    pub at: Vec<Assignment>,
+    /// An input of the operating point, `name=value` (repeat for more). Unset inputs are 0.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    pub inputs: Vec<Assignment>,
+    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the spec's
+    /// defaults.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<Assignment>,
+    /// The time of the operating point (s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub t: f64,
+    /// The format [default: by the extension of --output (.json, .csv, .m, .py), else table].
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
+    /// Write to this file instead of standard output (its folder is created if needed).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// The formats of `linearize`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A, B (C, D with outputs) as aligned tables with names.
+    Table,
+    /// Names, operating point, A, B, C, D and the descriptor form M, K, C.
+    Json,
+    /// One block per matrix, a header row of names each.
+    Csv,
+    /// A MATLAB/Octave script defining A, B, C, D and cell arrays of names.
+    M,
+    /// A Python snippet building `control.ss(A, B, C, D)` with numpy arrays and names.
+    Py,
+}
+
+impl Format {
+    /// The format a file name asks for by its extension.
+    fn of_path(path: &Path) -> Format {
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("json") => Format::Json,
+            Some("csv") => Format::Csv,
+            Some("m") => Format::M,
+            Some("py") => Format::Py,
+            _ => Format::Table,
+        }
+    }
+
+    fn write(self, lin: &Linearization) -> String {
+        match self {
+            Format::Table => lin.to_table(),
+            Format::Json => lin.to_json(),
+            Format::Csv => lin.to_csv(),
+            Format::M => lin.to_matlab(),
+            Format::Py => lin.to_python(),
+        }
+    }
+}
+
+/// Runs `linearize`.
+pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    if !args.t.is_finite() {
+        return Err(CliError::usage(format!(
+            "--t {} is not a finite time",
+            args.t
+        )));
+    }
+    let (spec, model) = derive(&args.spec)?;
+    let mut eval = Evaluator::new(model);
+    set_params(&mut eval, &spec, &args.params)?;
+    let m = &eval.model;
+    let layout = &m.layout;
+    let target = |what, option| Target {
+        what,
+        option,
+        model: &m.name,
+    };
+    let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
+    let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
+    let mut x = layout.initial.clone();
+    assign::apply(&args.at, &state_names, &mut x, target("state", "--at"))?;
+    let mut u = vec![0.0; input_names.len()];
+    assign::apply(&args.inputs, &input_names, &mut u, target("input", "--input"))?;
+    let lin = linearize(&eval, args.t, &x, &u).map_err(|e| {
+        gimbalgen_codegen::CodegenError::InFile {
+            file: args.spec.clone(),
+            source: Box::new(e),
+        }
+    })?;
+    let format = args
+        .format
+        .or_else(|| args.output.as_deref().map(Format::of_path))
+        .unwrap_or(Format::Table);
+    let text = format.write(&lin);
+    match &args.output {
+        None => out.write_all(text.as_bytes())?,
+        Some(path) => {
+            write_file(path, &text)?;
+            writeln!(
+                out,
+                "wrote {}: linearization of `{}` ({} states, {} inputs, {} outputs) as {}",
+                path.display(),
+                lin.model,
+                lin.states.len(),
+                lin.inputs.len(),
+                lin.outputs.len(),
+                format
+                    .to_possible_value()
+                    .map_or("text".into(), |v| v.get_name().to_string())
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes `text` to `path`, creating its folder.
+pub fn write_file(path: &Path, text: &str) -> Result<(), CliError> {
+    let write_error = |source| CliError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(write_error)?;
+    }
+    std::fs::write(path, text).map_err(write_error)
+}
