@@ -263,6 +263,11 @@ pub struct SweepRow {
     pub error: Option<String>,
 }
 
+/// The number of threads sweeps run on (all cores, or `RAYON_NUM_THREADS`).
+pub fn thread_count() -> usize {
+    rayon::current_num_threads()
+}
+
 /// Runs the runs of `plan` in `shard` in parallel; `done` is called after each run.
 pub fn run_sweep(
     prepared: &Prepared<'_>,
