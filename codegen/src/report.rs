@@ -240,6 +240,11 @@ impl Operands<'_> {
     pub fn constant(&self, id: Id) -> Option<f64> {
         self.report.graph.as_const(id)
     }
+
+    /// The node behind operand `id`.
+    pub fn node(&self, id: Id) -> Node {
+        self.report.graph.node(id)
+    }
 }
 
 impl EquationsReport {
@@ -777,16 +782,16 @@ pub fn number(v: f64) -> String {
     }
 }
 
-/// For a multiplier `c` that is the reciprocal of a short number `k` (`1/32.2`), `k`: printers
-/// write `x / 32.2` for `c * x`, which reads as the spec wrote it.
+/// For a positive multiplier `c` whose reciprocal `k` is a short number written much shorter
+/// (`1/32.2` is `0.031055900621118012`), `k`: printers write `x / 32.2` for `c * x`, which reads
+/// as the spec wrote it.
 pub fn short_reciprocal(c: f64) -> Option<f64> {
-    if c == 0.0 || !c.is_finite() || c.abs() >= 1.0 {
+    if c <= 0.0 || !c.is_finite() {
         return None;
     }
-    let k = 1.0 / c.abs();
-    let text = number(k);
+    let text = number(1.0 / c);
     let back: f64 = text.parse().ok()?;
-    (text.len() <= 8 && 1.0 / back == c.abs()).then_some(back)
+    (text.len() <= 8 && text.len() + 2 < number(c).len() && 1.0 / back == c).then_some(back)
 }
 
 #[cfg(test)]
@@ -805,7 +810,9 @@ mod tests {
     #[test]
     fn a_reciprocal_of_a_short_number_is_recognized() {
         assert_eq!(short_reciprocal(1.0 / 32.2), Some(32.2));
-        assert_eq!(short_reciprocal(-0.5), Some(2.0));
+        assert_eq!(short_reciprocal(1.0 / 1.2e-5), Some(1.2e-5));
+        // `0.5 * x` is as short as `x / 2`.
+        assert_eq!(short_reciprocal(0.5), None);
         assert_eq!(short_reciprocal(0.123456789), None);
         assert_eq!(short_reciprocal(3.0), None);
     }

@@ -4,7 +4,7 @@
 //! `theta_C2_dot` is `\dot{\theta}_{C2}`, `LC` is `\mathrm{LC}`; entries of the linearized
 //! matrices are written as the partial derivatives they are.
 
-use crate::expr::{Binary, Node, Unary};
+use crate::expr::{Binary, Id, Node, Unary};
 use crate::model::Signal;
 use crate::report::{
     BodyQuantity, EquationsReport, Lhs, Notation, Operands, Prec, Rendered, number,
@@ -142,6 +142,10 @@ fn base(b: &str) -> String {
 /// A spec name as a math symbol, `dot` marking its time derivative: `theta_C2` is
 /// `\theta_{C2}`.
 fn symbol(n: &str, dot: bool) -> String {
+    // A name ending in `_dot` is a rate (`theta_dot`, the default speed names).
+    if let Some(stem) = n.strip_suffix("_dot").filter(|s| !s.is_empty() && !dot) {
+        return symbol(stem, true);
+    }
     let (b, sub) = match n.split_once('_') {
         Some((b, sub)) if !b.is_empty() && !sub.is_empty() => (b, Some(sub)),
         _ => (n, None),
@@ -189,23 +193,55 @@ fn lhs(l: &Lhs) -> String {
     }
 }
 
-/// A number in math: `1e-7` as `1 \times 10^{-7}`.
+/// A number in math: `2.5e-7` as `2.5 \times 10^{-7}`, `1e-7` as `10^{-7}`.
 fn math_number(v: f64) -> String {
     let text = number(v);
     match text.split_once('e') {
+        Some(("1", e)) => format!("10^{{{e}}}"),
         Some((m, e)) => format!("{m} \\times 10^{{{e}}}"),
         None => text,
     }
 }
 
-/// A product; one that starts with a minus sign binds like a negation.
-fn product(text: String) -> Rendered {
-    let prec = if text.starts_with('-') {
-        Prec::Unary
-    } else {
-        Prec::Product
-    };
-    Rendered::new(text, prec)
+/// A product with a constant factor: the factor and the other operand.
+fn scaled(c: &Operands<'_>, a: Id, b: Id) -> Option<(f64, Id)> {
+    match (c.constant(a), c.constant(b)) {
+        (_, Some(k)) => Some((k, a)),
+        (Some(k), _) => Some((k, b)),
+        _ => None,
+    }
+}
+
+/// `k x` for a positive `k` (a fraction `x / d` when `k` is the reciprocal of a shorter number
+/// `d`), with its precedence.
+fn scale(k: f64, x: Id, c: &Operands<'_>) -> (String, Prec) {
+    match short_reciprocal(k) {
+        Some(d) => (
+            format!("\\frac{{{}}}{{{}}}", c.get(x).text, math_number(d)),
+            Prec::Power,
+        ),
+        None => (
+            format!(
+                "{} \\, {}",
+                math_number(k),
+                c.at(x, Prec::Power, "\\left(", "\\right)")
+            ),
+            Prec::Product,
+        ),
+    }
+}
+
+/// The magnitude of an operand that is a negative number or a product with a negative
+/// factor, as a term after `+` or `-`.
+fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
+    match c.node(id) {
+        Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(math_number(-f64::from_bits(bits))),
+        Node::Mul(a, b) => match scaled(c, a, b) {
+            Some((k, x)) if k < 0.0 => Some(scale(-k, x, c).0),
+            _ => None,
+        },
+        _ => None,
+    }
 }
 
 /// Math notation; temporaries are `w_k`, or `\bar{w}_k` when a model name is of that form.
@@ -236,44 +272,30 @@ impl Notation for Math {
                 r(symbol(&s.name, s.rate), Prec::Atom)
             }
             Node::Add(a, b) | Node::Sub(a, b) => {
-                let plus = matches!(node, Node::Add(..));
-                let (a, b, plus, neg_b) = match (c.constant(a), c.constant(b)) {
-                    (Some(x), _) if x < 0.0 && plus => (b, a, false, true),
-                    (_, Some(y)) if y < 0.0 => (a, b, !plus, true),
-                    _ => (a, b, plus, false),
+                let left = at(a, Prec::Sum);
+                let text = match (node, negative_term(c, b), negative_term(c, a)) {
+                    (Node::Add(..), Some(mb), _) => format!("{left} - {mb}"),
+                    (Node::Add(..), None, Some(ma)) => format!("{} - {ma}", at(b, Prec::Sum)),
+                    (Node::Add(..), None, None) => format!("{left} + {}", at(b, Prec::Product)),
+                    (_, Some(mb), _) => format!("{left} + {mb}"),
+                    _ => format!("{left} - {}", at(b, Prec::Product)),
                 };
-                let right = match (neg_b, c.constant(b)) {
-                    (true, Some(y)) => math_number(-y),
-                    _ => at(b, Prec::Product),
-                };
-                let op = if plus { "+" } else { "-" };
-                r(format!("{} {op} {right}", at(a, Prec::Sum)), Prec::Sum)
+                r(text, Prec::Sum)
             }
-            Node::Mul(a, b) => {
-                let (k, x) = match (c.constant(a), c.constant(b)) {
-                    (_, Some(k)) => (Some(k), a),
-                    (Some(k), _) => (Some(k), b),
-                    _ => (None, b),
-                };
-                match k {
-                    Some(k) => match short_reciprocal(k) {
-                        Some(d) => {
-                            let sign = if k < 0.0 { "-" } else { "" };
-                            let x = c.get(x).text;
-                            r(
-                                format!("{sign}\\frac{{{x}}}{{{}}}", math_number(d)),
-                                if k < 0.0 { Prec::Unary } else { Prec::Power },
-                            )
-                        }
-                        None => product(format!("{} \\, {}", math_number(k), at(x, Prec::Power))),
-                    },
-                    None => product(format!(
-                        "{} \\, {}",
-                        at(a, Prec::Product),
-                        at(b, Prec::Power)
-                    )),
+            Node::Mul(a, b) => match scaled(c, a, b) {
+                Some((k, x)) if k < 0.0 => {
+                    let (t, _) = scale(-k, x, c);
+                    r(format!("-{t}"), Prec::Unary)
                 }
-            }
+                Some((k, x)) => {
+                    let (t, p) = scale(k, x, c);
+                    r(t, p)
+                }
+                None => r(
+                    format!("{} \\, {}", at(a, Prec::Product), at(b, Prec::Power)),
+                    Prec::Product,
+                ),
+            },
             Node::Div(a, b) => r(
                 format!("\\frac{{{}}}{{{}}}", c.get(a).text, c.get(b).text),
                 Prec::Power,
@@ -320,6 +342,8 @@ mod tests {
         assert_eq!(name("LC"), "\\mathrm{LC}");
         assert_eq!(name("m"), "m");
         assert_eq!(name("P_gimbal_ring"), "P_{\\mathrm{gimbal\\_ring}}");
+        assert_eq!(name("theta_dot"), "\\dot{\\theta}");
+        assert_eq!(name("theta_C2_dot"), "\\dot{\\theta}_{\\mathrm{C2}}");
     }
 
     #[test]
@@ -329,7 +353,8 @@ mod tests {
 
     #[test]
     fn small_numbers_use_powers_of_ten() {
-        assert_eq!(math_number(1e-7), "1 \\times 10^{-7}");
+        assert_eq!(math_number(1e-7), "10^{-7}");
+        assert_eq!(math_number(2.5e-7), "2.5 \\times 10^{-7}");
         assert_eq!(math_number(2.0), "2");
     }
 }

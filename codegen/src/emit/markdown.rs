@@ -4,7 +4,7 @@
 //! `name_dot`), so a reader can check them by eye and a program can parse them back with
 //! `gimbalgen_spec::parse_formula` and evaluate them.
 
-use crate::expr::{Binary, Node, Unary};
+use crate::expr::{Binary, Id, Node, Unary};
 use crate::model::Signal;
 use crate::report::{
     BodyQuantity, EquationsReport, Lhs, Notation, Operands, Prec, Rendered, number,
@@ -114,15 +114,35 @@ fn lhs(l: &Lhs) -> String {
     }
 }
 
-/// A product or quotient; one that starts with a minus sign binds like a negation, so that it
-/// is parenthesized after another operator (`a - (-2 * x)`).
-fn product(text: String) -> Rendered {
-    let prec = if text.starts_with('-') {
-        Prec::Unary
-    } else {
-        Prec::Product
-    };
-    Rendered::new(text, prec)
+/// A product with a constant factor: the factor and the other operand.
+fn scaled(c: &Operands<'_>, a: Id, b: Id) -> Option<(f64, Id)> {
+    match (c.constant(a), c.constant(b)) {
+        (_, Some(k)) => Some((k, a)),
+        (Some(k), _) => Some((k, b)),
+        _ => None,
+    }
+}
+
+/// `k x` for a positive `k`: `x / d` when `k` is the reciprocal of a shorter number `d`.
+fn scale(k: f64, x: Id, c: &Operands<'_>) -> String {
+    let x = c.at(x, Prec::Power, "(", ")");
+    match short_reciprocal(k) {
+        Some(d) => format!("{x} / {}", number(d)),
+        None => format!("{} * {x}", number(k)),
+    }
+}
+
+/// The magnitude of an operand that is a negative number or a product with a negative
+/// factor, as a term after `+` or `-`.
+fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
+    match c.node(id) {
+        Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(number(-f64::from_bits(bits))),
+        Node::Mul(a, b) => match scaled(c, a, b) {
+            Some((k, x)) if k < 0.0 => Some(scale(-k, x, c)),
+            _ => None,
+        },
+        _ => None,
+    }
 }
 
 /// The spec's formula syntax.
@@ -171,41 +191,29 @@ impl Notation for Plain<'_> {
                 r(name, Prec::Atom)
             }
             Node::Add(a, b) | Node::Sub(a, b) => {
-                let plus = matches!(node, Node::Add(..));
-                // `x + -2` reads as `x - 2` (the same number: negation is exact).
-                let (a, b, plus, neg_b) = match (c.constant(a), c.constant(b)) {
-                    (Some(x), _) if x < 0.0 && plus => (b, a, false, true),
-                    (_, Some(y)) if y < 0.0 => (a, b, !plus, true),
-                    _ => (a, b, plus, false),
+                // `x + -2 * y` reads as `x - 2 * y`: the same number, negation is exact.
+                let left = at(a, Prec::Sum);
+                let text = match (node, negative_term(c, b), negative_term(c, a)) {
+                    (Node::Add(..), Some(mb), _) => format!("{left} - {mb}"),
+                    (Node::Add(..), None, Some(ma)) => format!("{} - {ma}", at(b, Prec::Sum)),
+                    (Node::Add(..), None, None) => format!("{left} + {}", at(b, Prec::Product)),
+                    (_, Some(mb), _) => format!("{left} + {mb}"),
+                    _ => format!("{left} - {}", at(b, Prec::Product)),
                 };
-                let right = match (neg_b, c.constant(b)) {
-                    (true, Some(y)) => number(-y),
-                    _ => at(b, Prec::Product),
-                };
-                let op = if plus { "+" } else { "-" };
-                r(format!("{} {op} {right}", at(a, Prec::Sum)), Prec::Sum)
+                r(text, Prec::Sum)
             }
-            Node::Mul(a, b) => {
-                let (k, x) = match (c.constant(a), c.constant(b)) {
-                    (_, Some(k)) => (Some(k), a),
-                    (Some(k), _) => (Some(k), b),
-                    _ => (None, b),
-                };
-                match k {
-                    Some(k) => match short_reciprocal(k) {
-                        Some(d) => {
-                            let sign = if k < 0.0 { "-" } else { "" };
-                            let x = at(x, Prec::Power);
-                            product(format!("{sign}{x} / {}", number(d)))
-                        }
-                        None => product(format!("{} * {}", number(k), at(x, Prec::Power))),
-                    },
-                    None => product(format!("{} * {}", at(a, Prec::Product), at(b, Prec::Power))),
-                }
-            }
-            Node::Div(a, b) => {
-                product(format!("{} / {}", at(a, Prec::Product), at(b, Prec::Power)))
-            }
+            Node::Mul(a, b) => match scaled(c, a, b) {
+                Some((k, x)) if k < 0.0 => r(format!("-{}", scale(-k, x, c)), Prec::Unary),
+                Some((k, x)) => r(scale(k, x, c), Prec::Product),
+                None => r(
+                    format!("{} * {}", at(a, Prec::Product), at(b, Prec::Power)),
+                    Prec::Product,
+                ),
+            },
+            Node::Div(a, b) => r(
+                format!("{} / {}", at(a, Prec::Product), at(b, Prec::Power)),
+                Prec::Product,
+            ),
             Node::Neg(a) => r(format!("-{}", at(a, Prec::Power)), Prec::Unary),
             Node::Powi(a, n) => {
                 let n = if n < 0 {
