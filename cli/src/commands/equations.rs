@@ -65,7 +65,12 @@ pub fn run(args: &EquationsArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
     let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
     assign::apply(&args.at, &state_names, &mut op.x, target("state", "--at"))?;
-    assign::apply(&args.inputs, &input_names, &mut op.u, target("input", "--input"))?;
+    assign::apply(
+        &args.inputs,
+        &input_names,
+        &mut op.u,
+        target("input", "--input"),
+    )?;
     let report = EquationsReport::new(&spec, &model, &op)?;
     let text = match args.format {
         ReportFormat::Markdown => markdown::render(&report),

@@ -102,13 +102,17 @@ pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let mut x = layout.initial.clone();
     assign::apply(&args.at, &state_names, &mut x, target("state", "--at"))?;
     let mut u = vec![0.0; input_names.len()];
-    assign::apply(&args.inputs, &input_names, &mut u, target("input", "--input"))?;
-    let lin = linearize(&eval, args.t, &x, &u).map_err(|e| {
-        gimbalgen_codegen::CodegenError::InFile {
+    assign::apply(
+        &args.inputs,
+        &input_names,
+        &mut u,
+        target("input", "--input"),
+    )?;
+    let lin =
+        linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
             file: args.spec.clone(),
             source: Box::new(e),
-        }
-    })?;
+        })?;
     let format = args
         .format
         .or_else(|| args.output.as_deref().map(Format::of_path))
