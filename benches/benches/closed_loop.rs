@@ -17,6 +17,10 @@ use gimbalgen_runtime::control::{
 use gimbalgen_runtime::plant_factory::PlantFactory;
 use gimbalgen_runtime::{Method, Model, Profile, SampledOptions, simulate_sampled, zero_input};
 
+/// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
+#[allow(clippy::approx_constant)]
+const WC: f64 = 6.28;
+
 /// The scenario's pointing law (the listing's namelist values).
 fn pointing_law() -> PointingLaw {
     let p = bp::Params::default();
@@ -34,7 +38,7 @@ fn pointing_law() -> PointingLaw {
     let (Some(ta), Some(te), Some(tr)) = (input("T_A"), input("T_E"), input("T_R")) else {
         fail("balloon_pointing lacks a torque input")
     };
-    let gains = PointingGains::from_crossover(6.28, [65.0; 3], [p.IP11, p.IP22, p.IP33])
+    let gains = PointingGains::from_crossover(WC, [65.0; 3], [p.IP11, p.IP22, p.IP33])
         .unwrap_or_else(|e| fail(&e.to_string()));
     let config = PointingLawConfig {
         gains,

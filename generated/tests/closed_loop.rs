@@ -25,6 +25,10 @@ use gimbalgen_runtime::{PlotOptions, Trajectory, save_plot};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+/// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
+#[allow(clippy::approx_constant)]
+const WC: f64 = 6.28;
+
 fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
 }
@@ -134,7 +138,7 @@ fn the_ported_listing_has_converged_in_its_integration_steps() {
 fn the_runtime_gain_design_is_the_listings() {
     let program = Program::new(Namelist::default()).unwrap();
     let d = program.design();
-    let g = PointingGains::from_crossover(6.28, [65.0; 3], [79.0, 1830.0, 1830.0]).unwrap();
+    let g = PointingGains::from_crossover(WC, [65.0; 3], [79.0, 1830.0, 1830.0]).unwrap();
     for i in 0..3 {
         for (ours, theirs) in [(g.kp[i], d.kp[i]), (g.ki[i], d.ki[i]), (g.kr[i], d.kr[i])] {
             assert!(
