@@ -1,6 +1,7 @@
 //! The build-script API: `Builder::new().spec("models/arm.json").generate()?` derives each spec,
 //! writes one module per model into `OUT_DIR`, and a `models.rs` that declares them all.
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -10,17 +11,66 @@ use crate::model::DerivedModel;
 
 /// Generates model modules from spec files, for a crate's `build.rs`.
 ///
-/// In `build.rs` (and in `lib.rs`: `include!(concat!(env!("OUT_DIR"), "/models.rs"));`):
+/// In `build.rs`, a spec error becomes the build's error message (file, line and column, or
+/// the field path), the way cargo shows it:
 ///
 /// ```no_run
-/// if let Err(e) = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate() {
-///     eprintln!("{e}");
-///     std::process::exit(1);
+/// fn main() {
+///     let built = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate();
+///     if let Err(e) = built {
+///         for line in e.to_string().lines() {
+///             println!("cargo::error={line}");
+///         }
+///     }
 /// }
 /// ```
+///
+/// and in `lib.rs` (or `main.rs`) one line declares a module per model:
+/// `include!(concat!(env!("OUT_DIR"), "/models.rs"));`. The crate depends on
+/// `gimbalgen-codegen` as a build-dependency, and on `gimbalgen-runtime` (without default
+/// features) unless [`Builder::runtime_impl`] is off.
+///
+/// Outside a build script, name the output folder:
+///
+/// ```
+/// let dir = std::env::temp_dir().join(format!("gimbalgen-builder-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let spec = dir.join("pendulum.json");
+/// std::fs::write(&spec, r#"{
+///     "name": "pendulum",
+///     "parameters": [{"name": "l", "value": 2.0}],
+///     "gravity": [0, 0, "-g"],
+///     "bodies": [{"name": "bob", "parent": "base", "mass": 1.0, "com": [0, 0, "-l"],
+///                 "joint": {"type": "revolute", "axis": "y", "coordinate": "theta"}}]
+/// }"#).unwrap();
+/// let made = gimbalgen_codegen::Builder::new()
+///     .spec_as(&spec, "swing")
+///     .out_dir(dir.join("out"))
+///     .runtime_impl(false)
+///     .cargo_output(false)
+///     .generate()
+///     .unwrap();
+/// assert_eq!(made[0].module, "swing");
+/// let index = std::fs::read_to_string(dir.join("out/models.rs")).unwrap();
+/// assert!(index.contains("pub mod swing;"));
+/// let code = std::fs::read_to_string(&made[0].file).unwrap();
+/// assert!(code.contains("pub const NAME: &str = \"pendulum\";"));
+/// # std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+///
+/// # `no_std`
+///
+/// The generated modules are not `no_std` today. Their functions call `f64` methods (`sin`,
+/// `cos`, `sqrt`, `powi`, ...) that `core` does not provide on stable Rust (`core_float_math`
+/// is unstable as of Rust 1.95), and the `Model` implementation returns a `Vec`
+/// (`initial_state`). They allocate nothing otherwise: with [`Builder::runtime_impl`] off, the
+/// module is plain functions over arrays and `Params`. Making them `no_std` would take an
+/// emitter option that writes those calls through a math crate such as `libm`
+/// (`libm::sin(x)`), a dependency of the user's crate.
 #[derive(Debug, Clone)]
 pub struct Builder {
-    specs: Vec<PathBuf>,
+    /// Spec files, each with the module name asked for (else the model's name).
+    specs: Vec<(PathBuf, Option<String>)>,
     dirs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
     runtime_impl: bool,
@@ -37,8 +87,11 @@ impl Default for Builder {
 /// What [`Builder::generate`] wrote for one model.
 #[derive(Debug, Clone)]
 pub struct GeneratedModel {
-    /// Model (module) name.
+    /// Model name (the spec's `name`, the module's `NAME`).
     pub name: String,
+    /// The module it is declared as in `models.rs`: the model name unless
+    /// [`Builder::spec_as`] gave another.
+    pub module: String,
     /// The spec it came from.
     pub spec: PathBuf,
     /// The module file written.
@@ -61,9 +114,17 @@ impl Builder {
         }
     }
 
-    /// Adds a spec file.
+    /// Adds a spec file; its module is named after the model.
     pub fn spec(mut self, path: impl AsRef<Path>) -> Builder {
-        self.specs.push(path.as_ref().to_path_buf());
+        self.specs.push((path.as_ref().to_path_buf(), None));
+        self
+    }
+
+    /// Adds a spec file whose module is called `module` (a Rust identifier): two variants of
+    /// one model, or a name that suits the crate.
+    pub fn spec_as(mut self, path: impl AsRef<Path>, module: &str) -> Builder {
+        self.specs
+            .push((path.as_ref().to_path_buf(), Some(module.to_string())));
         self
     }
 
@@ -88,7 +149,7 @@ impl Builder {
     }
 
     /// Whether to emit the linearization (`jacobians`, `output_jacobians`, `descriptor`, the
-    /// sparsity patterns, and `<model>.linearization.json` with the numeric A, B, C, D at the
+    /// sparsity patterns, and `<module>.linearization.json` with the numeric A, B, C, D at the
     /// spec's initial state and zero inputs; default true). Without it only the right-hand side
     /// and its companions are emitted.
     pub fn linearization(mut self, yes: bool) -> Builder {
@@ -133,7 +194,7 @@ impl Builder {
                 .filter(|p| p.extension().is_some_and(|x| x == "json"))
                 .collect();
             found.sort();
-            specs.extend(found);
+            specs.extend(found.into_iter().map(|p| (p, None)));
         }
         std::fs::create_dir_all(&out).map_err(|e| CodegenError::Io {
             path: out.clone(),
@@ -142,11 +203,30 @@ impl Builder {
         let mut made = Vec::new();
         let mut index =
             String::from("// Generated by gimbalgen: one module per model spec. Do not edit.\n");
-        for path in specs {
+        let mut modules: HashMap<String, PathBuf> = HashMap::new();
+        for (path, module) in specs {
             if self.cargo_output {
                 println!("cargo::rerun-if-changed={}", path.display());
             }
             let spec = gimbalgen_spec::load(&path)?;
+            let module = module.unwrap_or_else(|| spec.name.clone());
+            let in_file = |message: String| CodegenError::InFile {
+                file: path.clone(),
+                source: Box::new(CodegenError::field("module name".into(), message)),
+            };
+            if !is_module_name(&module) {
+                return Err(in_file(format!(
+                    "`{module}` cannot name a module: give `spec_as` letters, digits and `_`, not \
+                     starting with a digit (and not `self`, `super`, `crate` or `_`)"
+                )));
+            }
+            if let Some(first) = modules.insert(module.clone(), path.clone()) {
+                return Err(in_file(format!(
+                    "module `{module}` is already generated from `{}`; give one of them another \
+                     module name with `Builder::spec_as`",
+                    first.display()
+                )));
+            }
             let model = DerivedModel::derive(&spec).map_err(|e| CodegenError::InFile {
                 file: path.clone(),
                 source: Box::new(e),
@@ -169,20 +249,21 @@ impl Builder {
                         source: Box::new(e),
                     })?;
                 write_if_changed(
-                    &out.join(format!("{}.linearization.json", model.name)),
+                    &out.join(format!("{module}.linearization.json")),
                     &lin.to_json(),
                 )?;
             }
-            let file = out.join(format!("{}.rs", model.name));
+            let file = out.join(format!("{module}.rs"));
             write_if_changed(&file, &code)?;
             let _ = writeln!(
                 index,
                 "#[path = {:?}]\npub mod {};",
                 file.display().to_string(),
-                model.name
+                crate::emit::rust::ident(&module)
             );
             made.push(GeneratedModel {
                 name: model.name.clone(),
+                module,
                 spec: path,
                 file,
                 rhs_ops: model.rhs_ops().total(),
@@ -191,6 +272,16 @@ impl Builder {
         write_if_changed(&out.join("models.rs"), &index)?;
         Ok(made)
     }
+}
+
+/// Whether `name` can be a module's name (keywords are written as raw identifiers).
+fn is_module_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !["_", "self", "Self", "super", "crate"].contains(&name)
 }
 
 /// The path as the header names it: relative to the crate when possible, `/`-separated.
@@ -213,4 +304,77 @@ fn write_if_changed(path: &Path, text: &str) -> Result<(), CodegenError> {
         path: path.to_path_buf(),
         source: e,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PENDULUM: &str = r#"{
+        "name": "pendulum",
+        "gravity": [0, 0, "-g"],
+        "bodies": [{"name": "bob", "parent": "base", "mass": 1.0, "com": [0, 0, -1.0],
+                    "joint": {"type": "revolute", "axis": "y", "coordinate": "theta"}}]
+    }"#;
+
+    fn folder(test: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("gimbalgen-{test}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("pendulum.json"), PENDULUM).unwrap();
+        dir
+    }
+
+    #[test]
+    fn one_spec_under_two_module_names_makes_two_modules() {
+        let dir = folder("two-modules");
+        let spec = dir.join("pendulum.json");
+        let made = Builder::new()
+            .spec(&spec)
+            .spec_as(&spec, "r#type")
+            .spec_as(&spec, "type")
+            .out_dir(dir.join("out"))
+            .runtime_impl(false)
+            .linearization(false)
+            .cargo_output(false)
+            .generate();
+        // `r#type` is not a module name as written; `type` is (as a raw identifier).
+        let e = made.unwrap_err().to_string();
+        assert!(e.contains("`r#type` cannot name a module"), "{e}");
+        let made = Builder::new()
+            .spec(&spec)
+            .spec_as(&spec, "type")
+            .out_dir(dir.join("out"))
+            .runtime_impl(false)
+            .cargo_output(false)
+            .generate()
+            .unwrap();
+        let modules: Vec<&str> = made.iter().map(|m| m.module.as_str()).collect();
+        assert_eq!(modules, ["pendulum", "type"]);
+        let index = std::fs::read_to_string(dir.join("out/models.rs")).unwrap();
+        assert!(index.contains("pub mod pendulum;") && index.contains("pub mod r#type;"));
+        assert!(dir.join("out/type.linearization.json").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn two_specs_for_one_module_are_an_error_naming_both() {
+        let dir = folder("same-module");
+        std::fs::write(dir.join("copy.json"), PENDULUM).unwrap();
+        let e = Builder::new()
+            .spec(dir.join("pendulum.json"))
+            .spec(dir.join("copy.json"))
+            .out_dir(dir.join("out"))
+            .cargo_output(false)
+            .generate()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("copy.json"), "{e}");
+        assert!(
+            e.contains("module `pendulum` is already generated from"),
+            "{e}"
+        );
+        assert!(e.contains("pendulum.json"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
