@@ -15,12 +15,11 @@ use crate::model::DerivedModel;
 /// the field path), the way cargo shows it:
 ///
 /// ```no_run
-/// fn main() {
-///     let built = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate();
-///     if let Err(e) = built {
-///         for line in e.to_string().lines() {
-///             println!("cargo::error={line}");
-///         }
+/// // build.rs: the body of `fn main()`
+/// let built = gimbalgen_codegen::Builder::new().spec("models/arm.json").generate();
+/// if let Err(e) = built {
+///     for line in e.to_string().lines() {
+///         println!("cargo::error={line}");
 ///     }
 /// }
 /// ```
