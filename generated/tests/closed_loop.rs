@@ -373,3 +373,39 @@ fn a_thousand_run_monte_carlo_of_the_balloon_step_finishes() {
     );
     assert_eq!((failures, done), (0, 1000));
 }
+
+#[test]
+fn at_the_texts_ten_samples_per_second_the_sampled_rate_loop_is_unstable() {
+    // The rate loop K_R (ω_c − ω) on the instrument inertia, held over T, has the discrete
+    // pole 1 − K_R T / I_P = 1 − W2 T (W2 = WC²/W1 = 28.3 rad/s for 65°): stable for
+    // T < 2/W2 = 0.071 s. The listing's DELT = 0.05 s gives −0.42; the text's 10 samples/s
+    // give −1.83, and the loop rings up until the torques sit at TQMAX.
+    let d = Program::new(Namelist::default()).unwrap();
+    let w2 = d.design().kr[0] / 79.0;
+    assert!(
+        (2.0 / w2 - 0.0706).abs() < 1e-3,
+        "stability bound {} s",
+        2.0 / w2
+    );
+    let mut scenario = load("balloon_step.json");
+    let fast = run(&scenario, PlantKind::Linear);
+    scenario.sample_time = 0.1;
+    let slow = run(&scenario, PlantKind::Linear);
+    for (f, s) in fast.summary.limits.iter().zip(&slow.summary.limits) {
+        println!(
+            "{}: at the torque limit {:.2} s of 15 at 20 samples/s, {:.2} s at 10 samples/s",
+            f.name, f.time_at_limit, s.time_at_limit
+        );
+        assert!(f.time_at_limit < 1.0 && s.time_at_limit > 7.5, "{}", f.name);
+    }
+    let peak = |r: &ScenarioRun| {
+        let v = r.run.trajectory.column("omega_P1").unwrap();
+        v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    println!(
+        "omega_P1 peak {:.2e} vs {:.2e} rad/s",
+        peak(&fast),
+        peak(&slow)
+    );
+    assert!(peak(&slow) > 3.0 * peak(&fast));
+}
