@@ -43,10 +43,10 @@ fn json_holds_the_evaluators_matrices_with_names() {
     assert_eq!(v["C"][0][1], 1.0);
     // the descriptor form reproduces A: K = M A
     let (m, k) = (&lin.m, &lin.k);
-    for i in 0..6 {
-        for j in 0..6 {
+    for (i, k_row) in k.iter().enumerate() {
+        for (j, &kij) in k_row.iter().enumerate() {
             let ma: f64 = (0..6).map(|q| m[i][q] * lin.a[q][j]).sum();
-            assert!((ma - k[i][j]).abs() <= 1e-12 * (1.0 + k[i][j].abs()));
+            assert!((ma - kij).abs() <= 1e-12 * (1.0 + kij.abs()));
         }
     }
 }

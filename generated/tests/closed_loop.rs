@@ -105,9 +105,9 @@ fn the_ported_listing_builds_the_report_fixtures_a_and_b() {
                     "A[{i}][{j}] at {ab1}"
                 );
             }
-            for j in 0..7 {
+            for (j, &bij) in b[i].iter().enumerate().take(7) {
                 assert!(
-                    (program.b()[i][j] - b[i][j]).abs() <= 1e-13 * scale,
+                    (program.b()[i][j] - bij).abs() <= 1e-13 * scale,
                     "B[{i}][{j}]"
                 );
             }

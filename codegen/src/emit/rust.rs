@@ -271,7 +271,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             /// inversion: `M` from [`descriptor_mass`], `K = M A` and `C = M B` with `A`, `B` from
             /// [`jacobians`] (products taken numerically: the symbolic ones would only repeat
             /// the Jacobians' code).
-            #[allow(clippy::needless_range_loop)]
+            #[allow(clippy::needless_range_loop, clippy::reversed_empty_ranges)]
             pub fn descriptor(
                 t: f64,
                 x: &[f64; N_STATES],
