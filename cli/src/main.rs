@@ -3,7 +3,9 @@
 //! The command-line tool of gimbalgen: it checks a model spec and reports its size and cost
 //! (`check`), evaluates its equations at a point (`eval`), simulates it — through the tape
 //! evaluator without a rebuild, or as the model compiled into `gimbalgen-models` (`simulate`) —
-//! and writes its generated Rust module (`generate`). Run `gimbalgen --help` for the options.
+//! and writes its generated Rust module (`generate`); `linearize`, `equations`, `run` and
+//! `sweep` give the linearization, the equations for review, closed-loop scenarios and
+//! parameter sweeps. Run `gimbalgen --help` for the options.
 //!
 //! It is the one crate that depends on everything: the spec, the code generator and its
 //! evaluator, the compiled models and the runtime.
