@@ -364,7 +364,7 @@ fn a_small_monte_carlo_of_the_balloon_step_runs_every_draw() {
 }
 
 #[test]
-#[ignore = "1,000 closed-loop runs: about a minute; run with --ignored and RAYON_NUM_THREADS=1 or 2"]
+#[ignore = "1,000 closed-loop runs: about 7 s of CPU; run with --ignored, RAYON_NUM_THREADS=1 or 2"]
 fn a_thousand_run_monte_carlo_of_the_balloon_step_finishes() {
     let (failures, done, elapsed) = monte_carlo(1000);
     println!(

@@ -155,7 +155,7 @@ fn run_with_progress(
     label: &'static str,
 ) -> Result<ScenarioRun, CliError> {
     let opts = prepared.options();
-    let mut bar = Progress::new(label, opts.t_end - opts.t0, "s");
+    let mut bar = Progress::new(label, opts.t_end - opts.t0, "s", 2);
     let t0 = opts.t0;
     let mut tick = |t: f64| bar.update(t - t0);
     let result = prepared.run(None, Some(&mut tick)).map_err(scenario_error);
@@ -228,6 +228,7 @@ fn print_comparison(a: &ScenarioRun, b: &ScenarioRun, out: &mut dyn Write) -> Re
 pub(super) struct Progress {
     label: &'static str,
     unit: &'static str,
+    decimals: usize,
     total: f64,
     start: Instant,
     last_draw: Option<Instant>,
@@ -235,11 +236,17 @@ pub(super) struct Progress {
 }
 
 impl Progress {
-    /// A bar for `total` units of work.
-    pub(super) fn new(label: &'static str, total: f64, unit: &'static str) -> Self {
+    /// A bar for `total` units of work, counted with `decimals` decimals.
+    pub(super) fn new(
+        label: &'static str,
+        total: f64,
+        unit: &'static str,
+        decimals: usize,
+    ) -> Self {
         Self {
             label,
             unit,
+            decimals,
             total,
             start: Instant::now(),
             last_draw: None,
@@ -270,7 +277,7 @@ impl Progress {
             f64::NAN
         };
         eprint!(
-            "\r{} [{}{}] {:>3.0}% {:.6}/{} {}, {:.0} s left ",
+            "\r{} [{}{}] {:>3.0}% {:.d$}/{:.d$} {}, {:.0} s left ",
             self.label,
             "#".repeat(filled),
             "-".repeat(width - filled),
@@ -278,7 +285,8 @@ impl Progress {
             done,
             self.total,
             self.unit,
-            left
+            left,
+            d = self.decimals
         );
     }
 

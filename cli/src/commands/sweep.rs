@@ -100,7 +100,7 @@ fn run_file(
         }
     )?;
     let start = Instant::now();
-    let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs"), 0usize));
+    let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs", 0), 0usize));
     let table = run_sweep(&prepared, &plan, shard, &|| {
         if let Ok(mut guard) = bar.lock() {
             let (bar, done) = &mut *guard;
