@@ -18,26 +18,45 @@ impl Rng {
     }
 }
 
-/// Sixth-order central difference of `f` along direction `k` of `z`.
+/// Sixth-order central differences of `f` along direction `k` of `z` at several steps; for each
+/// component, the estimate where two neighbouring steps agree best (the step that balances
+/// truncation against rounding differs per entry: the balloon's cable-pendulum directions curve
+/// sharply, its other entries cancel large terms), with that disagreement as its uncertainty.
 fn central<const N: usize, const M: usize>(
     f: &dyn Fn(&[f64; N]) -> [f64; M],
     z: &[f64; N],
     k: usize,
-) -> [f64; M] {
-    let h = 1e-3 * 1f64.max(z[k].abs());
-    let at = |s: f64| {
-        let mut y = *z;
-        y[k] += s * h;
-        f(&y)
+) -> [(f64, f64); M] {
+    let estimate = |h: f64| {
+        let h = h * 1f64.max(z[k].abs());
+        let at = |s: f64| {
+            let mut y = *z;
+            y[k] += s * h;
+            f(&y)
+        };
+        let (p1, m1, p2, m2, p3, m3) = (at(1.0), at(-1.0), at(2.0), at(-2.0), at(3.0), at(-3.0));
+        std::array::from_fn::<f64, M, _>(|i| {
+            (45.0 * (p1[i] - m1[i]) - 9.0 * (p2[i] - m2[i]) + (p3[i] - m3[i])) / (60.0 * h)
+        })
     };
-    let (p1, m1, p2, m2, p3, m3) = (at(1.0), at(-1.0), at(2.0), at(-2.0), at(3.0), at(-3.0));
+    let steps = [3e-2, 1e-2, 3e-3, 1e-3, 3e-4, 1e-4];
+    let d: Vec<[f64; M]> = steps.iter().map(|&h| estimate(h)).collect();
     std::array::from_fn(|i| {
-        (45.0 * (p1[i] - m1[i]) - 9.0 * (p2[i] - m2[i]) + (p3[i] - m3[i])) / (60.0 * h)
+        let best = (0..steps.len() - 1)
+            .min_by(|&a, &b| {
+                (d[a][i] - d[a + 1][i])
+                    .abs()
+                    .total_cmp(&(d[b][i] - d[b + 1][i]).abs())
+            })
+            .unwrap_or(0);
+        (d[best + 1][i], (d[best][i] - d[best + 1][i]).abs())
     })
 }
 
-fn check(what: &str, exact: f64, approx: f64, scale: f64) {
-    let tol = 1e-8 * 1f64.max(exact.abs()).max(1e-3 * scale);
+/// The exact entry equals the finite difference to 1e-8 relative, widened by the finite
+/// difference's own uncertainty (a wrong entry misses by far more than either).
+fn check(what: &str, exact: f64, (approx, uncertainty): (f64, f64), scale: f64) {
+    let tol = 1e-8 * 1f64.max(exact.abs()).max(1e-3 * scale) + 2.0 * uncertainty;
     assert!(
         (exact - approx).abs() <= tol,
         "{what}: exact {exact} vs finite difference {approx}"
