@@ -88,6 +88,46 @@ pub fn apply<S: AsRef<str>>(
     Ok(())
 }
 
+/// The `--state` (or `--at`) and `--input` settings of a command's point in model `model`.
+#[derive(Debug, Clone, Copy)]
+pub struct PointSettings<'a> {
+    /// The state settings.
+    pub states: &'a [Assignment],
+    /// The option that gives them: `--state` or `--at`.
+    pub state_option: &'a str,
+    /// The input settings, given by `--input`.
+    pub inputs: &'a [Assignment],
+    /// The model the point belongs to.
+    pub model: &'a str,
+}
+
+impl PointSettings<'_> {
+    /// Sets the named entries of the state `x` (names `state_names`), then of the input `u`
+    /// (names `input_names`); the other entries keep their values.
+    ///
+    /// Fails as [`apply`] does, on the states first.
+    pub fn apply<S: AsRef<str>, I: AsRef<str>>(
+        &self,
+        state_names: &[S],
+        x: &mut [f64],
+        input_names: &[I],
+        u: &mut [f64],
+    ) -> Result<(), CliError> {
+        let target = |what, option| Target {
+            what,
+            option,
+            model: self.model,
+        };
+        apply(
+            self.states,
+            state_names,
+            x,
+            target("state", self.state_option),
+        )?;
+        apply(self.inputs, input_names, u, target("input", "--input"))
+    }
+}
+
 /// The error for a name that is not among `names`.
 fn unknown<S: AsRef<str>>(name: &str, names: &[S], target: Target<'_>) -> CliError {
     let Target {

@@ -225,3 +225,16 @@ pub enum OutputError {
         message: String,
     },
 }
+
+/// `Err(SimError::InvalidOption)` for `option` = `value`, which must be as `reason` says.
+pub(crate) fn invalid_option<T>(
+    option: &'static str,
+    value: f64,
+    reason: impl Into<String>,
+) -> Result<T, SimError> {
+    Err(SimError::InvalidOption {
+        option,
+        value: value.to_string(),
+        reason: reason.into(),
+    })
+}

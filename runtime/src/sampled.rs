@@ -16,10 +16,10 @@
 //! equal steps no longer than the one asked for.
 
 use crate::control::{Controller, Measurement};
-use crate::error::SimError;
+use crate::error::{SimError, invalid_option};
 use crate::integrate::{
     Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
-    check_state_length,
+    check_start_time, check_state_length,
 };
 use crate::model::Model;
 use crate::simulate::Method;
@@ -45,39 +45,30 @@ pub struct SampledOptions {
 impl SampledOptions {
     /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |option: &'static str, value: f64, reason: &str| {
-            Err(SimError::InvalidOption {
-                option,
-                value: value.to_string(),
-                reason: reason.into(),
-            })
-        };
-        if !self.t0.is_finite() {
-            return bad("t0", self.t0, "the start time must be a finite number");
-        }
+        check_start_time(self.t0)?;
         if !(self.t_end.is_finite() && self.t_end >= self.t0) {
-            return bad(
+            return invalid_option(
                 "t_end",
                 self.t_end,
                 "the end time must be finite and not before t0",
             );
         }
         if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
-            return bad(
+            return invalid_option(
                 "sample_time",
                 self.sample_time,
                 "the sample time must be a positive number of seconds",
             );
         }
         if (self.t_end - self.t0) / self.sample_time > MAX_SAMPLES {
-            return bad(
+            return invalid_option(
                 "sample_time",
                 self.sample_time,
                 "gives more than 1e8 samples; sample less often or shorten the run",
             );
         }
         match self.method {
-            Method::Rk4 { step } if !(step.is_finite() && step > 0.0) => bad(
+            Method::Rk4 { step } if !(step.is_finite() && step > 0.0) => invalid_option(
                 "step",
                 step,
                 "the RK4 step must be a positive number of seconds",

@@ -1,10 +1,10 @@
 //! [`simulate`]: runs a model from an initial state over a time span with a chosen integrator
 //! ([`Method`]) and samples the result into a [`Trajectory`].
 
-use crate::error::SimError;
+use crate::error::{SimError, invalid_option};
 use crate::integrate::{
     Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
-    check_state_length,
+    check_start_time, check_state_length,
 };
 use crate::model::Model;
 use crate::sample_grid::SampleGrid;
@@ -126,22 +126,9 @@ impl SimOptions {
 
     /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |option: &'static str, value: f64, reason: String| {
-            Err(SimError::InvalidOption {
-                option,
-                value: value.to_string(),
-                reason,
-            })
-        };
-        if !self.t0.is_finite() {
-            return bad(
-                "t0",
-                self.t0,
-                "the start time must be a finite number".into(),
-            );
-        }
+        check_start_time(self.t0)?;
         if !(self.t_end.is_finite() && self.t_end >= self.t0) {
-            return bad(
+            return invalid_option(
                 "t_end",
                 self.t_end,
                 format!(
@@ -153,14 +140,14 @@ impl SimOptions {
         let span = self.t_end - self.t0;
         if let Some(dt) = self.output_interval {
             if !(dt.is_finite() && dt > 0.0) {
-                return bad(
+                return invalid_option(
                     "output_interval",
                     dt,
-                    "must be a positive number of seconds".into(),
+                    "must be a positive number of seconds",
                 );
             }
             if SampleGrid::count(self.t0, dt, self.t_end) > MAX_SAMPLES {
-                return bad(
+                return invalid_option(
                     "output_interval",
                     dt,
                     format!(
@@ -172,14 +159,14 @@ impl SimOptions {
         match self.method {
             Method::Rk4 { step } => {
                 if !(step.is_finite() && step > 0.0) {
-                    return bad(
+                    return invalid_option(
                         "step",
                         step,
-                        "the RK4 step must be a positive number of seconds".into(),
+                        "the RK4 step must be a positive number of seconds",
                     );
                 }
                 if span / step > MAX_SAMPLES {
-                    return bad(
+                    return invalid_option(
                         "step",
                         step,
                         format!(

@@ -3,9 +3,9 @@
 //! at an operating point as formulas of the parameters — as Markdown (formulas in the spec's
 //! formula syntax) or a LaTeX document.
 
-use super::derive;
 use super::linearize::write_file;
-use crate::assign::{self, Assignment, Target};
+use super::{check_time, derive};
+use crate::assign::{Assignment, PointSettings};
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
 use gimbalgen_codegen::emit::{latex, markdown};
@@ -47,30 +47,20 @@ pub enum ReportFormat {
 
 /// Runs `equations`.
 pub fn run(args: &EquationsArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if !args.t.is_finite() {
-        return Err(CliError::usage(format!(
-            "--t {} is not a finite time",
-            args.t
-        )));
-    }
+    check_time(args.t)?;
     let (spec, model) = derive(&args.spec)?;
     let mut op = OperatingPoint::zero(&model);
     op.t = args.t;
-    let target = |what, option| Target {
-        what,
-        option,
-        model: &model.name,
-    };
     let layout = &model.layout;
     let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
     let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
-    assign::apply(&args.at, &state_names, &mut op.x, target("state", "--at"))?;
-    assign::apply(
-        &args.inputs,
-        &input_names,
-        &mut op.u,
-        target("input", "--input"),
-    )?;
+    PointSettings {
+        states: &args.at,
+        state_option: "--at",
+        inputs: &args.inputs,
+        model: &model.name,
+    }
+    .apply(&state_names, &mut op.x, &input_names, &mut op.u)?;
     let report = EquationsReport::new(&spec, &model, &op)?;
     let text = match args.format {
         ReportFormat::Markdown => markdown::render(&report),

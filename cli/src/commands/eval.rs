@@ -2,12 +2,10 @@
 //! energy of a spec at one point (time, state, input and parameters, each set by name) through
 //! the tape evaluator, and prints them as JSON keyed by name.
 
-use super::derive;
-use crate::assign::{self, Assignment, Target};
+use super::{check_time, evaluator};
+use crate::assign::{Assignment, PointSettings};
 use crate::error::CliError;
-use crate::spec_model::set_params;
 use clap::Args;
-use gimbalgen_codegen::Evaluator;
 use gimbalgen_codegen::model::Signal;
 use gimbalgen_spec::Motion;
 use serde::ser::{Serialize, SerializeMap, Serializer};
@@ -71,40 +69,23 @@ struct Report<'a> {
 
 /// Runs `eval`.
 pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if !args.t.is_finite() {
-        return Err(CliError::usage(format!(
-            "--t {} is not a finite time",
-            args.t
-        )));
-    }
-    let (spec, model) = derive(&args.spec)?;
-    let mut eval = Evaluator::new(model);
-    set_params(&mut eval, &spec, &args.params)?;
+    check_time(args.t)?;
+    let (spec, eval) = evaluator(&args.spec, &args.params)?;
     let m = &eval.model;
     let layout = &m.layout;
     let names = |list: &[Signal]| -> Vec<String> { list.iter().map(|s| s.name.clone()).collect() };
     let state_names = names(&layout.states);
     let input_names = names(&layout.inputs);
-    let target = |what, option| Target {
-        what,
-        option,
-        model: &m.name,
-    };
 
     let mut x = layout.initial.clone();
-    assign::apply(
-        &args.states,
-        &state_names,
-        &mut x,
-        target("state", "--state"),
-    )?;
     let mut u = vec![0.0; input_names.len()];
-    assign::apply(
-        &args.inputs,
-        &input_names,
-        &mut u,
-        target("input", "--input"),
-    )?;
+    PointSettings {
+        states: &args.states,
+        state_option: "--state",
+        inputs: &args.inputs,
+        model: &m.name,
+    }
+    .apply(&state_names, &mut x, &input_names, &mut u)?;
 
     let nq = layout.n_speeds;
     let free_coordinates = spec

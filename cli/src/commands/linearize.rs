@@ -5,12 +5,11 @@
 //! snippet on request. A singular mass matrix or a non-finite entry at the point is an error
 //! that says so.
 
-use super::derive;
-use crate::assign::{self, Assignment, Target};
+use super::{check_time, evaluator};
+use crate::assign::{Assignment, PointSettings};
 use crate::error::CliError;
-use crate::spec_model::set_params;
 use clap::{Args, ValueEnum};
-use gimbalgen_codegen::{Evaluator, Linearization, linearize};
+use gimbalgen_codegen::{Linearization, linearize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -81,33 +80,21 @@ impl Format {
 
 /// Runs `linearize`.
 pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    if !args.t.is_finite() {
-        return Err(CliError::usage(format!(
-            "--t {} is not a finite time",
-            args.t
-        )));
-    }
-    let (spec, model) = derive(&args.spec)?;
-    let mut eval = Evaluator::new(model);
-    set_params(&mut eval, &spec, &args.params)?;
+    check_time(args.t)?;
+    let (_, eval) = evaluator(&args.spec, &args.params)?;
     let m = &eval.model;
     let layout = &m.layout;
-    let target = |what, option| Target {
-        what,
-        option,
-        model: &m.name,
-    };
     let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
     let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
     let mut x = layout.initial.clone();
-    assign::apply(&args.at, &state_names, &mut x, target("state", "--at"))?;
     let mut u = vec![0.0; input_names.len()];
-    assign::apply(
-        &args.inputs,
-        &input_names,
-        &mut u,
-        target("input", "--input"),
-    )?;
+    PointSettings {
+        states: &args.at,
+        state_option: "--at",
+        inputs: &args.inputs,
+        model: &m.name,
+    }
+    .apply(&state_names, &mut x, &input_names, &mut u)?;
     let lin =
         linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
             file: args.spec.clone(),

@@ -9,9 +9,11 @@ mod run;
 mod simulate;
 mod sweep;
 
+use crate::assign::Assignment;
 use crate::error::CliError;
+use crate::spec_model::set_params;
 use clap::{Parser, Subcommand};
-use gimbalgen_codegen::DerivedModel;
+use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_spec::Spec;
 use std::io::Write;
 use std::path::Path;
@@ -78,4 +80,21 @@ fn derive(path: &Path) -> Result<(Spec, DerivedModel), CliError> {
         }
     })?;
     Ok((spec, model))
+}
+
+/// Loads the spec at `path`, derives it and returns its evaluator with the parameter
+/// settings `params` applied.
+fn evaluator(path: &Path, params: &[Assignment]) -> Result<(Spec, Evaluator), CliError> {
+    let (spec, model) = derive(path)?;
+    let mut eval = Evaluator::new(model);
+    set_params(&mut eval, &spec, params)?;
+    Ok((spec, eval))
+}
+
+/// Fails with a usage error if the `--t` time `t` is not finite.
+fn check_time(t: f64) -> Result<(), CliError> {
+    if !t.is_finite() {
+        return Err(CliError::usage(format!("--t {t} is not a finite time")));
+    }
+    Ok(())
 }

@@ -3,14 +3,14 @@
 //! constant inputs; writes the trajectory as CSV and a plot, and prints a summary (final state,
 //! energy change when the inputs are zero, samples and right-hand-side evaluations).
 
-use super::derive;
-use crate::assign::{self, Assignment, Target};
+use super::{derive, evaluator};
+use crate::assign::{Assignment, PointSettings};
 use crate::compiled::{self, Compiled};
 use crate::error::CliError;
-use crate::spec_model::{SpecModel, set_params};
+use crate::spec_model::SpecModel;
 use clap::{Args, ValueEnum};
+use gimbalgen_codegen::DerivedModel;
 use gimbalgen_codegen::model::Signal;
-use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_runtime::{Method, Model, PlotOptions, SimOptions, Trajectory, save_csv, save_plot};
 use std::cell::Cell;
 use std::io::Write;
@@ -124,28 +124,18 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let model = runnable.model.as_ref();
     let name = model.name().to_string();
-    let target = |what, option| Target {
-        what,
-        option,
-        model: &name,
-    };
 
     let state_names: Vec<&str> = (0..model.n_states()).map(|i| model.state_name(i)).collect();
     let input_names: Vec<&str> = (0..model.n_inputs()).map(|i| model.input_name(i)).collect();
     let mut x0 = model.initial_state();
-    assign::apply(
-        &args.states,
-        &state_names,
-        &mut x0,
-        target("state", "--state"),
-    )?;
     let mut u = vec![0.0; input_names.len()];
-    assign::apply(
-        &args.inputs,
-        &input_names,
-        &mut u,
-        target("input", "--input"),
-    )?;
+    PointSettings {
+        states: &args.states,
+        state_option: "--state",
+        inputs: &args.inputs,
+        model: &name,
+    }
+    .apply(&state_names, &mut x0, &input_names, &mut u)?;
 
     let csv = args
         .csv
@@ -243,9 +233,7 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
         .spec
         .as_ref()
         .ok_or_else(|| CliError::usage("give a spec file or --model NAME"))?;
-    let (spec, model) = derive(path)?;
-    let mut eval = Evaluator::new(model);
-    set_params(&mut eval, &spec, &args.params)?;
+    let (_, eval) = evaluator(path, &args.params)?;
     let model = SpecModel::new(eval);
     Ok(Runnable {
         state_units: model.state_units(),

@@ -5,8 +5,9 @@
 //! Reference: E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
 //! 2nd ed., Springer 1993, §II.4–II.6, and the DOPRI5 code that accompanies it.
 
+use super::adaptive::{StepControl, Suggested, check_span};
 use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
-use crate::error::SimError;
+use crate::error::{SimError, invalid_option};
 use crate::model::Model;
 
 // The Dormand–Prince tableau.
@@ -129,63 +130,24 @@ impl Dopri5Options {
 
     /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
     pub fn validate(&self) -> Result<(), SimError> {
-        let bad = |option: &'static str, value: f64, reason: &str| {
-            Err(SimError::InvalidOption {
-                option,
-                value: value.to_string(),
-                reason: reason.into(),
-            })
-        };
-        if !(self.rtol.is_finite() && self.rtol > 0.0) {
-            return bad(
-                "rtol",
-                self.rtol,
-                "the relative tolerance must be positive, e.g. 1e-8",
-            );
+        StepControl {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_step: self.max_step,
+            initial_step: self.initial_step,
+            t_end: self.t_end,
+            max_steps: self.max_steps,
+            safety: self.safety,
+            min_factor: self.min_factor,
+            max_factor: self.max_factor,
         }
-        if !(self.atol.is_finite() && self.atol > 0.0) {
-            return bad(
-                "atol",
-                self.atol,
-                "the absolute tolerance must be positive, e.g. 1e-10",
-            );
-        }
-        if self.max_step.is_nan() || self.max_step <= 0.0 {
-            return bad(
-                "max_step",
-                self.max_step,
-                "must be positive (inf for no bound)",
-            );
-        }
-        let bad_initial_step = self.initial_step.filter(|h| !(h.is_finite() && *h > 0.0));
-        if let Some(h) = bad_initial_step {
-            return bad("initial_step", h, "must be a positive finite step");
-        }
-        if self.t_end.is_nan() {
-            return bad("t_end", self.t_end, "must be a time (inf for no end)");
-        }
-        if self.max_steps == 0 {
-            return bad("max_steps", 0.0, "must allow at least one step");
-        }
-        if !(self.safety > 0.0 && self.safety <= 1.0) {
-            return bad("safety", self.safety, "must be in (0, 1], typically 0.9");
-        }
-        if !(self.min_factor > 0.0 && self.min_factor <= 1.0) {
-            return bad(
-                "min_factor",
-                self.min_factor,
-                "must be in (0, 1], typically 0.2",
-            );
-        }
-        if !(self.max_factor.is_finite() && self.max_factor >= 1.0) {
-            return bad(
-                "max_factor",
-                self.max_factor,
-                "must be at least 1, typically 10",
-            );
-        }
+        .validate(&Suggested {
+            rtol: "1e-8",
+            atol: "1e-10",
+            max_factor: "10",
+        })?;
         if !(0.0..=0.2).contains(&self.beta) {
-            return bad("beta", self.beta, "must be in [0, 0.2], typically 0.04");
+            return invalid_option("beta", self.beta, "must be in [0, 0.2], typically 0.04");
         }
         Ok(())
     }
@@ -252,20 +214,7 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
         opts: &Dopri5Options,
     ) -> Result<Self, SimError> {
         opts.validate()?;
-        if !t0.is_finite() {
-            return Err(SimError::InvalidOption {
-                option: "t0",
-                value: t0.to_string(),
-                reason: "the start time must be a finite number".into(),
-            });
-        }
-        if opts.t_end < t0 {
-            return Err(SimError::InvalidOption {
-                option: "t_end",
-                value: opts.t_end.to_string(),
-                reason: format!("the end time must not be before the start time t0 = {t0} s"),
-            });
-        }
+        check_span(t0, opts.t_end)?;
         check_state_length(model, x0)?;
         check_state(model, t0, x0)?;
         let n = x0.len();

@@ -2,6 +2,7 @@
 //! dense output ([`Dopri5`]), and for stiff models the linearly implicit Rosenbrock method
 //! RODAS ([`Rosenbrock`]), all stepping a [`Model`](crate::Model) closed by an input function.
 
+mod adaptive;
 pub mod dopri5;
 mod jacobian;
 mod lu;
@@ -14,4 +15,4 @@ pub use jacobian::JacobianSource;
 pub use rk4::Rk4;
 pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockStats};
 pub use system::{InputFn, zero_input};
-pub(crate) use system::{check_inputs, check_state_length};
+pub(crate) use system::{check_inputs, check_start_time, check_state_length};

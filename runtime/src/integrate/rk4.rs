@@ -1,6 +1,6 @@
 //! The classical fixed-step fourth-order Runge–Kutta method.
 
-use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
+use super::system::{ClosedLoop, InputFn, check_start_time, check_state, check_state_length};
 use crate::error::SimError;
 use crate::model::Model;
 
@@ -30,13 +30,7 @@ impl<'a, M: Model + ?Sized> Rk4<'a, M> {
         x0: &[f64],
         input: &'a InputFn<'a>,
     ) -> Result<Self, SimError> {
-        if !t0.is_finite() {
-            return Err(SimError::InvalidOption {
-                option: "t0",
-                value: t0.to_string(),
-                reason: "the start time must be a finite number".into(),
-            });
-        }
+        check_start_time(t0)?;
         check_state_length(model, x0)?;
         check_state(model, t0, x0)?;
         let n = x0.len();

@@ -2,7 +2,7 @@
 //! model's `f(t, x, u)`, with every input and derivative checked for finiteness and every call
 //! counted.
 
-use crate::error::SimError;
+use crate::error::{SimError, invalid_option};
 use crate::model::Model;
 
 /// An input function: writes `u(t, x)` into its last argument, whose length is the model's
@@ -116,4 +116,12 @@ pub(crate) fn check_state_length<M: Model + ?Sized>(model: &M, x0: &[f64]) -> Re
             .collect::<Vec<_>>()
             .join(", "),
     })
+}
+
+/// Fails with [`SimError::InvalidOption`] if the start time `t0` is not finite.
+pub(crate) fn check_start_time(t0: f64) -> Result<(), SimError> {
+    if !t0.is_finite() {
+        return invalid_option("t0", t0, "the start time must be a finite number");
+    }
+    Ok(())
 }
