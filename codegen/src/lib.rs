@@ -7,8 +7,13 @@
 //! * [`mechanics`]: the multibody tree and the algorithms over it (articulated-body
 //!   accelerations, composite-rigid-body mass matrix, Newton–Euler forcing, energy).
 //! * [`lower`] turns a spec into symbols; [`DerivedModel::derive`] derives every function.
-//! * [`emit`] prints the Rust module; [`Builder`] does it all from a `build.rs`.
-//! * [`Evaluator`] runs a model from its spec without compiling anything.
+//! * [`forces`]: the force elements, one per file (springs, dampers, joint torques, Coulomb and
+//!   Dahl friction, wire drives, body torques).
+//! * [`emit`] prints the Rust module (and the equations as Markdown or LaTeX); [`Builder`] does it
+//!   all from a `build.rs`.
+//! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize`] gives the
+//!   numeric A, B, C, D and descriptor form at an operating point, [`export`] writes them for
+//!   MATLAB/Octave, python-control and spreadsheets; [`report`] builds the equations report.
 //!
 //! ```
 //! use gimbalgen_codegen::{DerivedModel, Evaluator};

@@ -1,5 +1,6 @@
-//! Printers from a derived model to target code: function bodies ([`body`]) and the Rust
-//! module ([`rust`]).
+//! Printers from a derived model to target code, one per target: function bodies ([`body`]),
+//! the Rust module ([`rust`]), and the equations report as Markdown ([`markdown`]) or LaTeX
+//! ([`latex`]).
 
 pub mod body;
 pub mod latex;
