@@ -11,7 +11,7 @@
 //!   Dahl friction, wire drives, body torques).
 //! * [`emit`] prints the Rust module (and the equations as Markdown or LaTeX); [`Builder`] does it
 //!   all from a `build.rs`.
-//! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize`] gives the
+//! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize()`] gives the
 //!   numeric A, B, C, D and descriptor form at an operating point, [`export`] writes them for
 //!   MATLAB/Octave, python-control and spreadsheets; [`report`] builds the equations report.
 //!
