@@ -1138,3 +1138,117 @@ fn dahl_initial_torque_applies_only_to_the_nonlinear_form() {
         &["only to the nonlinear form", "remove `initial`"],
     );
 }
+
+/// The base spec with one more force element, at `forces[7]`.
+fn with_force(force: Value) -> Value {
+    let mut spec = base();
+    spec["forces"]
+        .as_array_mut()
+        .expect("forces is a list")
+        .push(force);
+    spec
+}
+
+fn wire_drive(wheels: Value, segments: Value) -> Value {
+    with_force(
+        json!({ "type": "wire_drive", "wheels": wheels, "segments": segments, "pretension": 10 }),
+    )
+}
+
+#[test]
+fn a_valid_wire_drive_and_coulomb_friction_load() {
+    let spec = wire_drive(
+        json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q2", "radius": "0.04", "sense": -1 }]),
+        json!(["k", 2e5]),
+    );
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+    let spec = with_force(
+        json!({ "type": "coulomb", "coordinate": "q1", "torque": 0.05, "smoothing": 0.01 }),
+    );
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn wire_drive_needs_two_wheels_and_a_segment_per_wheel() {
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.02 }]),
+            json!(["k"]),
+        ),
+        "forces[7].wheels",
+        &["at least two wheels"],
+    );
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q2", "radius": 0.04 }]),
+            json!(["k"]),
+        ),
+        "forces[7].segments",
+        &[
+            "1 segments for 2 wheels",
+            "segments[k] running from wheel k to wheel k + 1",
+        ],
+    );
+}
+
+#[test]
+fn wire_drive_wheel_sense_is_one_or_minus_one() {
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q2", "radius": 0.04, "sense": 2 }]),
+            json!(["k", "k"]),
+        ),
+        "forces[7].wheels[1].sense",
+        &["must be 1 or -1"],
+    );
+}
+
+#[test]
+fn wire_drive_wheels_and_coulomb_friction_need_free_coordinates() {
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q9", "radius": 0.02 }, { "coordinate": "q3", "radius": 0.04 }]),
+            json!(["k", "k"]),
+        ),
+        "forces[7].wheels[0].coordinate",
+        &["unknown coordinate `q9`"],
+    );
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q3", "radius": 0.04 }]),
+            json!(["k", "k"]),
+        ),
+        "forces[7].wheels[1].coordinate",
+        &["locked"],
+    );
+    rejected(
+        &with_force(json!({ "type": "coulomb", "coordinate": "q4", "torque": 0.05 })),
+        "forces[7].coordinate",
+        &["Coulomb friction on `q4` has no effect", "prescribed"],
+    );
+    rejected(
+        &with_force(json!({ "type": "coulomb", "coordinate": "q1", "torque": "0.05 * nope" })),
+        "forces[7].torque",
+        &["unknown name `nope`"],
+    );
+}
+
+#[test]
+fn wire_drive_radius_must_be_positive_and_stiffness_not_negative() {
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.0 }, { "coordinate": "q2", "radius": 0.04 }]),
+            json!(["k", -1]),
+        ),
+        "forces[7].wheels[0].radius",
+        &["radius must be positive"],
+    );
+    rejected(
+        &wire_drive(
+            json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q2", "radius": 0.04 }]),
+            json!(["k", -1]),
+        ),
+        "forces[7].segments[1]",
+        &["cannot be negative"],
+    );
+}

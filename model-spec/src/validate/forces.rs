@@ -80,7 +80,13 @@ impl Checker<'_> {
                             "a wire-drive wheel",
                             &w.coordinate,
                         );
-                        self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
+                        let radius = self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
+                        if radius.is_some_and(|r| r <= 0.0) {
+                            self.report(
+                                format!("{wp}.radius"),
+                                "a wheel radius must be positive; give the radius at the wire",
+                            );
+                        }
                         if w.sense != 1.0 && w.sense != -1.0 {
                             self.report(
                                 format!("{wp}.sense"),
@@ -89,7 +95,10 @@ impl Checker<'_> {
                         }
                     }
                     for (k, s) in segments.iter().enumerate() {
-                        self.value(s, &path(&format!("segments[{k}]")), Scope::State);
+                        let sp = path(&format!("segments[{k}]"));
+                        if self.value(s, &sp, Scope::State).is_some_and(|v| v < 0.0) {
+                            self.report(sp, "a segment stiffness (EA/S) cannot be negative");
+                        }
                     }
                     self.value(pretension, &path("pretension"), Scope::State);
                     continue;
