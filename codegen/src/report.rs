@@ -245,6 +245,38 @@ impl Operands<'_> {
     pub fn node(&self, id: Id) -> Node {
         self.report.graph.node(id)
     }
+
+    /// A product `a · b` with a constant factor: the factor and the other operand.
+    pub fn scaled(&self, a: Id, b: Id) -> Option<(f64, Id)> {
+        match (self.constant(a), self.constant(b)) {
+            (_, Some(k)) => Some((k, a)),
+            (Some(k), _) => Some((k, b)),
+            _ => None,
+        }
+    }
+
+    /// `a + b` (when `add`) or `a - b`, with a negative operand written as its magnitude
+    /// after the other sign: `x + -2 y` reads as `x - 2 y` (the same number, negation is
+    /// exact). `negative_term` is the notation's magnitude of an operand that is negative;
+    /// `open`/`close` parenthesize.
+    pub fn sum(
+        &self,
+        add: bool,
+        (a, b): (Id, Id),
+        (open, close): (&str, &str),
+        negative_term: impl Fn(Id) -> Option<String>,
+    ) -> Rendered {
+        let at = |id, min| self.at(id, min, open, close);
+        let left = at(a, Prec::Sum);
+        let text = match (add, negative_term(b), negative_term(a)) {
+            (true, Some(mb), _) => format!("{left} - {mb}"),
+            (true, None, Some(ma)) => format!("{} - {ma}", at(b, Prec::Sum)),
+            (true, None, None) => format!("{left} + {}", at(b, Prec::Product)),
+            (false, Some(mb), _) => format!("{left} + {mb}"),
+            (false, None, _) => format!("{left} - {}", at(b, Prec::Product)),
+        };
+        Rendered::new(text, Prec::Sum)
+    }
 }
 
 impl EquationsReport {

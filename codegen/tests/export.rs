@@ -98,19 +98,24 @@ fn statements(script: &str, comment: char, python: bool) -> HashMap<String, Stri
     out
 }
 
+/// An all-zero matrix of the shape `r, c` (what `zeros(r, c)` and `np.zeros((r, c))` hold).
+fn zeros(shape: &str) -> Matrix {
+    let dims: Vec<usize> = shape
+        .split(',')
+        .map(|d| d.trim().parse().unwrap())
+        .collect();
+    Matrix {
+        rows: dims[0],
+        cols: dims[1],
+        values: vec![vec![]; dims[0]],
+    }
+}
+
 /// A MATLAB matrix: `[a, b; c, d]`, `[...]'` (a column) or `zeros(r, c)`.
 fn matlab_matrix(v: &str) -> Matrix {
     let v = v.trim_end_matches(';');
     if let Some(shape) = v.strip_prefix("zeros(").and_then(|s| s.strip_suffix(')')) {
-        let dims: Vec<usize> = shape
-            .split(',')
-            .map(|d| d.trim().parse().unwrap())
-            .collect();
-        return Matrix {
-            rows: dims[0],
-            cols: dims[1],
-            values: vec![vec![]; dims[0]],
-        };
+        return zeros(shape);
     }
     let inner = v
         .strip_prefix('[')
@@ -130,15 +135,7 @@ fn numpy_matrix(v: &str) -> Matrix {
         .strip_prefix("np.zeros((")
         .and_then(|s| s.strip_suffix("))"))
     {
-        let dims: Vec<usize> = shape
-            .split(',')
-            .map(|d| d.trim().parse().unwrap())
-            .collect();
-        return Matrix {
-            rows: dims[0],
-            cols: dims[1],
-            values: vec![vec![]; dims[0]],
-        };
+        return zeros(shape);
     }
     let inner = v
         .strip_prefix("np.array([")

@@ -468,18 +468,24 @@ fn cosine_exact(t: f64) -> f64 {
     (t.sin() - 0.5f64.sin()).exp()
 }
 
+/// Asserts that `error(h)` shrinks by a factor within `expected` each time `h` halves, from
+/// 0.2 to 0.1 to 0.05.
+fn assert_error_ratios_on_halving(error: impl Fn(f64) -> f64, expected: std::ops::Range<f64>) {
+    let (e1, e2, e3) = (error(0.2), error(0.1), error(0.05));
+    for ratio in [e1 / e2, e2 / e3] {
+        assert!(
+            expected.contains(&ratio),
+            "ratio {ratio} ({e1:e}, {e2:e}, {e3:e})"
+        );
+    }
+}
+
 #[test]
 fn local_error_of_a_step_is_of_fifth_order_in_the_step_for_a_non_autonomous_model() {
     // Order 4 gives a local error O(h⁵): halving h divides it by 32. Wrong handling of ∂f/∂t
     // would drop the order (to O(h²) locally without it).
     let local_error = |h: f64| (one_cosine_step(h).x()[0] - cosine_exact(0.5 + h)).abs();
-    let (e1, e2, e3) = (local_error(0.2), local_error(0.1), local_error(0.05));
-    for ratio in [e1 / e2, e2 / e3] {
-        assert!(
-            (24.0..48.0).contains(&ratio),
-            "ratio {ratio} ({e1:e}, {e2:e}, {e3:e})"
-        );
-    }
+    assert_error_ratios_on_halving(local_error, 24.0..48.0);
 }
 
 #[test]
@@ -491,13 +497,7 @@ fn dense_output_error_is_of_fourth_order_in_the_step() {
         rb.interpolate(0.5 + 0.5 * h, &mut out).unwrap();
         (out[0] - cosine_exact(0.5 + 0.5 * h)).abs()
     };
-    let (e1, e2, e3) = (mid_error(0.2), mid_error(0.1), mid_error(0.05));
-    for ratio in [e1 / e2, e2 / e3] {
-        assert!(
-            (12.0..20.0).contains(&ratio),
-            "ratio {ratio} ({e1:e}, {e2:e}, {e3:e})"
-        );
-    }
+    assert_error_ratios_on_halving(mid_error, 12.0..20.0);
 }
 
 #[test]

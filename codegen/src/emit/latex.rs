@@ -203,15 +203,6 @@ fn math_number(v: f64) -> String {
     }
 }
 
-/// A product with a constant factor: the factor and the other operand.
-fn scaled(c: &Operands<'_>, a: Id, b: Id) -> Option<(f64, Id)> {
-    match (c.constant(a), c.constant(b)) {
-        (_, Some(k)) => Some((k, a)),
-        (Some(k), _) => Some((k, b)),
-        _ => None,
-    }
-}
-
 /// `k x` for a positive `k` (a fraction `x / d` when `k` is the reciprocal of a shorter number
 /// `d`), with its precedence.
 fn scale(k: f64, x: Id, c: &Operands<'_>) -> (String, Prec) {
@@ -236,7 +227,7 @@ fn scale(k: f64, x: Id, c: &Operands<'_>) -> (String, Prec) {
 fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
     match c.node(id) {
         Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(math_number(-f64::from_bits(bits))),
-        Node::Mul(a, b) => match scaled(c, a, b) {
+        Node::Mul(a, b) => match c.scaled(a, b) {
             Some((k, x)) if k < 0.0 => Some(scale(-k, x, c).0),
             _ => None,
         },
@@ -271,18 +262,13 @@ impl Notation for Math {
                 let s = c.symbol(v);
                 r(symbol(&s.name, s.rate), Prec::Atom)
             }
-            Node::Add(a, b) | Node::Sub(a, b) => {
-                let left = at(a, Prec::Sum);
-                let text = match (node, negative_term(c, b), negative_term(c, a)) {
-                    (Node::Add(..), Some(mb), _) => format!("{left} - {mb}"),
-                    (Node::Add(..), None, Some(ma)) => format!("{} - {ma}", at(b, Prec::Sum)),
-                    (Node::Add(..), None, None) => format!("{left} + {}", at(b, Prec::Product)),
-                    (_, Some(mb), _) => format!("{left} + {mb}"),
-                    _ => format!("{left} - {}", at(b, Prec::Product)),
-                };
-                r(text, Prec::Sum)
-            }
-            Node::Mul(a, b) => match scaled(c, a, b) {
+            Node::Add(a, b) | Node::Sub(a, b) => c.sum(
+                matches!(node, Node::Add(..)),
+                (a, b),
+                ("\\left(", "\\right)"),
+                |id| negative_term(c, id),
+            ),
+            Node::Mul(a, b) => match c.scaled(a, b) {
                 Some((k, x)) if k < 0.0 => {
                     let (t, _) = scale(-k, x, c);
                     r(format!("-{t}"), Prec::Unary)

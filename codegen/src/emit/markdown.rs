@@ -114,15 +114,6 @@ fn lhs(l: &Lhs) -> String {
     }
 }
 
-/// A product with a constant factor: the factor and the other operand.
-fn scaled(c: &Operands<'_>, a: Id, b: Id) -> Option<(f64, Id)> {
-    match (c.constant(a), c.constant(b)) {
-        (_, Some(k)) => Some((k, a)),
-        (Some(k), _) => Some((k, b)),
-        _ => None,
-    }
-}
-
 /// `k x` for a positive `k`: `x / d` when `k` is the reciprocal of a shorter number `d`.
 fn scale(k: f64, x: Id, c: &Operands<'_>) -> String {
     let x = c.at(x, Prec::Power, "(", ")");
@@ -137,7 +128,7 @@ fn scale(k: f64, x: Id, c: &Operands<'_>) -> String {
 fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
     match c.node(id) {
         Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(number(-f64::from_bits(bits))),
-        Node::Mul(a, b) => match scaled(c, a, b) {
+        Node::Mul(a, b) => match c.scaled(a, b) {
             Some((k, x)) if k < 0.0 => Some(scale(-k, x, c)),
             _ => None,
         },
@@ -191,18 +182,11 @@ impl Notation for Plain<'_> {
                 r(name, Prec::Atom)
             }
             Node::Add(a, b) | Node::Sub(a, b) => {
-                // `x + -2 * y` reads as `x - 2 * y`: the same number, negation is exact.
-                let left = at(a, Prec::Sum);
-                let text = match (node, negative_term(c, b), negative_term(c, a)) {
-                    (Node::Add(..), Some(mb), _) => format!("{left} - {mb}"),
-                    (Node::Add(..), None, Some(ma)) => format!("{} - {ma}", at(b, Prec::Sum)),
-                    (Node::Add(..), None, None) => format!("{left} + {}", at(b, Prec::Product)),
-                    (_, Some(mb), _) => format!("{left} + {mb}"),
-                    _ => format!("{left} - {}", at(b, Prec::Product)),
-                };
-                r(text, Prec::Sum)
+                c.sum(matches!(node, Node::Add(..)), (a, b), ("(", ")"), |id| {
+                    negative_term(c, id)
+                })
             }
-            Node::Mul(a, b) => match scaled(c, a, b) {
+            Node::Mul(a, b) => match c.scaled(a, b) {
                 Some((k, x)) if k < 0.0 => r(format!("-{}", scale(-k, x, c)), Prec::Unary),
                 Some((k, x)) => r(scale(k, x, c), Prec::Product),
                 None => r(
