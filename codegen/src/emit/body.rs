@@ -151,7 +151,7 @@ fn render(
                 let (tb, _, _) = get(a);
                 quote! { sign(#tb) }
             } else {
-                let m = format_ident!("{}", f.method());
+                let m = format_ident!("{}", f.name());
                 quote! { #ta.#m() }
             };
             (t, Prec::Atom, 1 + da)

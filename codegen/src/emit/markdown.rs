@@ -141,24 +141,6 @@ struct Plain<'a> {
     prefix: &'a str,
 }
 
-/// The formula name of a function of one argument.
-fn unary_name(f: Unary) -> &'static str {
-    match f {
-        Unary::Sin => "sin",
-        Unary::Cos => "cos",
-        Unary::Tan => "tan",
-        Unary::Asin => "asin",
-        Unary::Acos => "acos",
-        Unary::Atan => "atan",
-        Unary::Sqrt => "sqrt",
-        Unary::Exp => "exp",
-        Unary::Ln => "ln",
-        Unary::Abs => "abs",
-        Unary::Sign => "sign",
-        Unary::Tanh => "tanh",
-    }
-}
-
 impl Notation for Plain<'_> {
     fn temp(&self, k: usize) -> String {
         format!("{}{}", self.prefix, k + 1)
@@ -207,7 +189,7 @@ impl Notation for Plain<'_> {
                 };
                 r(format!("{}^{n}", at(a, Prec::Atom)), Prec::Power)
             }
-            Node::Unary(f, a) => r(format!("{}({})", unary_name(f), c.get(a).text), Prec::Atom),
+            Node::Unary(f, a) => r(format!("{}({})", Unary::name(f), c.get(a).text), Prec::Atom),
             Node::Binary(f, a, b) => {
                 let name = match f {
                     Binary::Atan2 => "atan2",

@@ -63,8 +63,10 @@ impl Unary {
         }
     }
 
-    /// The name of the `f64` method that computes it.
-    pub fn method(self) -> &'static str {
+    /// Its name in formulas (as the spec's parser reads it), which is also the name of the
+    /// `f64` method that computes it, except for `sign` (`f64::signum(0.0)` is 1: the emitter
+    /// writes a helper).
+    pub fn name(self) -> &'static str {
         match self {
             Unary::Sin => "sin",
             Unary::Cos => "cos",
@@ -76,7 +78,7 @@ impl Unary {
             Unary::Exp => "exp",
             Unary::Ln => "ln",
             Unary::Abs => "abs",
-            Unary::Sign => "signum",
+            Unary::Sign => "sign",
             Unary::Tanh => "tanh",
         }
     }
