@@ -12,7 +12,7 @@ use gimbalgen_spec::{
 use crate::error::CodegenError;
 use crate::expr::{Binary, Graph, Id, Unary};
 use crate::forces;
-use crate::mechanics::spatial::{M3, Sv, V3, v_sub};
+use crate::mechanics::spatial::{M3, Sv, V3, mt_vec, v_add, v_cross, v_sub};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
 use crate::model::{Layout, ParamInfo, Signal};
 
@@ -483,12 +483,6 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         Some(v) => cx.vec3(v, "gravity")?,
         None => [z; 3],
     };
-    let base_lin = match &spec.base.acceleration {
-        Some(v) => cx.vec3(v, "base.acceleration")?,
-        None => [z; 3],
-    };
-    let base_accel = v_sub(&mut cx.graph, base_lin, gravity);
-
     let n = links.len();
     let mut tree = Tree {
         links,
@@ -500,9 +494,11 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                 lin: [z; 3],
             })
             .collect(),
-        base_accel,
+        base_accel: [z; 3],
         gravity,
     };
+    let base_lin = base_origin_acceleration(&mut cx, spec, &tree, &body_link)?;
+    tree.base_accel = v_sub(&mut cx.graph, base_lin, gravity);
 
     let mut spring_energy = z;
     let mut aux: Vec<(usize, Id)> = Vec::new();
@@ -805,4 +801,40 @@ impl Cx {
             }
         })
     }
+}
+
+/// The base origin's acceleration in base axes from `spec.base`: `acceleration` as given, or,
+/// in the axes of a prescribed `frame` body `F`, `R_F a_F` with `a_F = V̇ + ω_F × V` when a
+/// `velocity` `V` is given (the transport term of components in turning axes).
+fn base_origin_acceleration(
+    cx: &mut Cx,
+    spec: &Spec,
+    tree: &Tree,
+    body_link: &HashMap<&str, usize>,
+) -> Result<V3, CodegenError> {
+    let base = &spec.base;
+    let z = cx.graph.zero();
+    let mut a = match &base.acceleration {
+        Some(v) => cx.vec3(v, "base.acceleration")?,
+        None => [z; 3],
+    };
+    let frame = match base.frame.as_deref() {
+        None | Some("base") => return Ok(a),
+        Some(name) => *body_link.get(name).ok_or_else(|| {
+            CodegenError::field("base.frame".to_string(), format!("unknown body `{name}`"))
+        })?,
+    };
+    let kin = tree.kinematics(&mut cx.graph);
+    if let Some(v) = &base.velocity {
+        let v = cx.vec3(v, "base.velocity")?;
+        let transport = v_cross(&mut cx.graph, kin.vel[frame].ang, v);
+        a = v_add(&mut cx.graph, a, transport);
+    }
+    // Link axes to base axes: each joint's `E` maps parent components to the link's.
+    let mut link = Some(frame);
+    while let Some(i) = link {
+        a = mt_vec(&mut cx.graph, &kin.xform[i].e, a);
+        link = tree.links[i].parent;
+    }
+    Ok(a)
 }

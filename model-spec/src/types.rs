@@ -203,14 +203,30 @@ pub struct Input {
     pub doc: String,
 }
 
-/// The base: the root frame. Inertial, except that its origin may accelerate.
+/// The base: the root frame. Its axes are inertial; its origin may accelerate.
+///
+/// A vehicle that carries the mechanism (a helicopter) is a body on prescribed coordinates; its
+/// translational motion is the base origin's, which may be given in the vehicle's own axes, as
+/// its accelerometers and air-data sensors measure it (`frame`, `velocity`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Base {
-    /// Prescribed translational acceleration of the base origin, in base axes (three formulas,
-    /// typically inputs). Omitted: the base origin does not accelerate.
+    /// Prescribed translational acceleration of the base origin (three formulas, typically
+    /// inputs), in base axes, or in the axes of `frame`. With `velocity`, these are instead the
+    /// time derivatives `V̇` of the velocity components, and the model adds the transport term:
+    /// the acceleration is `V̇ + ω × V`, `ω` the frame's angular velocity in its axes. Omitted:
+    /// zero.
     #[serde(default)]
     pub acceleration: Option<[Scalar; 3]>,
+    /// The body whose axes `acceleration` and `velocity` are given in: a body whose coordinates
+    /// (and its ancestors') are all prescribed, locked or fixed — a vehicle, not a part of the
+    /// mechanism. Omitted: base axes.
+    #[serde(default)]
+    pub frame: Option<String>,
+    /// Velocity components `V` of the base origin in the axes of `frame` (three formulas,
+    /// typically inputs). Needs `frame`.
+    #[serde(default)]
+    pub velocity: Option<[Scalar; 3]>,
 }
 
 /// A rigid body on a joint.

@@ -422,6 +422,37 @@ fn prescribed_motion_may_not_use_the_state() {
 }
 
 #[test]
+fn base_frame_must_be_a_known_body_on_prescribed_joints() {
+    rejected(
+        &with(&[("/base/frame", json!("arms"))]),
+        "base.frame",
+        &["unknown body `arms`", "did you mean `arm`?"],
+    );
+    rejected(
+        &with(&[("/base/frame", json!("fork"))]),
+        "base.frame",
+        &["turned by a free coordinate", "prescribed, locked or fixed"],
+    );
+}
+
+#[test]
+fn base_velocity_needs_a_frame_and_prescribed_formulas() {
+    rejected(
+        &with(&[("/base/velocity", json!(["w", "0", "0"]))]),
+        "base.velocity",
+        &["give `frame`"],
+    );
+    rejected(
+        &with(&[
+            ("/base/frame", json!("base")),
+            ("/base/velocity", json!(["w", "q1", "0"])),
+        ]),
+        "base.velocity[1]",
+        &["a coordinate"],
+    );
+}
+
+#[test]
 fn formulas_may_not_use_body_or_output_names() {
     rejected(
         &with(&[("/forces/0/stiffness", json!("arm"))]),

@@ -15,6 +15,7 @@ use std::collections::HashMap;
 
 use crate::error::{Diagnostic, SpecError};
 use crate::names::{Declaration, NameRef};
+use crate::suggest::did_you_mean;
 use crate::types::Spec;
 
 /// Check a parsed spec; `file` is used only in messages.
@@ -154,7 +155,8 @@ impl<'a> Checker<'a> {
         out
     }
 
-    /// `gravity` (fixed at build time) and `base.acceleration` (prescribed motion).
+    /// `gravity` (fixed at build time) and the base's motion (`base.acceleration`, `velocity`,
+    /// `frame`).
     fn gravity_and_base(&mut self) {
         let spec = self.spec;
         if let Some(gravity) = &spec.gravity {
@@ -166,14 +168,53 @@ impl<'a> Checker<'a> {
                 );
             }
         }
-        if let Some(acceleration) = &spec.base.acceleration {
-            for (k, component) in acceleration.iter().enumerate() {
+        let base = &spec.base;
+        for (field, vector) in [
+            ("acceleration", &base.acceleration),
+            ("velocity", &base.velocity),
+        ] {
+            for (k, component) in vector.iter().flatten().enumerate() {
                 self.value(
                     component,
-                    &format!("base.acceleration[{k}]"),
+                    &format!("base.{field}[{k}]"),
                     formulas::Scope::Motion,
                 );
             }
+        }
+        match &base.frame {
+            None if base.velocity.is_some() => self.report(
+                "base.velocity",
+                "a velocity in base axes adds nothing (the base axes do not turn): give `frame`, \
+                 the prescribed body whose axes the velocity is in, or remove `velocity`",
+            ),
+            None => {}
+            Some(frame) => self.base_frame(frame),
+        }
+    }
+
+    /// `base.frame`: a body moved by prescribed, locked or fixed joints only.
+    fn base_frame(&mut self, frame: &str) {
+        let spec = self.spec;
+        if frame == "base" {
+            return;
+        }
+        let Some(body) = spec.body_index(frame) else {
+            let hint = did_you_mean(frame, spec.bodies.iter().map(|b| b.name.as_str()));
+            self.report(
+                "base.frame",
+                format!("unknown body `{frame}`{hint}; the frame is `base` or one of `bodies`"),
+            );
+            return;
+        };
+        if speeds::turned_by_free_coordinate(spec, body) == Some(true) {
+            self.report(
+                "base.frame",
+                format!(
+                    "body `{frame}` is turned by a free coordinate, so its axes are not known \
+                     before the motion is; name a body on prescribed, locked or fixed joints \
+                     (the vehicle), or `base`"
+                ),
+            );
         }
     }
 }

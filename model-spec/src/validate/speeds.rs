@@ -228,7 +228,7 @@ impl Checker<'_> {
 
 /// Whether a free coordinate is on the joints from `base` to body `body`; `None` when the
 /// chain is broken (an unknown or later parent, already reported).
-fn turned_by_free_coordinate(spec: &Spec, body: usize) -> Option<bool> {
+pub(super) fn turned_by_free_coordinate(spec: &Spec, body: usize) -> Option<bool> {
     let mut current = body;
     loop {
         let b = &spec.bodies[current];
