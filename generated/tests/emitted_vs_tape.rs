@@ -90,6 +90,7 @@ fn emitted_functions_equal_the_evaluator_tape_for_every_shipped_model() {
         check_model!(gimbal_chain, rng),
         check_model!(balloon_pointing, rng),
         check_model!(balloon_pointing_dahl, rng),
+        check_model!(micom_mirror, rng),
     ];
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../model-spec/models");
     let mut shipped: Vec<String> = std::fs::read_dir(dir)

@@ -142,6 +142,7 @@ fn jacobians_of_every_shipped_model_equal_finite_differences() {
     check_model!(gimbal_chain, rng);
     check_model!(balloon_pointing, rng);
     check_model!(balloon_pointing_dahl, rng);
+    check_model!(micom_mirror, rng);
 }
 
 #[test]
