@@ -32,6 +32,18 @@ pub trait Model {
         let _ = (t, x, u, a);
         false
     }
+    /// The exact input Jacobian `∂f/∂u` at `(t, x, u)`, written row-major into `b`
+    /// (`n_states × n_inputs` values: row `i` holds `∂ẋᵢ/∂u₀ … ∂ẋᵢ/∂u_{m−1}`). Returns `false`
+    /// when the model has none, like [`jacobian`](Self::jacobian); generated models with their
+    /// linearization return `true`.
+    ///
+    /// With [`jacobian`](Self::jacobian) it gives the exact Jacobian `A + B K` of a continuous
+    /// state feedback `u = u₀(t) + K x` closed around the model
+    /// ([`StateFeedback`](crate::control::StateFeedback)), which stiff integrators need.
+    fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
+        let _ = (t, x, u, b);
+        false
+    }
     /// The default initial state (from the spec's `initial` values).
     fn initial_state(&self) -> Vec<f64> {
         vec![0.0; self.n_states()]

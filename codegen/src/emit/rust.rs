@@ -352,6 +352,21 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
+    // With no inputs `∂f/∂u` is empty: nothing to compute (and no empty arrays to copy).
+    let input_jacobian_body = if ni == 0 {
+        quote! {
+            let _ = (t, x, u, b);
+            true
+        }
+    } else {
+        quote! {
+            let mut a = [[0.0; N_STATES]; N_STATES];
+            let mut dense = [[0.0; N_INPUTS]; N_STATES];
+            jacobians(t, sized(x), sized(u), &self.params, &mut a, &mut dense);
+            b.copy_from_slice(dense.as_flattened());
+            true
+        }
+    };
     let jacobian_impl = if opts.linearization {
         quote! {
             fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
@@ -360,6 +375,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                 jacobians(t, sized(x), sized(u), &self.params, &mut dense, &mut b);
                 a.copy_from_slice(dense.as_flattened());
                 true
+            }
+            fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
+                #input_jacobian_body
             }
         }
     } else {

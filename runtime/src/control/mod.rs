@@ -15,7 +15,10 @@
 //! * [`Gain`]: a matrix gain, optionally affine in plant states (`G(x) = G₀ + Σ xⱼ Gⱼ`);
 //! * [`PidLoops`]: independent PID loops as one controller;
 //! * [`PointingLaw`]: the 1988 balloon report's three-axis pointing law built from the above;
-//! * [`OpenLoop`]: commands that follow profiles of time.
+//! * [`OpenLoop`]: commands that follow profiles of time;
+//! * [`StateFeedback`]: not a sampled controller but a continuous (analog) loop
+//!   `u = u₀(t) + K x` closed around a model, itself a model whose Jacobian is the exact
+//!   closed-loop `A + B K` (for the stiff integrator).
 
 pub mod gain;
 pub mod integrator;
@@ -24,6 +27,7 @@ pub mod pid_loops;
 pub mod pointing_law;
 pub mod rate_limit;
 pub mod saturation;
+pub mod state_feedback;
 
 pub use gain::Gain;
 pub use integrator::{AntiWindup, Integrator};
@@ -32,6 +36,7 @@ pub use pid_loops::{PidLoop, PidLoops};
 pub use pointing_law::{PointingGains, PointingLaw, PointingLawConfig};
 pub use rate_limit::RateLimit;
 pub use saturation::Saturation;
+pub use state_feedback::{Feedforward, StateFeedback, no_feedforward};
 
 use crate::profile::Profile;
 
