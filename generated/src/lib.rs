@@ -14,6 +14,11 @@
 //! pendulum::rhs(0.0, &[0.3, 0.0], &[0.0], &p, &mut xdot);
 //! assert!((xdot[1] + 9.80665 * 0.3f64.sin() / p.l).abs() < 1e-12);
 //! ```
+//!
+//! Beside the models, [`micom_base_motion`] is a hand-written reference scenario that tests,
+//! an example and a benchmark share.
 #![warn(missing_docs)]
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+pub mod micom_base_motion;

@@ -287,19 +287,18 @@ fn equations(p: &mm::Params) -> Vec<(&'static str, &'static str, Vec<Coef>)> {
     ]
 }
 
-/// The descriptor form at rest: (M, K, C).
-fn descriptor(p: &mm::Params) -> ([[f64; N]; N], [[f64; N]; N], [[f64; NU]; N]) {
+/// The descriptor form `M ẋ = K x + C u`: (M, K, C).
+type Descriptor = ([[f64; N]; N], [[f64; N]; N], [[f64; NU]; N]);
+
+/// The descriptor form at rest.
+fn descriptor(p: &mm::Params) -> Descriptor {
     let (mut m, mut k, mut cu) = ([[0.0; N]; N], [[0.0; N]; N], [[0.0; NU]; N]);
     mm::descriptor(0.0, &[0.0; N], &[0.0; NU], p, &mut m, &mut k, &mut cu);
     (m, k, cu)
 }
 
 /// The model's left-hand-side coefficient of `of` in the speed row of `coordinate`.
-fn model_coefficient(
-    d: &([[f64; N]; N], [[f64; N]; N], [[f64; NU]; N]),
-    coordinate: &str,
-    of: Of,
-) -> f64 {
+fn model_coefficient(d: &Descriptor, coordinate: &str, of: Of) -> f64 {
     let row = state(&format!("{coordinate}_dot"));
     match of {
         Of::Accel(q) => d.0[row][state(&format!("{q}_dot"))],

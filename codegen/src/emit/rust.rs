@@ -596,6 +596,9 @@ struct FnSpec<'a> {
     dest: &'a dyn Fn(usize) -> TokenStream,
 }
 
+/// Emits one generated function, split into parts when it is long. The literals are the exact
+/// `f64` values the derivation folded (`sin 45°` is one ulp below `1/√2`), not approximations of
+/// named constants, hence the `approx_constant` allowance.
 fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStream {
     let name = format_ident!("{}", f.name);
     let doc = f.doc;
@@ -637,7 +640,7 @@ fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStre
         let end = finish(&lets);
         return quote! {
             #[doc = #doc]
-            #[allow(unused_variables)]
+            #[allow(unused_variables, clippy::approx_constant)]
             pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
                 #prelude
                 #(#binds)*
@@ -661,7 +664,7 @@ fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStre
         parts.push(quote! {
             #[doc = #pdoc]
             #[inline(never)]
-            #[allow(unused_variables)]
+            #[allow(unused_variables, clippy::approx_constant)]
             fn #part(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &mut [f64; #n]) {
                 #(#sets)*
             }
@@ -671,7 +674,7 @@ fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStre
     let end = finish(&split);
     quote! {
         #[doc = #doc]
-        #[allow(unused_variables)]
+        #[allow(unused_variables, clippy::approx_constant)]
         pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
             #prelude
             let mut w = [0.0f64; #n];

@@ -14,6 +14,7 @@ use std::cell::RefCell;
 
 use crate::error::SimError;
 use crate::model::Model;
+use crate::trajectory::Trajectory;
 
 /// A feedforward `u₀(t)`: writes one value per input of the wrapped model into its last argument.
 pub type Feedforward<'a> = dyn Fn(f64, &mut [f64]) + 'a;
@@ -198,6 +199,21 @@ impl<'a, M: Model + ?Sized> StateFeedback<'a, M> {
         let n = self.model.n_states();
         for (ui, row) in u.iter_mut().zip(self.gain.chunks_exact(n.max(1))) {
             *ui += row.iter().zip(x).map(|(k, xj)| k * xj).sum::<f64>();
+        }
+    }
+
+    /// Puts the loop's inputs back into a trajectory of this wrapper: the wrapped model's input
+    /// names, and at each sample the `u = u₀(t) + K x` it ran with (the wrapper itself has no
+    /// inputs, so [`simulate`](crate::simulate()) records none).
+    pub fn restore_inputs(&self, traj: &mut Trajectory) {
+        let m = self.model.n_inputs();
+        traj.input_names = (0..m)
+            .map(|i| self.model.input_name(i).to_string())
+            .collect();
+        for (k, (&t, x)) in traj.t.iter().zip(&traj.x).enumerate() {
+            let mut u = vec![0.0; m];
+            self.inputs(t, x, &mut u);
+            traj.u[k] = u;
         }
     }
 
@@ -544,6 +560,25 @@ mod tests {
         let mut rb = Rosenbrock::new(&closed, 0.0, &[1.0, 0.0], &zero_input, &opts).unwrap();
         rb.step().unwrap();
         assert!(!rb.jacobian_is_exact());
+    }
+
+    #[test]
+    fn restored_inputs_are_the_law_at_each_sample_with_the_models_names() {
+        let pd = Pd::new();
+        let (k1, k2) = pd.gains();
+        let closed = StateFeedback::new(&pd.plant, &no_feedforward, vec![-k1, -k2]).unwrap();
+        let opts = SimOptions::new(0.0, 1.0, Method::dopri5(1e-9, 1e-12)).with_output_interval(0.1);
+        let mut traj = simulate(&closed, &[1.0, 0.0], &zero_input, &opts).unwrap();
+        assert!(traj.input_names.is_empty());
+        closed.restore_inputs(&mut traj);
+        assert_eq!(traj.input_names, [pd.plant.input_name(0)]);
+        for (x, u) in traj.x.iter().zip(&traj.u) {
+            assert_eq!(u[0], -k1 * x[0] - k2 * x[1]);
+        }
+        assert_eq!(
+            traj.column(pd.plant.input_name(0)).map(|c| c.len()),
+            Some(11)
+        );
     }
 
     /// A stiff loop (closed-loop eigenvalues ≈ −1 and −10⁴): through the wrapper RODAS has the
