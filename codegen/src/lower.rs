@@ -582,6 +582,7 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
             Force::WireDrive {
                 wheels,
                 segments,
+                damping,
                 pretension,
             } => {
                 let mut ws = Vec::with_capacity(wheels.len());
@@ -603,8 +604,23 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                         "give one segment stiffness per wheel (at least two)",
                     ));
                 }
+                let mut cs = Vec::with_capacity(damping.len());
+                for (k, c) in damping.iter().enumerate() {
+                    cs.push(cx.scalar(c, &format!("{path}.damping[{k}]"))?);
+                }
+                if !cs.is_empty() && cs.len() != ks.len() {
+                    return Err(CodegenError::field(
+                        format!("{path}.damping"),
+                        "give one damping value per segment, or none",
+                    ));
+                }
                 let f0 = cx.scalar(pretension, &format!("{path}.pretension"))?;
-                let e = forces::wire_drive::apply(&mut cx.graph, &mut tree, &ws, &ks, f0);
+                let segments = forces::wire_drive::Segments {
+                    stiffness: &ks,
+                    damping: &cs,
+                    pretension: f0,
+                };
+                let e = forces::wire_drive::apply(&mut cx.graph, &mut tree, &ws, &segments);
                 spring_energy = cx.graph.add(spring_energy, e);
             }
             Force::GeneralizedForce { coordinate, value } => {

@@ -72,6 +72,41 @@ fn wire_drive_pretension_cancels_around_the_loop() {
 }
 
 #[test]
+fn wire_damping_adds_minus_c_times_the_stretch_rate_to_each_segment_tension() {
+    // c_k ė_k in each tension: the generalized forces are −Σ c_k ė_k ∂e_k/∂q, a symmetric
+    // damping matrix; with equal rates of the wire at every wheel nothing stretches.
+    let (rp, rm, rb, c) = (0.02, 0.04, 0.03, [30.0, 50.0, 70.0]);
+    let damped = drive_spec(0.0, "").replace(
+        r#""segments": ["K1", "KM", "KP"]"#,
+        r#""segments": ["K1", "KM", "KP"], "damping": [30, 50, 70]"#,
+    );
+    assert_ne!(damped, drive_spec(0.0, ""));
+    let (wp, wm, wb) = (0.7, -0.2, 0.4);
+    let x = [0.0, 0.0, 0.0, wp, wm, wb];
+    let f = forcing(&damped, &x);
+    let undamped = forcing(&drive_spec(0.0, ""), &x);
+    let (xp, xm, xb) = (rp * wp, rm * wm, rb * wb);
+    let (e1, e2, e3) = (xp - xm, xm - xb, xb - xp); // P→M, M→B, B→P
+    let want = [
+        -rp * (c[0] * e1 - c[2] * e3),
+        -rm * (c[1] * e2 - c[0] * e1),
+        -rb * (c[2] * e3 - c[1] * e2),
+    ];
+    for i in 0..3 {
+        let got = f[i] - undamped[i];
+        assert!((got - want[i]).abs() < 1e-12, "{i}: {got} vs {}", want[i]);
+    }
+    let rigid = forcing(&damped, &[0.0, 0.0, 0.0, 0.5, 0.5 * rp / rm, 0.5 * rp / rb]);
+    let rigid_undamped = forcing(
+        &drive_spec(0.0, ""),
+        &[0.0, 0.0, 0.0, 0.5, 0.5 * rp / rm, 0.5 * rp / rb],
+    );
+    for (a, b) in rigid.iter().zip(&rigid_undamped) {
+        assert!((a - b).abs() < 1e-12);
+    }
+}
+
+#[test]
 fn two_to_one_drive_is_unloaded_when_the_mirror_turns_half_the_platform_angle() {
     // r_M = 2 r_P: the wire is unstretched (all segments equal) at θ_M = θ_P / 2
     let spec = drive_spec(0.0, "");

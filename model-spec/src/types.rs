@@ -461,13 +461,18 @@ pub enum Force {
     },
     /// A linear-elastic wire (belt) drive over wheels on joint coordinates: wheel `i` moves the
     /// wire by `x_i = sense_i r_i q_i`; segment `k` runs from wheel `k` to wheel `k + 1` (the last
-    /// back to the first) with stiffness `K_k` (EA/S) and stretch `x_k - x_(k+1)`; tension
-    /// `F0 + K_k (x_k - x_(k+1))`. Energy `½ Σ K_k e_k²`; the pretension cancels around the loop.
+    /// back to the first) with stiffness `K_k` (EA/S) and stretch `e_k = x_k - x_(k+1)`; tension
+    /// `F0 + K_k e_k + c_k ė_k` with the optional internal (Kelvin–Voigt) damping `c_k`.
+    /// Energy `½ Σ K_k e_k²`; the pretension cancels around the loop.
     WireDrive {
         /// The wheels in loop order.
         wheels: Vec<Wheel>,
         /// Stiffness of each segment, `segments[k]` from wheel `k` to wheel `k + 1`.
         segments: Vec<Scalar>,
+        /// Internal damping of each segment (tension per stretch rate, N s/m), one per segment;
+        /// omitted: none (an undamped wire rings at its modes).
+        #[serde(default)]
+        damping: Vec<Scalar>,
         /// Pretension `F0` of every segment (default 0).
         #[serde(default = "zero")]
         pretension: Scalar,

@@ -1283,3 +1283,26 @@ fn wire_drive_radius_must_be_positive_and_stiffness_not_negative() {
         &["cannot be negative"],
     );
 }
+
+#[test]
+fn wire_drive_damping_is_one_per_segment_and_not_negative() {
+    let wheels =
+        json!([{ "coordinate": "q1", "radius": 0.02 }, { "coordinate": "q2", "radius": 0.04 }]);
+    let damped = |damping: Value| {
+        let mut spec = wire_drive(wheels.clone(), json!(["k", "k"]));
+        spec["forces"][7]["damping"] = damping;
+        spec
+    };
+    from_str(&damped(json!([5.0, "2 * k"])).to_string(), "test.json")
+        .unwrap_or_else(|e| panic!("{e}"));
+    rejected(
+        &damped(json!([5.0])),
+        "forces[7].damping",
+        &["1 damping values for 2 segments", "one per segment"],
+    );
+    rejected(
+        &damped(json!([5.0, -0.1])),
+        "forces[7].damping[1]",
+        &["cannot be negative"],
+    );
+}

@@ -1,8 +1,9 @@
 //! A linear-elastic wire (belt) drive coupling wheels on joint coordinates (the MICOM mirror's
 //! 2:1 drive, its report's eqs. 110–115, derived here from the wire's energy): wheel `i` moves
 //! the wire by `x_i = s_i r_i q_i`, segment `k` from wheel `k` to `k + 1` stretches by
-//! `e_k = x_k - x_(k+1)` and carries `F0 + K_k e_k`; the generalized forces are the virtual work
-//! `Q_i = -Σ_k (F0 + K_k e_k) ∂e_k/∂q_i`. Around the closed loop the pretension `F0` cancels.
+//! `e_k = x_k - x_(k+1)` and carries `F0 + K_k e_k + c_k ė_k` (`c_k` the wire's internal damping,
+//! optional); the generalized forces are the virtual work `Q_i = -Σ_k T_k ∂e_k/∂q_i` of the
+//! tensions `T_k`. Around the closed loop the pretension `F0` cancels.
 
 use crate::expr::{Graph, Id};
 use crate::mechanics::tree::{Motion, Tree};
@@ -17,30 +18,41 @@ pub struct Wheel {
     pub sense: f64,
 }
 
+/// The segments: stiffness and (empty, or one per segment) damping, and the pretension.
+pub struct Segments<'a> {
+    /// `K_k`, one per segment.
+    pub stiffness: &'a [Id],
+    /// `c_k`, one per segment, or none.
+    pub damping: &'a [Id],
+    /// `F0`.
+    pub pretension: Id,
+}
+
 /// Adds the drive's torques and returns its elastic energy `½ Σ K_k e_k²`.
-pub fn apply(
-    g: &mut Graph,
-    tree: &mut Tree,
-    wheels: &[Wheel],
-    stiffness: &[Id],
-    pretension: Id,
-) -> Id {
+pub fn apply(g: &mut Graph, tree: &mut Tree, wheels: &[Wheel], segments: &Segments) -> Id {
     let n = wheels.len();
-    let x: Vec<Id> = wheels
+    // wire travel at each wheel, and its rate
+    let (x, xd): (Vec<Id>, Vec<Id>) = wheels
         .iter()
         .map(|w| {
             let s = g.constant(w.sense);
             let sr = g.mul(s, w.radius);
-            g.mul(sr, tree.coords[w.coord].q)
+            let c = &tree.coords[w.coord];
+            (g.mul(sr, c.q), g.mul(sr, c.qd))
         })
-        .collect();
+        .unzip();
     let mut energy = g.zero();
     let half = g.constant(0.5);
     for k in 0..n {
         let next = (k + 1) % n;
         let e = g.sub(x[k], x[next]);
-        let ke = g.mul(stiffness[k], e);
-        let tension = g.add(pretension, ke);
+        let ke = g.mul(segments.stiffness[k], e);
+        let mut tension = g.add(segments.pretension, ke);
+        if let Some(&c) = segments.damping.get(k) {
+            let e_dot = g.sub(xd[k], xd[next]);
+            let ce = g.mul(c, e_dot);
+            tension = g.add(tension, ce);
+        }
         // ∂e_k/∂q_k = s_k r_k, ∂e_k/∂q_next = -s_next r_next
         for (w, sign) in [(&wheels[k], -1.0), (&wheels[next], 1.0)] {
             let Motion::Free { index } = tree.coords[w.coord].motion else {

@@ -57,6 +57,7 @@ impl Checker<'_> {
                 Force::WireDrive {
                     wheels,
                     segments,
+                    damping,
                     pretension,
                 } => {
                     if wheels.len() < 2 {
@@ -98,6 +99,26 @@ impl Checker<'_> {
                         let sp = path(&format!("segments[{k}]"));
                         if self.value(s, &sp, Scope::State).is_some_and(|v| v < 0.0) {
                             self.report(sp, "a segment stiffness (EA/S) cannot be negative");
+                        }
+                    }
+                    if !damping.is_empty() && damping.len() != segments.len() {
+                        self.report(
+                            path("damping"),
+                            format!(
+                                "{} damping values for {} segments; give one per segment, or \
+                                 none",
+                                damping.len(),
+                                segments.len()
+                            ),
+                        );
+                    }
+                    for (k, c) in damping.iter().enumerate() {
+                        let cp = path(&format!("damping[{k}]"));
+                        if self.value(c, &cp, Scope::State).is_some_and(|v| v < 0.0) {
+                            self.report(
+                                cp,
+                                "a segment damping cannot be negative (it would feed energy in)",
+                            );
                         }
                     }
                     self.value(pretension, &path("pretension"), Scope::State);
