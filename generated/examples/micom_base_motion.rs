@@ -55,6 +55,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "line of sight held to {:.2} % of the base motion",
         100.0 * peak("los_elevation") / scenario::AMPLITUDE
     );
+    // What the report's one-way gyro coupling leaves out: the rotors' gyroscopic reactions on
+    // the platform, 2H(θ̇G + φ̇A) + Hβ̇2, and on the gimbal, −2H(θ̇P + φ̇E) + Hβ̇1 (see the case d)
+    // fixture), against the motor torques that hold them.
+    let p = model.params;
+    let h = p.R_spin * p.spin;
+    let col = |n: &str| traj.column(n).unwrap();
+    let (wg, wp, b1, b2, ea) = (
+        col("theta_G_dot"),
+        col("theta_P_dot"),
+        col("beta_1_dot"),
+        col("beta_2_dot"),
+        col("phi_E_dot"),
+    );
+    let second = traj.len() / 2;
+    let (mut on_p, mut on_g) = (0.0f64, 0.0f64);
+    for i in second..traj.len() {
+        on_p = on_p.max((2.0 * h * wg[i] + h * b2[i]).abs());
+        on_g = on_g.max((-2.0 * h * (wp[i] + ea[i]) + h * b1[i]).abs());
+    }
+    println!(
+        "gyroscopic reactions the one-way coupling drops: {on_p:.2e} N m on the platform \
+         ({:.1} % of its motor's peak), {on_g:.2e} N m on the gimbal ({:.1} % of its motor's peak)",
+        100.0 * on_p / peak("T_mP"),
+        100.0 * on_g / peak("T_mG")
+    );
     println!("wrote out/micom_base_motion.csv and out/micom_base_motion.png");
     Ok(())
 }

@@ -27,7 +27,10 @@
 //! ```
 
 use gimbalgen_runtime::control::StateFeedback;
-use gimbalgen_runtime::{Method, Model, SimError, SimOptions, Trajectory, simulate, zero_input};
+use gimbalgen_runtime::{
+    Dopri5, Dopri5Options, Dopri5Stats, Method, Model, Rosenbrock, RosenbrockOptions,
+    RosenbrockStats, SimError, SimOptions, Trajectory, simulate, zero_input,
+};
 
 use crate::micom_mirror as mm;
 
@@ -91,6 +94,39 @@ pub fn run(
     let mut traj = simulate(plant, &plant.model().initial_state(), &zero_input, &opts)?;
     plant.restore_inputs(&mut traj);
     Ok(traj)
+}
+
+/// Integrates the scenario from rest to `t_end` with adaptive Dormand–Prince at `(rtol, atol)`,
+/// step by step (no sampling): the final state and the step counts.
+pub fn integrate_dopri5(
+    plant: &StateFeedback<'_, mm::System>,
+    t_end: f64,
+    rtol: f64,
+    atol: f64,
+) -> Result<(Vec<f64>, Dopri5Stats), SimError> {
+    let opts = Dopri5Options::new(rtol, atol).with_t_end(t_end);
+    let x0 = plant.model().initial_state();
+    let mut dp = Dopri5::new(plant, 0.0, &x0, &zero_input, &opts)?;
+    while !dp.is_finished() {
+        dp.step()?;
+    }
+    Ok((dp.x().to_vec(), dp.stats()))
+}
+
+/// The same with the stiff RODAS method and the loop's exact Jacobian.
+pub fn integrate_rodas(
+    plant: &StateFeedback<'_, mm::System>,
+    t_end: f64,
+    rtol: f64,
+    atol: f64,
+) -> Result<(Vec<f64>, RosenbrockStats), SimError> {
+    let opts = RosenbrockOptions::new(rtol, atol).with_t_end(t_end);
+    let x0 = plant.model().initial_state();
+    let mut rb = Rosenbrock::new(plant, 0.0, &x0, &zero_input, &opts)?;
+    while !rb.is_finished() {
+        rb.step()?;
+    }
+    Ok((rb.x().to_vec(), rb.stats()))
 }
 
 /// Index of a state by name.

@@ -87,3 +87,28 @@ fn line_of_sight_is_held_to_the_platform_plus_twice_the_static_drive_stretch() {
     // the platform's error is most of the line of sight's.
     assert!(platform_rms > 0.8 * los_rms);
 }
+
+#[test]
+fn stiff_method_takes_fewer_steps_than_dormand_prince_and_both_agree() {
+    // The smoothed Coulomb law is steep at rest (C/eps_C up to 2000 N m s/rad): Dormand-Prince
+    // is held to its stability limit there (measured: 33,837 steps), RODAS with the loop's
+    // exact Jacobian is not (4,372). And a second computation path: two integrators of
+    // different kinds reach the same state.
+    let model = mm::System::default();
+    let plant = scenario::closed_loop(&model).unwrap();
+    let (x_dp, dp) = scenario::integrate_dopri5(&plant, 1.0, 1e-6, 1e-9).unwrap();
+    let (x_rb, rb) = scenario::integrate_rodas(&plant, 1.0, 1e-6, 1e-9).unwrap();
+    assert!(rb.accepted * 5 < dp.accepted, "RODAS {rb:?} vs DP5 {dp:?}");
+    for (i, (a, b)) in x_dp.iter().zip(&x_rb).enumerate() {
+        let scale = if mm::STATE_NAMES[i].ends_with("_dot") {
+            1e-1
+        } else {
+            1e-3
+        };
+        assert!(
+            (a - b).abs() < 1e-3 * scale,
+            "{}: DP5 {a:e}, RODAS {b:e}",
+            mm::STATE_NAMES[i]
+        );
+    }
+}

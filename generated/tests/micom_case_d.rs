@@ -23,11 +23,13 @@ fn input(name: &str) -> usize {
     mm::INPUT_NAMES.iter().position(|s| *s == name).unwrap()
 }
 
-/// The case d) parameter set: the model's defaults, balanced, without Coulomb friction.
+/// The case d) parameter set: the model's defaults, balanced, without Coulomb friction and
+/// without the wire damping the report does not have.
 fn case_d() -> mm::Params {
     mm::Params {
         m_u: 0.0,
         P_u: 0.0,
+        c_w: 0.0,
         C_G: 0.0,
         C_P: 0.0,
         C_M: 0.0,
@@ -395,6 +397,7 @@ fn smoothed_coulomb_friction_adds_c_over_epsilon_to_the_damping_at_rest() {
     let with_friction = mm::Params {
         m_u: 0.0,
         P_u: 0.0,
+        c_w: 0.0,
         ..mm::Params::default()
     };
     let p = with_friction;

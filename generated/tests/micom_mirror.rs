@@ -1,6 +1,6 @@
-//! The MICOM mirror model simulated against conservation laws and static closed forms: its
-//! Jacobi integral, the 2:1 wire drive under a slow slew, and each gyro's steady angle under a
-//! constant rate.
+//! The MICOM mirror model against conservation laws and static closed forms: its Jacobi
+//! integral, the 2:1 wire drive under a slow slew, each gyro's steady angle under a constant
+//! rate, and where its parameter set puts the wire drive's modes.
 
 use gimbalgen_models::micom_mirror as mm;
 use gimbalgen_runtime::control::StateFeedback;
@@ -20,6 +20,7 @@ fn input(name: &str) -> usize {
 /// No friction or damping of any kind: the conservative mechanism.
 fn conservative() -> mm::Params {
     mm::Params {
+        c_w: 0.0,
         C_G: 0.0,
         C_P: 0.0,
         C_M: 0.0,
@@ -112,6 +113,7 @@ fn two_to_one_drive_keeps_the_mirror_at_half_the_platform_angle_under_a_slow_sle
     // with τ = N θ̇ + C tanh(θ̇/ε); with no friction this is θM = θP/2, θB = θP r_P / r_B.
     let p = mm::Params {
         m_u: 0.0, // the mirror balanced: its load is friction only
+        C_G: 0.0, // the gimbal is held still: its friction law would only make the run stiff
         ..mm::Params::default()
     };
     let model = mm::System { params: p };
@@ -178,7 +180,17 @@ fn two_to_one_drive_keeps_the_mirror_at_half_the_platform_angle_under_a_slow_sle
 /// torquer closed as an electrical spring `T = −K β` and the gimbal and platform held to the
 /// base by stiff servos.
 fn steady_gyro_angle(rate_input: &str, torquer: &str, gyro: &str, spring: f64, rate: f64) -> f64 {
-    let model = mm::System::default();
+    // Bearing friction off: the servos hold the gimbal and platform, and the smoothed law's
+    // steep slope at rest would only make the run stiff.
+    let model = mm::System {
+        params: mm::Params {
+            C_G: 0.0,
+            C_P: 0.0,
+            C_M: 0.0,
+            C_B: 0.0,
+            ..mm::Params::default()
+        },
+    };
     let angle = rate_input.trim_end_matches("_dot").to_string();
     let (ia, ir) = (input(&angle), input(rate_input));
     let feedforward = move |t: f64, u: &mut [f64]| {
@@ -212,4 +224,40 @@ fn each_gyro_settles_at_h_omega_over_k_under_a_constant_rate() {
             "{name} = {beta:e}, H Ω / K = {expected:e}"
         );
     }
+}
+
+#[test]
+fn wire_drive_modes_sit_at_a_few_hundred_hz_with_two_percent_damping() {
+    // The linearization at rest, Coulomb friction off (its smoothed law is a steep damper at
+    // rest): the fastest modes are the wire drive's.
+    let p = mm::Params {
+        C_G: 0.0,
+        C_P: 0.0,
+        C_M: 0.0,
+        C_B: 0.0,
+        ..mm::Params::default()
+    };
+    let (mut a, mut b) = ([[0.0; N]; N], [[0.0; NU]; N]);
+    mm::jacobians(0.0, &[0.0; N], &[0.0; NU], &p, &mut a, &mut b);
+    let eig = nalgebra::DMatrix::from_fn(N, N, |i, j| a[i][j]).complex_eigenvalues();
+    let fastest = eig
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .max_by(|x, y| x.norm().total_cmp(&y.norm()))
+        .unwrap();
+    let hz = fastest.norm() / (2.0 * std::f64::consts::PI);
+    let zeta = -fastest.re / fastest.norm();
+    assert!((200.0..600.0).contains(&hz), "fastest mode at {hz} Hz");
+    assert!((0.01..0.04).contains(&zeta), "its damping ratio {zeta}");
+    // without the wire's damping it barely decays (the bearings' viscous friction only)
+    let (mut a0, mut b0) = ([[0.0; N]; N], [[0.0; NU]; N]);
+    let undamped = mm::Params { c_w: 0.0, ..p };
+    mm::jacobians(0.0, &[0.0; N], &[0.0; NU], &undamped, &mut a0, &mut b0);
+    let eig0 = nalgebra::DMatrix::from_fn(N, N, |i, j| a0[i][j]).complex_eigenvalues();
+    let zeta0 = eig0
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .map(|l| -l.re / l.norm())
+        .fold(f64::INFINITY, f64::min);
+    assert!(zeta0 < 1e-3, "undamped wire: {zeta0}");
 }
