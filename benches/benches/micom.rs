@@ -1,0 +1,86 @@
+//! The MICOM mirror (report 001): the generated `rhs` and exact `jacobians` at random operating
+//! points, and one second of its base-motion scenario
+//! ([`gimbalgen_models::micom_base_motion`]: the mount pitching 0.05 rad at 2 Hz, analog loops
+//! on both gyros) integrated by the stiff RODAS method with the loop's exact Jacobian and by
+//! adaptive Dormand–Prince, at the same tolerances, in one criterion run. The step counts of
+//! each are printed before the timings (they do not depend on the machine).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gimbalgen_benches::sample::Rng;
+use gimbalgen_models::micom_base_motion as scenario;
+use gimbalgen_models::micom_mirror as mm;
+
+/// The tolerances of both integrators: engineering accuracy (1e-4 relative, 1e-7 absolute).
+const RTOL: f64 = 1e-4;
+const ATOL: f64 = 1e-7;
+
+fn functions(c: &mut Criterion) {
+    let p = mm::Params::default();
+    let mut rng = Rng::new(0x41C0);
+    let x: [f64; mm::N_STATES] = rng.state::<{ mm::N_STATES }>().map(|v| 0.1 * v);
+    let u: [f64; mm::N_INPUTS] = rng.input::<{ mm::N_INPUTS }>();
+    let mut group = c.benchmark_group("micom_mirror");
+    group.bench_function("rhs", |bench| {
+        let mut xdot = [0.0; mm::N_STATES];
+        bench.iter(|| {
+            mm::rhs(black_box(0.1), black_box(&x), black_box(&u), &p, &mut xdot);
+            black_box(&xdot);
+        })
+    });
+    group.bench_function("jacobians", |bench| {
+        let (mut a, mut b) = (
+            [[0.0; mm::N_STATES]; mm::N_STATES],
+            [[0.0; mm::N_INPUTS]; mm::N_STATES],
+        );
+        bench.iter(|| {
+            mm::jacobians(
+                black_box(0.1),
+                black_box(&x),
+                black_box(&u),
+                &p,
+                &mut a,
+                &mut b,
+            );
+            black_box((&a, &b));
+        })
+    });
+    group.finish();
+}
+
+fn scenario_one_second(c: &mut Criterion) {
+    let model = mm::System::default();
+    let plant = scenario::closed_loop(&model).expect("the scenario's gain has the model's shape");
+    let (_, dp) = scenario::integrate_dopri5(&plant, 1.0, RTOL, ATOL).expect("DP5 runs");
+    let (_, rb) = scenario::integrate_rodas(&plant, 1.0, RTOL, ATOL).expect("RODAS runs");
+    eprintln!(
+        "micom_base_motion, 1 s at rtol {RTOL:e}, atol {ATOL:e}:\n  \
+         dopri5: {} steps ({} rejected), {} rhs evaluations\n  \
+         rodas:  {} steps ({} rejected), {} rhs evaluations, {} exact Jacobians, {} LU",
+        dp.accepted,
+        dp.rejected,
+        dp.rhs_evaluations,
+        rb.accepted,
+        rb.rejected,
+        rb.rhs_evaluations,
+        rb.jacobian_evaluations,
+        rb.factorizations
+    );
+    let mut group = c.benchmark_group("micom_base_motion_1s");
+    group.bench_function("rodas", |bench| {
+        bench.iter(|| black_box(scenario::integrate_rodas(&plant, 1.0, RTOL, ATOL).unwrap()))
+    });
+    group.bench_function("dopri5", |bench| {
+        bench.iter(|| black_box(scenario::integrate_dopri5(&plant, 1.0, RTOL, ATOL).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().measurement_time(Duration::from_secs(4)).sample_size(20);
+    targets = functions, scenario_one_second
+}
+criterion_main!(benches);
