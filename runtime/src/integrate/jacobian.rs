@@ -18,7 +18,9 @@ pub enum JacobianSource {
     ///
     /// Held inputs are what sampled control gives, so the exact Jacobian is the right one
     /// there. A continuous state-feedback input `u(t, x)` adds `∂f/∂u·∂u/∂x`, which the model
-    /// cannot know: use [`FiniteDifference`](Self::FiniteDifference) for it.
+    /// cannot know: close a linear loop with
+    /// [`StateFeedback`](crate::control::StateFeedback) instead (its Jacobian is the exact
+    /// `A + B K`), or use [`FiniteDifference`](Self::FiniteDifference) for any other law.
     #[default]
     Model,
     /// Forward differences of the closed loop `f(t, x, u(t, x))`, one right-hand side per
