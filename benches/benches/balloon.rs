@@ -46,30 +46,7 @@ fn balloon(c: &mut Criterion) {
             black_box(&xdot);
         })
     });
-    group.bench_function("rhs", |bench| {
-        let mut xdot = [0.0; bp::N_STATES];
-        bench.iter(|| {
-            bp::rhs(black_box(0.0), black_box(&x), black_box(&u), &p, &mut xdot);
-            black_box(&xdot);
-        })
-    });
-    group.bench_function("jacobians", |bench| {
-        let (mut a, mut b) = (
-            [[0.0; bp::N_STATES]; bp::N_STATES],
-            [[0.0; bp::N_INPUTS]; bp::N_STATES],
-        );
-        bench.iter(|| {
-            bp::jacobians(
-                black_box(0.0),
-                black_box(&x),
-                black_box(&u),
-                &p,
-                &mut a,
-                &mut b,
-            );
-            black_box((&a, &b));
-        })
-    });
+    gimbalgen_benches::bench_rhs_and_jacobians!(group, bp, 0.0, &x, &u, &p);
     group.finish();
 }
 

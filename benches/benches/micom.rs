@@ -23,30 +23,7 @@ fn functions(c: &mut Criterion) {
     let x: [f64; mm::N_STATES] = rng.state::<{ mm::N_STATES }>().map(|v| 0.1 * v);
     let u: [f64; mm::N_INPUTS] = rng.input::<{ mm::N_INPUTS }>();
     let mut group = c.benchmark_group("micom_mirror");
-    group.bench_function("rhs", |bench| {
-        let mut xdot = [0.0; mm::N_STATES];
-        bench.iter(|| {
-            mm::rhs(black_box(0.1), black_box(&x), black_box(&u), &p, &mut xdot);
-            black_box(&xdot);
-        })
-    });
-    group.bench_function("jacobians", |bench| {
-        let (mut a, mut b) = (
-            [[0.0; mm::N_STATES]; mm::N_STATES],
-            [[0.0; mm::N_INPUTS]; mm::N_STATES],
-        );
-        bench.iter(|| {
-            mm::jacobians(
-                black_box(0.1),
-                black_box(&x),
-                black_box(&u),
-                &p,
-                &mut a,
-                &mut b,
-            );
-            black_box((&a, &b));
-        })
-    });
+    gimbalgen_benches::bench_rhs_and_jacobians!(group, mm, 0.1, &x, &u, &p);
     group.finish();
 }
 

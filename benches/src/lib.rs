@@ -9,6 +9,10 @@
 //! * `benches/derive.rs` times derivation + emission (parse the spec, derive the equations,
 //!   print the Rust module) per shipped model and per chain, with and without the
 //!   linearization (`jacobians`, descriptor form).
+//! * `benches/balloon.rs`: the balloon model's `rhs` and `jacobians` against the report's dense
+//!   `A·x + B·u`; `benches/closed_loop.rs`: a 15 s closed-loop run of its pointing law.
+//! * `benches/micom.rs`: the MICOM mirror's `rhs` and `jacobians`, and one second of its
+//!   base-motion scenario by the stiff RODAS method against Dormand–Prince, with their steps.
 //!
 //! `build.rs` generates the code of all those models into this crate, one module per model
 //! (`gimbalgen_benches::chain_16::rhs`, `gimbalgen_benches::double_pendulum::rhs`, …), and
@@ -34,3 +38,31 @@ pub mod sample;
 pub use registry::{Family, MODELS, ModelInfo, ModelVisitor, visit_models};
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
+/// Adds benchmarks `rhs` and `jacobians` of the generated model module `$m` (a module of
+/// `gimbalgen-models`, with its linearization) at `(t, x, u)` and parameters `p` to a criterion
+/// benchmark group.
+#[macro_export]
+macro_rules! bench_rhs_and_jacobians {
+    ($group:expr, $m:ident, $t:expr, $x:expr, $u:expr, $p:expr) => {{
+        use std::hint::black_box;
+        let (t, x, u, p) = ($t, $x, $u, $p);
+        $group.bench_function("rhs", |bench| {
+            let mut xdot = [0.0; $m::N_STATES];
+            bench.iter(|| {
+                $m::rhs(black_box(t), black_box(x), black_box(u), p, &mut xdot);
+                black_box(&xdot);
+            })
+        });
+        $group.bench_function("jacobians", |bench| {
+            let (mut a, mut b) = (
+                [[0.0; $m::N_STATES]; $m::N_STATES],
+                [[0.0; $m::N_INPUTS]; $m::N_STATES],
+            );
+            bench.iter(|| {
+                $m::jacobians(black_box(t), black_box(x), black_box(u), p, &mut a, &mut b);
+                black_box((&a, &b));
+            })
+        });
+    }};
+}

@@ -129,19 +129,12 @@ pub fn integrate_rodas(
     Ok((rb.x().to_vec(), rb.stats()))
 }
 
-/// Index of a state by name.
+/// Index of a state by name (the names used here are the model's).
 fn state(name: &str) -> usize {
-    position(&mm::STATE_NAMES, name)
+    mm::state_index(name).expect("a state of micom_mirror")
 }
 
 /// Index of an input by name.
 fn input(name: &str) -> usize {
-    position(&mm::INPUT_NAMES, name)
-}
-
-fn position(names: &[&str], name: &str) -> usize {
-    names
-        .iter()
-        .position(|n| *n == name)
-        .unwrap_or_else(|| panic!("`{name}` is a signal of {}", mm::NAME))
+    mm::input_index(name).expect("an input of micom_mirror")
 }

@@ -16,11 +16,11 @@ const N: usize = mm::N_STATES;
 const NU: usize = mm::N_INPUTS;
 
 fn state(name: &str) -> usize {
-    mm::STATE_NAMES.iter().position(|s| *s == name).unwrap()
+    mm::state_index(name).unwrap()
 }
 
 fn input(name: &str) -> usize {
-    mm::INPUT_NAMES.iter().position(|s| *s == name).unwrap()
+    mm::input_index(name).unwrap()
 }
 
 /// The case d) parameter set: the model's defaults, balanced, without Coulomb friction and

@@ -10,11 +10,11 @@ const N: usize = mm::N_STATES;
 const NU: usize = mm::N_INPUTS;
 
 fn state(name: &str) -> usize {
-    mm::STATE_NAMES.iter().position(|s| *s == name).unwrap()
+    mm::state_index(name).unwrap()
 }
 
 fn input(name: &str) -> usize {
-    mm::INPUT_NAMES.iter().position(|s| *s == name).unwrap()
+    mm::input_index(name).unwrap()
 }
 
 /// No friction or damping of any kind: the conservative mechanism.

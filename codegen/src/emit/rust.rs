@@ -453,6 +453,14 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             pub const PARAM_UNITS: [&str; N_PARAMS] = #param_units;
             /// The spec's initial state.
             pub const INITIAL_STATE: [f64; N_STATES] = [#(#initial),*];
+            /// The position of the state `name` in the state vector.
+            pub fn state_index(name: &str) -> Option<usize> {
+                STATE_NAMES.iter().position(|n| *n == name)
+            }
+            /// The position of the input `name` in the input vector.
+            pub fn input_index(name: &str) -> Option<usize> {
+                INPUT_NAMES.iter().position(|n| *n == name)
+            }
             /// Arithmetic operations in one [`rhs`] call.
             pub const RHS_OPS: usize = #rhs_total;
             /// Arithmetic operations in one [`mass_matrix`] call.
