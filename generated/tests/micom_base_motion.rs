@@ -2,9 +2,12 @@
 //! the 2:1 drive's stretch, and that stretch is the static stiffness formula's under the
 //! mirror's and balancer's loads.
 
+use std::path::Path;
+
 use gimbalgen_models::micom_base_motion as scenario;
 use gimbalgen_models::micom_mirror as mm;
 use gimbalgen_runtime::Method;
+use gimbalgen_runtime::scenario::{Prepared, Scenario};
 
 /// The drive error `θ_M − θ_P/2` the static wire equations give when the platform is at
 /// `theta_p` and the mirror and balancer move as a rigid 2:1 drive on a perfectly stabilized
@@ -109,6 +112,36 @@ fn stiff_method_takes_fewer_steps_than_dormand_prince_and_both_agree() {
             (a - b).abs() < 1e-3 * scale,
             "{}: DP5 {a:e}, RODAS {b:e}",
             mm::STATE_NAMES[i]
+        );
+    }
+}
+
+#[test]
+fn digital_loops_at_2_khz_hold_the_line_of_sight_as_the_analog_loops_do() {
+    // `scenarios/micom_base_motion.json` (what `gimbalgen run` runs): the same PD laws on the
+    // gyro pick-offs, sampled at 2 kHz with a zero-order hold, base motion from sine profiles.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let file = Scenario::load(&dir.join("micom_base_motion.json")).unwrap();
+    let factory = gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::micom_mirror);
+    let digital = Prepared::new(&file, &dir, &factory, None)
+        .unwrap()
+        .run(None, None)
+        .unwrap()
+        .run
+        .trajectory;
+    let model = mm::System::default();
+    let plant = scenario::closed_loop(&model).unwrap();
+    let analog = scenario::run(&plant, Method::rosenbrock(1e-7, 1e-10), 2.0, 5e-4).unwrap();
+    let rms_after_1s = |traj: &gimbalgen_runtime::Trajectory, name: &str| {
+        let (t, v) = (&traj.t, traj.column(name).unwrap());
+        let w: Vec<f64> = (0..t.len()).filter(|&i| t[i] > 1.0).map(|i| v[i]).collect();
+        (w.iter().map(|x| x * x).sum::<f64>() / w.len() as f64).sqrt()
+    };
+    for name in ["los_elevation", "platform_elevation", "drive_error"] {
+        let (d, a) = (rms_after_1s(&digital, name), rms_after_1s(&analog, name));
+        assert!(
+            (d / a - 1.0).abs() < 0.05,
+            "{name}: digital {d:e}, analog {a:e} rms"
         );
     }
 }
