@@ -10,6 +10,8 @@
 //! It is the one crate that depends on everything: the spec, the code generator and its
 //! evaluator, the compiled models and the runtime.
 #![warn(missing_docs)]
+// The options' doc comments are clap's `--help` text, where `out/<model>.csv` reads as meant.
+#![allow(rustdoc::invalid_html_tags)]
 
 mod assign;
 mod commands;

@@ -1,4 +1,4 @@
-//! The command line ([`Cli`]) and its subcommands, one module each; [`run`] dispatches.
+//! The command line ([`Cli`]) and its subcommands, one module each; [`run()`] dispatches.
 
 mod check;
 mod equations;

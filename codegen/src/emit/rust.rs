@@ -466,7 +466,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             /// Arithmetic operations in one [`mass_matrix`] call.
             pub const MASS_MATRIX_OPS: usize = #mass_total;
         /// Terms that are not differentiable everywhere (Coulomb or Dahl friction's `sgn(q̇)`):
-        /// [`jacobians`] takes their derivative as zero, which holds away from `q̇ = 0`.
+        /// the generated `jacobians` take their derivative as zero, which holds away from `q̇ = 0`.
         pub const NONSMOOTH: [&str; #n_nonsmooth] = [#(#nonsmooth),*];
 
             /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
@@ -514,7 +514,8 @@ fn unit_suffix(unit: &str) -> String {
     if unit.is_empty() {
         String::new()
     } else {
-        format!(" [{unit}]")
+        // escaped: rustdoc would read `[m]` as a link
+        format!(" \\[{unit}\\]")
     }
 }
 
