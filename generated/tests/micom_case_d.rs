@@ -12,30 +12,18 @@
 
 use gimbalgen_models::micom_mirror as mm;
 
-const N: usize = mm::N_STATES;
-const NU: usize = mm::N_INPUTS;
-
-fn state(name: &str) -> usize {
-    mm::state_index(name).unwrap()
-}
-
-fn input(name: &str) -> usize {
-    mm::input_index(name).unwrap()
-}
+mod micom_common;
+use micom_common::{N, NU, input, state, without_coulomb};
 
 /// The case d) parameter set: the model's defaults, balanced, without Coulomb friction and
 /// without the wire damping the report does not have.
 fn case_d() -> mm::Params {
-    mm::Params {
+    without_coulomb(mm::Params {
         m_u: 0.0,
         P_u: 0.0,
         c_w: 0.0,
-        C_G: 0.0,
-        C_P: 0.0,
-        C_M: 0.0,
-        C_B: 0.0,
         ..mm::Params::default()
-    }
+    })
 }
 
 /// What a left-hand-side coefficient multiplies.

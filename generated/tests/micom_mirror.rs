@@ -6,25 +6,13 @@ use gimbalgen_models::micom_mirror as mm;
 use gimbalgen_runtime::control::StateFeedback;
 use gimbalgen_runtime::{Method, Model, SimOptions, Trajectory, simulate, zero_input};
 
-const N: usize = mm::N_STATES;
-const NU: usize = mm::N_INPUTS;
-
-fn state(name: &str) -> usize {
-    mm::state_index(name).unwrap()
-}
-
-fn input(name: &str) -> usize {
-    mm::input_index(name).unwrap()
-}
+mod micom_common;
+use micom_common::{N, NU, input, state, without_coulomb};
 
 /// No friction or damping of any kind: the conservative mechanism.
 fn conservative() -> mm::Params {
-    mm::Params {
+    without_coulomb(mm::Params {
         c_w: 0.0,
-        C_G: 0.0,
-        C_P: 0.0,
-        C_M: 0.0,
-        C_B: 0.0,
         N_G: 0.0,
         N_P: 0.0,
         N_M: 0.0,
@@ -32,7 +20,7 @@ fn conservative() -> mm::Params {
         N_A: 0.0,
         N_E: 0.0,
         ..mm::Params::default()
-    }
+    })
 }
 
 /// The Jacobi integral `h = Σ q̇ ∂L/∂q̇ − L` over the free coordinates. With the rotor angles
@@ -183,13 +171,7 @@ fn steady_gyro_angle(rate_input: &str, torquer: &str, gyro: &str, spring: f64, r
     // Bearing friction off: the servos hold the gimbal and platform, and the smoothed law's
     // steep slope at rest would only make the run stiff.
     let model = mm::System {
-        params: mm::Params {
-            C_G: 0.0,
-            C_P: 0.0,
-            C_M: 0.0,
-            C_B: 0.0,
-            ..mm::Params::default()
-        },
+        params: without_coulomb(mm::Params::default()),
     };
     let angle = rate_input.trim_end_matches("_dot").to_string();
     let (ia, ir) = (input(&angle), input(rate_input));
@@ -230,13 +212,7 @@ fn each_gyro_settles_at_h_omega_over_k_under_a_constant_rate() {
 fn wire_drive_modes_sit_at_a_few_hundred_hz_with_two_percent_damping() {
     // The linearization at rest, Coulomb friction off (its smoothed law is a steep damper at
     // rest): the fastest modes are the wire drive's.
-    let p = mm::Params {
-        C_G: 0.0,
-        C_P: 0.0,
-        C_M: 0.0,
-        C_B: 0.0,
-        ..mm::Params::default()
-    };
+    let p = without_coulomb(mm::Params::default());
     let (mut a, mut b) = ([[0.0; N]; N], [[0.0; NU]; N]);
     mm::jacobians(0.0, &[0.0; N], &[0.0; NU], &p, &mut a, &mut b);
     let eig = nalgebra::DMatrix::from_fn(N, N, |i, j| a[i][j]).complex_eigenvalues();
