@@ -13,7 +13,7 @@
 use gimbalgen_models::micom_mirror as mm;
 
 mod micom_common;
-use micom_common::{N, NU, input, state, without_coulomb};
+use micom_common::{N, NU, conservative, input, state, without_coulomb};
 
 /// The case d) parameter set: the model's defaults, balanced, without Coulomb friction and
 /// without the wire damping the report does not have.
@@ -357,15 +357,7 @@ fn velocity_coupling_of_the_gyros_is_skew_so_the_rotors_do_no_work() {
     // The full Lagrangian's damping-free velocity matrix on (theta_G, theta_P, beta_1, beta_2)
     // is skew: the rotors' gyroscopic forces are workless. The report's one-way coupling (the
     // gyro terms of eqs. 200-201 only) is not.
-    let p = mm::Params {
-        N_G: 0.0,
-        N_P: 0.0,
-        N_M: 0.0,
-        N_B: 0.0,
-        N_A: 0.0,
-        N_E: 0.0,
-        ..case_d()
-    };
+    let p = conservative();
     let (_, k, _) = descriptor(&p);
     let coords = [
         "theta_G", "theta_P", "theta_M", "theta_B", "beta_1", "beta_2",

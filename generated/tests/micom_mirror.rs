@@ -7,21 +7,7 @@ use gimbalgen_runtime::control::StateFeedback;
 use gimbalgen_runtime::{Method, Model, SimOptions, Trajectory, simulate, zero_input};
 
 mod micom_common;
-use micom_common::{N, NU, input, state, without_coulomb};
-
-/// No friction or damping of any kind: the conservative mechanism.
-fn conservative() -> mm::Params {
-    without_coulomb(mm::Params {
-        c_w: 0.0,
-        N_G: 0.0,
-        N_P: 0.0,
-        N_M: 0.0,
-        N_B: 0.0,
-        N_A: 0.0,
-        N_E: 0.0,
-        ..mm::Params::default()
-    })
-}
+use micom_common::{N, NU, conservative, input, state, without_coulomb};
 
 /// The Jacobi integral `h = Σ q̇ ∂L/∂q̇ − L` over the free coordinates. With the rotor angles
 /// prescribed (`spin · t`), `h = E − spin · p_spin` where `E = T + V` is the model's energy and

@@ -1,5 +1,5 @@
-//! Helpers the MICOM mirror tests share: states and inputs by name, and the parameter set
-//! without bearing friction.
+//! Helpers the MICOM mirror tests share: states and inputs by name, and the parameter sets
+//! without bearing friction or without any dissipation.
 
 #![allow(dead_code)] // each test file uses some of these
 
@@ -30,4 +30,18 @@ pub fn without_coulomb(p: mm::Params) -> mm::Params {
         C_B: 0.0,
         ..p
     }
+}
+
+/// No friction or damping of any kind: the conservative mechanism.
+pub fn conservative() -> mm::Params {
+    without_coulomb(mm::Params {
+        c_w: 0.0,
+        N_G: 0.0,
+        N_P: 0.0,
+        N_M: 0.0,
+        N_B: 0.0,
+        N_A: 0.0,
+        N_E: 0.0,
+        ..mm::Params::default()
+    })
 }
