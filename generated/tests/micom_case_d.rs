@@ -1,5 +1,6 @@
 //! The MICOM mirror's linearized equations against the report's case d) (eqs. 196–201),
-//! coefficient by coefficient.
+//! coefficient by coefficient, and the mass-unbalance terms of its case c) for the mirror and
+//! the platform.
 //!
 //! Case d) is the balanced (`m_u = P_u = 0`), small-motion case. Each printed equation is
 //! written here as a list of left-hand-side coefficients, each a formula of the parameters,
@@ -9,6 +10,9 @@
 //! reason; the model must equal the derived one. Every entry not listed must be zero.
 //! Coulomb friction is set to zero: its exact law is not linear (the print writes it as
 //! `C sgn θ̇`), and the model's smoothed law adds `C/ε` to the damping, checked separately.
+//! Case c) keeps the unbalances `m` (the mirror's centre of mass at `m m2`) and `P` (the
+//! platform's at `−P p2`): their gravity and base-acceleration terms are added to the same
+//! rows and checked the same way.
 
 use gimbalgen_models::micom_mirror as mm;
 
@@ -70,7 +74,7 @@ fn fixed(of: Of, printed: f64, derived: f64, why: &'static str) -> Coef {
 use Of::{Accel, Input, State};
 
 /// Equations 196–201 as printed, with the corrections, as (equation, its coordinate, terms).
-fn equations(p: &mm::Params) -> Vec<(&'static str, &'static str, Vec<Coef>)> {
+fn equations(p: &mm::Params) -> Rows {
     let g = 9.80665;
     let h = p.R_spin * p.spin; // ω R12 = ω R22: the rotor momentum
     let gyro_out = p.R_tr + p.C_out; // R11 + C11 = R23 + C23
@@ -297,17 +301,20 @@ fn model_coefficient(d: &Descriptor, coordinate: &str, of: Of) -> f64 {
     }
 }
 
-#[test]
-fn linearized_model_equals_case_d_equations_196_to_201_with_the_corrections_stated() {
-    let p = case_d();
-    let d = descriptor(&p);
+/// Rows of printed equations: (equation, its coordinate, terms).
+type Rows = Vec<(&'static str, &'static str, Vec<Coef>)>;
+
+/// Checks each row against the model: every listed coefficient equals its (derived) value, each
+/// correction changes the printed value, and nothing unlisted is in the row. Returns the number
+/// of corrections.
+fn check_rows(d: &Descriptor, rows: &Rows) -> usize {
     let mut corrections = 0;
-    for (eq, coordinate, terms) in equations(&p) {
+    for (eq, coordinate, terms) in rows {
         let row = state(&format!("{coordinate}_dot"));
         // every listed coefficient, against the derived value where the print is wrong
         let scale = terms.iter().map(|t| t.value().abs()).fold(0.0, f64::max);
-        for t in &terms {
-            let got = model_coefficient(&d, coordinate, t.of);
+        for t in terms {
+            let got = model_coefficient(d, coordinate, t.of);
             assert!(
                 (got - t.value()).abs() <= 1e-9 * t.value().abs().max(1e-9 * scale),
                 "eq. {eq} ({coordinate}), coefficient of {:?}: model {got:e}, expected {:e}",
@@ -336,20 +343,134 @@ fn linearized_model_equals_case_d_equations_196_to_201_with_the_corrections_stat
                 );
             }
             assert!(
-                terms.iter().any(|t| t.of == Of::State(name)) || d.1[row][j].abs() <= 1e-9 * scale,
+                listed(Of::State(name)) || d.1[row][j].abs() <= 1e-9 * scale,
                 "eq. {eq}: unlisted state coefficient on {name}: {:e}",
                 d.1[row][j]
             );
         }
         for (j, name) in mm::INPUT_NAMES.iter().enumerate() {
             assert!(
-                terms.iter().any(|t| t.of == Of::Input(name)) || d.2[row][j].abs() <= 1e-9 * scale,
+                listed(Of::Input(name)) || d.2[row][j].abs() <= 1e-9 * scale,
                 "eq. {eq}: unlisted input coefficient on {name}: {:e}",
                 d.2[row][j]
             );
         }
     }
+    corrections
+}
+
+#[test]
+fn linearized_model_equals_case_d_equations_196_to_201_with_the_corrections_stated() {
+    let p = case_d();
+    let corrections = check_rows(&descriptor(&p), &equations(&p));
     assert_eq!(corrections, 16, "the corrections listed above");
+}
+
+/// Adds a term to a row: to the coefficient of the same quantity if there is one.
+fn add(terms: &mut Vec<Coef>, of: Of, printed: f64, derived: Option<(f64, &'static str)>) {
+    match terms.iter_mut().find(|t| t.of == of) {
+        Some(t) => {
+            t.derived = match (t.derived, derived) {
+                (Some((d, why)), _) => Some((d + derived.map_or(printed, |(e, _)| e), why)),
+                (None, Some((e, why))) => Some((t.printed + e, why)),
+                (None, None) => None,
+            };
+            t.printed += printed;
+        }
+        None => terms.push(Coef {
+            of,
+            printed,
+            derived,
+        }),
+    }
+}
+
+/// The mirror's and the platform's rows of case c) (the linearized equations with the mass
+/// unbalances m and P): case d)'s rows 196 and 197 with the unbalance terms added.
+fn case_c_rows(p: &mm::Params) -> Rows {
+    let g = 9.80665;
+    let (c, s) = (
+        std::f64::consts::FRAC_1_SQRT_2,
+        std::f64::consts::FRAC_1_SQRT_2,
+    ); // α = 45°
+    let (mm_, mu, mp, pu) = (p.m_M, p.m_u, p.m_P, p.P_u);
+    let mut rows: Rows = equations(p)
+        .into_iter()
+        .filter(|(eq, _, _)| *eq == "196" || *eq == "197")
+        .collect();
+    let mirror = &mut rows[0].2;
+    // (M1 + m_M m²) ω̇1M, ω̇1M = θ̈M + ω̇1G, and m_M m (m2 cα − m3 sα) ω̇1G
+    add(mirror, Accel("theta_M"), mm_ * mu * mu, None);
+    let tangential = mm_ * mu * (p.m2o * c - p.m3o * s);
+    add(
+        mirror,
+        Input("phi_E_ddot"),
+        mm_ * mu * mu + tangential,
+        None,
+    );
+    add(mirror, Input("V3_dot"), mm_ * mu * c, None);
+    add(
+        mirror,
+        State("theta_M"),
+        -mm_ * g * mu * s,
+        Some((
+            mm_ * g * mu * s,
+            "the print's + m_M m g c_alpha has gravity's sign flipped against its own V3' \
+             term: with e3 up, gravity and the base's acceleration enter as g + V3' (the \
+             equivalence principle), so the weight of the offset m m2 restores the 45 deg \
+             position instead of toppling it",
+        )),
+    );
+    add(
+        mirror,
+        Input("phi_E"),
+        0.0,
+        Some((
+            mm_ * g * mu * s,
+            "the base's elevation tilts gravity in the mirror's plane: the offset's angle to \
+             the vertical is theta_M + phi_E, so phi_E has theta_M's gravity coefficient",
+        )),
+    );
+    add(
+        mirror,
+        Input("V2_dot"),
+        0.0,
+        Some((
+            mm_ * mu * s,
+            "the offset m m2 at 45 deg has a vertical component m s_alpha, on which the \
+             d'Alembert force of a forward acceleration V2' acts; the print keeps V3' only",
+        )),
+    );
+    let platform = &mut rows[1].2;
+    // (P1 + m_P P²) ω̇1P, −m_P P (V3' + P2 ω̇1G); the gravity torque −m_P g P is constant
+    let inertia = mp * pu * pu;
+    add(
+        platform,
+        Accel("theta_P"),
+        inertia,
+        Some((inertia, "(as case d)")),
+    );
+    let tangential = -mp * pu * p.P2o;
+    add(
+        platform,
+        Input("phi_E_ddot"),
+        inertia + tangential,
+        Some((inertia + tangential, "(as case d)")),
+    );
+    add(platform, Input("V3_dot"), -mp * pu, None);
+    rows
+}
+
+#[test]
+fn mass_unbalance_terms_equal_case_c_for_the_mirror_and_platform_with_the_corrections_stated() {
+    let p = without_coulomb(mm::Params {
+        c_w: 0.0,
+        ..mm::Params::default()
+    });
+    assert!(p.m_u > 0.0 && p.P_u > 0.0);
+    let corrections = check_rows(&descriptor(&p), &case_c_rows(&p));
+    // the platform row's seven from case d), and three in the mirror's unbalance terms
+    assert_eq!(corrections, 10);
 }
 
 #[test]
