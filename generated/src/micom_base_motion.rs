@@ -26,6 +26,8 @@
 //! # Ok::<(), gimbalgen_runtime::SimError>(())
 //! ```
 
+use std::sync::OnceLock;
+
 use gimbalgen_runtime::control::StateFeedback;
 use gimbalgen_runtime::{
     Dopri5, Dopri5Options, Dopri5Stats, Method, Model, Rosenbrock, RosenbrockOptions,
@@ -55,11 +57,13 @@ pub fn base_elevation(t: f64) -> [f64; 3] {
 /// The prescribed inputs: the base elevation; every other input zero before the loops add the
 /// motor torques.
 pub fn feedforward(t: f64, u: &mut [f64]) {
+    // called at every right-hand side: the input positions are looked up once
+    static ELEVATION: OnceLock<[usize; 3]> = OnceLock::new();
+    let at = ELEVATION.get_or_init(|| ["phi_E", "phi_E_dot", "phi_E_ddot"].map(input));
     u.fill(0.0);
-    let [e, e_dot, e_ddot] = base_elevation(t);
-    u[input("phi_E")] = e;
-    u[input("phi_E_dot")] = e_dot;
-    u[input("phi_E_ddot")] = e_ddot;
+    for (&i, v) in at.iter().zip(base_elevation(t)) {
+        u[i] = v;
+    }
 }
 
 /// The loops as the gain matrix of `u = u₀(t) + K x` (`N_INPUTS × N_STATES`, row-major):

@@ -43,6 +43,11 @@ fn balloon_input_jacobian_equals_central_differences_of_rhs_in_u() {
         let u: Vec<f64> = (0..m).map(|j| 0.3 * (j as f64 + 1.0) - 1.0).collect();
         let mut b = vec![f64::NAN; n * m];
         assert!(model.input_jacobian(t, x, &u, &mut b));
+        // the one-pass `jacobians` gives the same two matrices
+        let (mut a, mut a2, mut b2) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * m]);
+        assert!(model.jacobian(t, x, &u, &mut a));
+        assert!(model.jacobians(t, x, &u, &mut a2, &mut b2));
+        assert_eq!((&a, &b), (&a2, &b2));
         let mut rhs0 = vec![0.0; n];
         model.rhs(t, x, &u, &mut rhs0);
         let scale = rhs0.iter().fold(1f64, |s, v| s.max(v.abs()));
@@ -69,4 +74,9 @@ fn model_without_inputs_reports_an_empty_exact_input_jacobian() {
     assert_eq!(model.n_inputs(), 0);
     let x = model.initial_state();
     assert!(model.input_jacobian(0.0, &x, &[], &mut []));
+    let n = model.n_states();
+    let (mut a, mut a2) = (vec![0.0; n * n], vec![0.0; n * n]);
+    assert!(model.jacobian(0.0, &x, &[], &mut a));
+    assert!(model.jacobians(0.0, &x, &[], &mut a2, &mut []));
+    assert_eq!(a, a2);
 }

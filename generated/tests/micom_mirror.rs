@@ -97,9 +97,10 @@ fn two_to_one_drive_keeps_the_mirror_at_half_the_platform_angle_under_a_slow_sle
     let kp = 200.0;
     let reference = move |t: f64| rate * (t - tau * (1.0 - (-t / tau).exp()));
     let reference_rate = move |t: f64| rate * (1.0 - (-t / tau).exp());
+    let motor = input("T_mP");
     let feedforward = move |t: f64, u: &mut [f64]| {
         u.fill(0.0);
-        u[input("T_mP")] = kp * reference(t) + 2.0 * reference_rate(t);
+        u[motor] = kp * reference(t) + 2.0 * reference_rate(t);
     };
     let mut k = vec![0.0; NU * N];
     hold(&mut k, "T_mP", "theta_P", kp, 2.0);

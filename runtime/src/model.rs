@@ -44,6 +44,12 @@ pub trait Model {
         let _ = (t, x, u, b);
         false
     }
+    /// Both Jacobians at once, `∂f/∂x` into `a` and `∂f/∂u` into `b` (row-major); returns
+    /// `false` unless the model has both. The default calls [`jacobian`](Self::jacobian) and
+    /// [`input_jacobian`](Self::input_jacobian); generated models compute the two in one pass.
+    fn jacobians(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        self.jacobian(t, x, u, a) && self.input_jacobian(t, x, u, b)
+    }
     /// The default initial state (from the spec's `initial` values).
     fn initial_state(&self) -> Vec<f64> {
         vec![0.0; self.n_states()]

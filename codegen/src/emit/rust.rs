@@ -367,6 +367,23 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             true
         }
     };
+    // One pass of the generated `jacobians` for both (a stiff integrator closing a loop
+    // needs both at every step).
+    let jacobians_body = if ni == 0 {
+        quote! {
+            let _ = b;
+            self.jacobian(t, x, u, a)
+        }
+    } else {
+        quote! {
+            let mut dense_a = [[0.0; N_STATES]; N_STATES];
+            let mut dense_b = [[0.0; N_INPUTS]; N_STATES];
+            jacobians(t, sized(x), sized(u), &self.params, &mut dense_a, &mut dense_b);
+            a.copy_from_slice(dense_a.as_flattened());
+            b.copy_from_slice(dense_b.as_flattened());
+            true
+        }
+    };
     let jacobian_impl = if opts.linearization {
         quote! {
             fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
@@ -378,6 +395,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             }
             fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
                 #input_jacobian_body
+            }
+            fn jacobians(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+                #jacobians_body
             }
         }
     } else {

@@ -273,13 +273,10 @@ impl<M: Model + ?Sized> Model for StateFeedback<'_, M> {
     fn jacobian(&self, t: f64, x: &[f64], _u: &[f64], a: &mut [f64]) -> bool {
         let (n, m) = (self.model.n_states(), self.model.n_inputs());
         self.with_inputs(t, x, |s| {
-            if !self.model.jacobian(t, x, &s.u, a) {
-                return false;
-            }
             if m == 0 || n == 0 {
-                return true;
+                return self.model.jacobian(t, x, &s.u, a);
             }
-            if !self.model.input_jacobian(t, x, &s.u, &mut s.b) {
+            if !self.model.jacobians(t, x, &s.u, a, &mut s.b) {
                 return false;
             }
             // a += B K, row by row: a[i][·] += Σₖ B[i][k] K[k][·]
