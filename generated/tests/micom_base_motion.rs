@@ -9,6 +9,9 @@ use gimbalgen_models::micom_mirror as mm;
 use gimbalgen_runtime::Method;
 use gimbalgen_runtime::scenario::{Prepared, Scenario};
 
+mod micom_common;
+use micom_common::static_mirror_angle;
+
 /// The drive error `θ_M − θ_P/2` the static wire equations give when the platform is at
 /// `theta_p` and the mirror and balancer move as a rigid 2:1 drive on a perfectly stabilized
 /// platform (`θ_P = −φ_E`), loaded by their inertia, friction and (the mirror's) unbalance.
@@ -24,16 +27,7 @@ fn predicted_drive_error(p: &mm::Params, t: f64, theta_p: f64) -> f64 {
         + friction(p.N_M, p.C_M, wm)
         + p.m_M * g * p.m_u * (-e / 2.0 - std::f64::consts::FRAC_PI_4 + e).cos();
     let tau_b = p.B1 * (ab - e_ddot) + friction(p.N_B, p.C_B, wb);
-    let a = [
-        [p.r_M * p.r_M * (p.K1 + p.KM), -p.r_M * p.r_B * p.KM],
-        [-p.r_B * p.r_M * p.KM, p.r_B * p.r_B * (p.KP + p.KM)],
-    ];
-    let b = [
-        p.r_M * p.r_P * p.K1 * theta_p - tau_m,
-        p.r_B * p.r_P * p.KP * theta_p - tau_b,
-    ];
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    (b[0] * a[1][1] - a[0][1] * b[1]) / det - theta_p / 2.0
+    static_mirror_angle(p, theta_p, tau_m, tau_b) - theta_p / 2.0
 }
 
 #[test]

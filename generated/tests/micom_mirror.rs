@@ -7,7 +7,7 @@ use gimbalgen_runtime::control::StateFeedback;
 use gimbalgen_runtime::{Method, Model, SimOptions, Trajectory, simulate, zero_input};
 
 mod micom_common;
-use micom_common::{N, NU, conservative, input, state, without_coulomb};
+use micom_common::{N, NU, conservative, input, state, static_mirror_angle, without_coulomb};
 
 /// The Jacobi integral `h = Σ q̇ ∂L/∂q̇ − L` over the free coordinates. With the rotor angles
 /// prescribed (`spin · t`), `h = E − spin · p_spin` where `E = T + V` is the model's energy and
@@ -123,16 +123,7 @@ fn two_to_one_drive_keeps_the_mirror_at_half_the_platform_angle_under_a_slow_sle
     for &i in &last {
         let friction = |n: f64, c: f64, w: f64| n * w + c * (w / p.eps_C).tanh();
         let (tau_m, tau_b) = (friction(p.N_M, p.C_M, wm[i]), friction(p.N_B, p.C_B, wb[i]));
-        let a = [
-            [p.r_M * p.r_M * (p.K1 + p.KM), -p.r_M * p.r_B * p.KM],
-            [-p.r_B * p.r_M * p.KM, p.r_B * p.r_B * (p.KP + p.KM)],
-        ];
-        let b = [
-            p.r_M * p.r_P * p.K1 * tp[i] - tau_m,
-            p.r_B * p.r_P * p.KP * tp[i] - tau_b,
-        ];
-        let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-        let theta_m = (b[0] * a[1][1] - a[0][1] * b[1]) / det;
+        let theta_m = static_mirror_angle(&p, tp[i], tau_m, tau_b);
         dev_pred += (theta_m - tp[i] / 2.0) / last.len() as f64;
         dev_sim += (tm[i] - tp[i] / 2.0) / last.len() as f64;
     }

@@ -210,10 +210,9 @@ impl<'a, M: Model + ?Sized> StateFeedback<'a, M> {
         traj.input_names = (0..m)
             .map(|i| self.model.input_name(i).to_string())
             .collect();
-        for (k, (&t, x)) in traj.t.iter().zip(&traj.x).enumerate() {
-            let mut u = vec![0.0; m];
-            self.inputs(t, x, &mut u);
-            traj.u[k] = u;
+        for ((&t, x), u) in traj.t.iter().zip(&traj.x).zip(&mut traj.u) {
+            u.resize(m, 0.0);
+            self.inputs(t, x, u);
         }
     }
 
