@@ -44,6 +44,7 @@
 
 pub mod ast;
 mod de;
+mod digest;
 mod error;
 mod eval;
 mod formula;
@@ -55,6 +56,7 @@ pub mod types;
 mod validate;
 
 pub use ast::{Ast, BinOp, Func};
+pub use digest::digest;
 pub use error::{Diagnostic, SpecError};
 pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};

@@ -91,7 +91,7 @@ pub use integrate::{
     RosenbrockOptions, RosenbrockStats, zero_input,
 };
 pub use linear_plant::LinearPlant;
-pub use model::Model;
+pub use model::{Model, ModelFamily, ParamCount};
 pub use output::csv::{save_csv, write_csv};
 #[cfg(feature = "plot")]
 pub use output::plot::{PlotOptions, save_plot};

@@ -1,4 +1,6 @@
-//! The [`Model`] trait: what a generated (or evaluated) model offers the runtime.
+//! The [`Model`] trait: what a generated (or evaluated) model offers the runtime, and
+//! [`ModelFamily`]: a generated model before its parameters are bound, as the registry of a
+//! generated crate lists it.
 
 /// A dynamical model `xdot = f(t, x, u)` with outputs `y = h(t, x, u)`, its parameters bound.
 ///
@@ -19,6 +21,21 @@ pub trait Model {
     fn input_name(&self, i: usize) -> &str;
     /// Name of output `i`.
     fn output_name(&self, i: usize) -> &str;
+    /// Unit of state `i` as the spec declares it (`rad`, `ft/s`); empty when it has none.
+    fn state_unit(&self, i: usize) -> &str {
+        let _ = i;
+        ""
+    }
+    /// Unit of input `i`; empty when it has none.
+    fn input_unit(&self, i: usize) -> &str {
+        let _ = i;
+        ""
+    }
+    /// Unit of output `i`; empty when it has none.
+    fn output_unit(&self, i: usize) -> &str {
+        let _ = i;
+        ""
+    }
     /// The right-hand side: writes `xdot = f(t, x, u)`.
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]);
     /// The outputs: writes `y = h(t, x, u)`.
@@ -50,8 +67,48 @@ pub trait Model {
     fn jacobians(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
         self.jacobian(t, x, u, a) && self.input_jacobian(t, x, u, b)
     }
+    /// The exact output Jacobians `C = ∂h/∂x` into `c` (`n_outputs × n_states`) and
+    /// `D = ∂h/∂u` into `d` (`n_outputs × n_inputs`), row-major; returns `false` when the model
+    /// has none (generated models with their linearization return `true`).
+    fn output_jacobians(&self, t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]) -> bool {
+        let _ = (t, x, u, c, d);
+        false
+    }
     /// The default initial state (from the spec's `initial` values).
     fn initial_state(&self) -> Vec<f64> {
         vec![0.0; self.n_states()]
     }
+}
+
+/// A model before its parameters are bound: what a generated module's `Family` offers, and
+/// what the registry of a generated crate (`MODELS` in its `models.rs`) lists, so a tool can
+/// enumerate the compiled models and build any of them for any parameter values.
+pub trait ModelFamily: Sync {
+    /// The model's name (its module's name when the spec did not ask for another).
+    fn name(&self) -> &'static str;
+    /// The spec file the module was generated from, as the generator was given it.
+    fn spec_file(&self) -> &'static str;
+    /// The digest of that spec file's text when it was generated (`gimbalgen_spec::digest`):
+    /// a spec whose digest differs has changed since, and the compiled model is stale.
+    fn spec_digest(&self) -> &'static str;
+    /// The parameter names, in the order [`instantiate`](Self::instantiate) takes values.
+    fn param_names(&self) -> &'static [&'static str];
+    /// The parameter units, in the same order.
+    fn param_units(&self) -> &'static [&'static str];
+    /// The spec's default parameter values, in the same order.
+    fn default_params(&self) -> Vec<f64>;
+    /// The model with `params` bound (one value per parameter, in order).
+    fn instantiate(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, ParamCount>;
+}
+
+/// A family was given the wrong number of parameter values.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("model `{model}` has {expected} parameters but {got} values were given")]
+pub struct ParamCount {
+    /// The model's name.
+    pub model: &'static str,
+    /// How many parameters it has.
+    pub expected: usize,
+    /// How many values were given.
+    pub got: usize,
 }

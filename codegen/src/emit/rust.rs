@@ -1,11 +1,13 @@
 //! The Rust printer: a [`DerivedModel`] becomes one formatted, documented module — constants,
-//! `Params`, `rhs`, `mass_matrix`, `forcing`, `outputs`, `energy`, and the runtime's `Model`
-//! trait on `System`. Built with `quote` into a `syn::File`, printed by `prettyplease`.
+//! `Params`, `rhs`, `mass_matrix`, `forcing`, `outputs`, `energy`, the linearization, and
+//! (through [`contract`](super::contract)) the runtime's `Model` trait on `System` and its
+//! `Family`. Built with `quote` into a `syn::File`, printed by `prettyplease`.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 use super::body::{Body, body, float, temp_ident};
+use super::contract;
 use crate::error::CodegenError;
 use crate::expr::{Graph, Id, Node, OpCount, Unary};
 use crate::model::{DerivedModel, VarKind};
@@ -15,6 +17,10 @@ use crate::model::{DerivedModel, VarKind};
 pub struct EmitOptions {
     /// The spec file the module comes from, named in its header.
     pub source: String,
+    /// The spec file as the generator was given it (the module's `SPEC_FILE`).
+    pub spec_file: String,
+    /// `gimbalgen_spec::digest` of the spec file's text (the module's `SPEC_DIGEST`).
+    pub spec_digest: String,
     /// Implement `gimbalgen_runtime::Model` for `System` (needs the runtime crate).
     pub runtime_impl: bool,
     /// Emit the linearization: `jacobians`, `output_jacobians` and the sparsity patterns.
@@ -25,6 +31,8 @@ impl Default for EmitOptions {
     fn default() -> Self {
         EmitOptions {
             source: String::new(),
+            spec_file: String::new(),
+            spec_digest: String::new(),
             runtime_impl: true,
             linearization: true,
         }
@@ -352,99 +360,15 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
-    // With no inputs `∂f/∂u` is empty: nothing to compute (and no empty arrays to copy).
-    let input_jacobian_body = if ni == 0 {
-        quote! {
-            let _ = (t, x, u, b);
-            true
-        }
-    } else {
-        quote! {
-            let mut a = [[0.0; N_STATES]; N_STATES];
-            let mut dense = [[0.0; N_INPUTS]; N_STATES];
-            jacobians(t, sized(x), sized(u), &self.params, &mut a, &mut dense);
-            b.copy_from_slice(dense.as_flattened());
-            true
-        }
-    };
-    // One pass of the generated `jacobians` for both (a stiff integrator closing a loop
-    // needs both at every step).
-    let jacobians_body = if ni == 0 {
-        quote! {
-            let _ = b;
-            self.jacobian(t, x, u, a)
-        }
-    } else {
-        quote! {
-            let mut dense_a = [[0.0; N_STATES]; N_STATES];
-            let mut dense_b = [[0.0; N_INPUTS]; N_STATES];
-            jacobians(t, sized(x), sized(u), &self.params, &mut dense_a, &mut dense_b);
-            a.copy_from_slice(dense_a.as_flattened());
-            b.copy_from_slice(dense_b.as_flattened());
-            true
-        }
-    };
-    let jacobian_impl = if opts.linearization {
-        quote! {
-            fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
-                let mut dense = [[0.0; N_STATES]; N_STATES];
-                let mut b = [[0.0; N_INPUTS]; N_STATES];
-                jacobians(t, sized(x), sized(u), &self.params, &mut dense, &mut b);
-                a.copy_from_slice(dense.as_flattened());
-                true
-            }
-            fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
-                #input_jacobian_body
-            }
-            fn jacobians(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
-                #jacobians_body
-            }
-        }
-    } else {
-        quote! {}
-    };
-    let runtime = if opts.runtime_impl {
-        quote! {
-            impl gimbalgen_runtime::Model for System {
-                fn name(&self) -> &str { NAME }
-                fn n_states(&self) -> usize { N_STATES }
-                fn n_inputs(&self) -> usize { N_INPUTS }
-                fn n_outputs(&self) -> usize { N_OUTPUTS }
-                fn state_name(&self, i: usize) -> &str { STATE_NAMES[i] }
-                fn input_name(&self, i: usize) -> &str { INPUT_NAMES[i] }
-                fn output_name(&self, i: usize) -> &str { OUTPUT_NAMES[i] }
-                fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
-                    rhs(t, sized(x), sized(u), &self.params, sized_mut(xdot));
-                }
-                fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
-                    outputs(t, sized(x), sized(u), &self.params, sized_mut(y));
-                }
-                fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
-                    energy(t, sized(x), sized(u), &self.params)
-                }
-                fn initial_state(&self) -> Vec<f64> { INITIAL_STATE.to_vec() }
-                #jacobian_impl
-            }
-
-            /// A slice of the length the model declares, as an array (the runtime guarantees it).
-            fn sized<const N: usize>(s: &[f64]) -> &[f64; N] {
-                s.try_into().expect("the runtime passes slices of the model's sizes")
-            }
-
-            /// A mutable slice of the length the model declares, as an array.
-            fn sized_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
-                s.try_into().expect("the runtime passes slices of the model's sizes")
-            }
-        }
-    } else {
-        quote! {}
-    };
+    let provenance = contract::provenance(opts);
+    let runtime = contract::runtime_impl(m, opts);
 
     quote! {
             #(#![doc = #docs])*
 
             /// Model name.
             pub const NAME: &str = #name;
+            #provenance
             /// Number of states.
             pub const N_STATES: usize = #ns;
             /// Number of inputs.
