@@ -7,7 +7,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use gimbalgen_benches::MODELS;
+use gimbalgen_benches::models;
 use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, emit_module};
 
 /// The work a build script does for one spec, from its text to the module's source.
@@ -24,7 +24,7 @@ fn derive_and_emit(text: &str, file: &str, linearization: bool) -> Result<String
 
 fn derive(c: &mut Criterion) {
     let mut group = c.benchmark_group("derive_emit");
-    for model in &MODELS {
+    for model in &models() {
         let text = match std::fs::read_to_string(model.spec) {
             Ok(t) => t,
             Err(e) => {

@@ -14,10 +14,10 @@
 //! * `benches/micom.rs`: the MICOM mirror's `rhs` and `jacobians`, and one second of its
 //!   base-motion scenario by the stiff RODAS method against Dormand–Prince, with their steps.
 //!
-//! `build.rs` generates the code of all those models into this crate, one module per model
-//! (`gimbalgen_benches::chain_16::rhs`, `gimbalgen_benches::double_pendulum::rhs`, …), and
-//! [`registry`] lists them. It emits them without the linearization: only `rhs` is timed,
-//! and the 16-link chain's Jacobians alone would take rustc minutes to optimize. `tests/chain_ops.rs` checks the chains' op counts and holds their
+//! `build.rs` generates the chains' code into this crate, one module per chain
+//! (`gimbalgen_benches::chain_16::rhs`, …), without the linearization: only `rhs` is timed,
+//! and the 16-link chain's Jacobians alone would take rustc minutes to optimize. The shipped
+//! models are `gimbalgen-models`' own, generated once; [`registry`] lists both. `tests/chain_ops.rs` checks the chains' op counts and holds their
 //! emitted code against the tape.
 //!
 //! ```
@@ -31,13 +31,15 @@
 //! ```
 #![warn(missing_docs)]
 
+// first: the chains' modules and their `for_each_model!`, which `registry` uses by its
+// textual scope (a macro exported from an `include!` cannot be named by path in its own crate)
+include!(concat!(env!("OUT_DIR"), "/models.rs"));
+
 pub mod chain;
 pub mod registry;
 pub mod sample;
 
-pub use registry::{Family, MODELS, ModelInfo, ModelVisitor, visit_models};
-
-include!(concat!(env!("OUT_DIR"), "/models.rs"));
+pub use registry::{Family, ModelInfo, ModelVisitor, models, visit_models};
 
 /// Adds benchmarks `rhs` and `jacobians` of the generated model module `$m` (a module of
 /// `gimbalgen-models`, with its linearization) at `(t, x, u)` and parameters `p` to a criterion

@@ -1,7 +1,9 @@
-//! The list of generated models — the shipped specs and the chains — with their spec files,
-//! sizes and op counts, and a visitor that receives each one's emitted `rhs` with its exact
-//! array types, so the benches and tests call the generated code directly (no dynamic
-//! dispatch, no slice conversion in the timed call). `build.rs` writes the list.
+//! The list of benchmarked models — every shipped model (from `gimbalgen-models`' registry) and
+//! the chains this crate generates — with their spec files, sizes and op counts, and a visitor
+//! that receives each one's emitted `rhs` with its exact array types, so the benches and tests
+//! call the generated code directly (no dynamic dispatch, no slice conversion in the timed
+//! call). Both lists come from the generators' `for_each_model!` macros: a spec added to
+//! `model-spec/models/` is benchmarked with no edit here.
 
 use gimbalgen_codegen::{CodegenError, Evaluator};
 
@@ -52,4 +54,73 @@ pub trait ModelVisitor {
     );
 }
 
-include!(concat!(env!("OUT_DIR"), "/registry.rs"));
+/// The [`ModelInfo`] of generated module `$m`: shipped (a module of `gimbalgen-models`) or a
+/// chain of this crate (one joint per link, so its links are its speeds).
+macro_rules! info {
+    (shipped $m:path) => {{
+        use $m as m;
+        ModelInfo {
+            name: m::NAME,
+            spec: m::SPEC_FILE,
+            family: Family::Shipped,
+            n_states: m::N_STATES,
+            n_inputs: m::N_INPUTS,
+            rhs_ops: m::RHS_OPS,
+        }
+    }};
+    (chain $m:path) => {{
+        use $m as m;
+        ModelInfo {
+            family: Family::Chain { links: m::N_SPEEDS },
+            ..info!(shipped $m)
+        }
+    }};
+}
+
+/// Every benchmarked model: the shipped ones in their registry's order, then the chains.
+pub fn models() -> Vec<ModelInfo> {
+    let mut all = Vec::new();
+    macro_rules! shipped {
+        ($m:ident) => {
+            all.push(info!(shipped gimbalgen_models::$m))
+        };
+    }
+    macro_rules! chain {
+        ($m:ident) => {
+            all.push(info!(chain crate::$m))
+        };
+    }
+    gimbalgen_models::for_each_model!(shipped);
+    for_each_model!(chain);
+    all
+}
+
+/// Hands the emitted `rhs` of every model of [`models`], in that order, to `visitor`, with
+/// the spec's default parameters bound.
+pub fn visit_models<V: ModelVisitor>(visitor: &mut V) {
+    macro_rules! visit {
+        ($kind:ident $m:path) => {{
+            use $m as m;
+            let p = m::Params::default();
+            visitor.visit(
+                &info!($kind $m),
+                move |t: f64,
+                      x: &[f64; m::N_STATES],
+                      u: &[f64; m::N_INPUTS],
+                      xdot: &mut [f64; m::N_STATES]| m::rhs(t, x, u, &p, xdot),
+            );
+        }};
+    }
+    macro_rules! shipped {
+        ($m:ident) => {
+            visit!(shipped gimbalgen_models::$m)
+        };
+    }
+    macro_rules! chain {
+        ($m:ident) => {
+            visit!(chain crate::$m)
+        };
+    }
+    gimbalgen_models::for_each_model!(shipped);
+    for_each_model!(chain);
+}

@@ -4,7 +4,7 @@
 
 use gimbalgen_benches::chain::{CHAIN_SIZES, chain_name, chain_spec_json};
 use gimbalgen_benches::{
-    Family, MODELS, ModelInfo, ModelVisitor, chain_16, sample::Rng, visit_models,
+    Family, ModelInfo, ModelVisitor, chain_16, models, sample::Rng, visit_models,
 };
 use gimbalgen_codegen::DerivedModel;
 
@@ -22,8 +22,8 @@ fn chain_16_rhs_has_fewer_operations_than_casadi_aba() {
             .unwrap_or_else(|e| panic!("{name}: {e}"))
             .rhs_ops();
         println!("{name}: rhs {ops}");
-        let generated = MODELS
-            .iter()
+        let generated = models()
+            .into_iter()
             .find(|m| m.name == name)
             .unwrap_or_else(|| panic!("{name} was not generated"));
         assert_eq!(
