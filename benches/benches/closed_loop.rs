@@ -14,7 +14,7 @@ use gimbalgen_models::balloon_pointing as bp;
 use gimbalgen_runtime::control::{
     AntiWindup, PointingGains, PointingLaw, PointingLawConfig, SignalRef,
 };
-use gimbalgen_runtime::plant_factory::PlantFactory;
+use gimbalgen_runtime::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_runtime::{Method, Model, Profile, SampledOptions, simulate_sampled, zero_input};
 
 /// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
@@ -79,7 +79,7 @@ fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
 }
 
 fn closed_loop(c: &mut Criterion) {
-    let factory = gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing);
+    let factory = GeneratedPlants(&gimbalgen_models::balloon_pointing::Family);
     let params = factory.default_params();
     let Some(a_b1) = bp::INPUT_NAMES.iter().position(|n| *n == "a_B1") else {
         fail("balloon_pointing has no input a_B1")

@@ -1,55 +1,77 @@
-//! The models compiled into this binary (the `gimbalgen-models` crate), looked up by name for
-//! `simulate --model NAME`.
-//!
-//! `build.rs` lists every spec in `model-spec/models/` (each is a module of
-//! `gimbalgen-models`), so a spec added there is runnable with `--model` after a rebuild.
+//! The models compiled into this binary, looked up by name in the registry of
+//! `gimbalgen-models` (`MODELS`, one family per spec of `model-spec/models/`), so a spec added
+//! there is runnable with `--model` after a rebuild, with no list kept here; and the check
+//! that a compiled model is still the one its spec file describes, by the spec's digest.
+
+use std::path::Path;
 
 use crate::assign::{self, Assignment, Target};
 use crate::error::CliError;
-use gimbalgen_runtime::Model;
+use gimbalgen_runtime::{Model, ModelFamily};
 
-/// A compiled model with its parameters bound, and what the runtime trait does not tell.
+/// A compiled model with its parameters bound.
 pub struct Compiled {
     /// The model.
-    pub model: Box<dyn Model>,
-    /// Units of the states, in state order.
-    pub state_units: &'static [&'static str],
-    /// Units of the outputs, in output order.
-    pub output_units: &'static [&'static str],
-    /// Parameter names and the values bound, in the model's order.
-    pub params: Vec<(&'static str, f64)>,
+    pub model: Box<dyn Model + Send + Sync>,
+    /// Its family in the registry.
+    pub family: &'static dyn ModelFamily,
 }
 
-macro_rules! compiled_models {
-    ($($module:ident),* $(,)?) => {
-        /// Names of the compiled models.
-        pub const NAMES: &[&str] = &[$(stringify!($module)),*];
+/// The compiled model `name`'s family; fails on an unknown name, listing the compiled ones.
+pub fn family(name: &str) -> Result<&'static dyn ModelFamily, CliError> {
+    gimbalgen_models::find_model(name).ok_or_else(|| {
+        let names: Vec<&str> = gimbalgen_models::MODELS.iter().map(|m| m.name()).collect();
+        CliError::usage(format!(
+            "no compiled model `{name}`; the compiled models are: {}",
+            names.join(", ")
+        ))
+    })
+}
 
-        /// The compiled model `name` with its default parameters changed by `settings`.
-        ///
-        /// Fails on an unknown model (listing the compiled ones) or parameter (listing the
-        /// model's).
-        pub fn load(name: &str, settings: &[Assignment]) -> Result<Compiled, CliError> {
-            match name {
-                $(stringify!($module) => {
-                    use gimbalgen_models::$module as m;
-                    let mut values = m::Params::default().to_array();
-                    let target = Target { what: "parameter", option: "--param", model: m::NAME };
-                    assign::apply(settings, &m::PARAM_NAMES, &mut values, target)?;
-                    Ok(Compiled {
-                        model: Box::new(m::System { params: m::Params::from_array(&values) }),
-                        state_units: &m::STATE_UNITS,
-                        output_units: &m::OUTPUT_UNITS,
-                        params: m::PARAM_NAMES.iter().copied().zip(values).collect(),
-                    })
-                })*
-                _ => Err(CliError::usage(format!(
-                    "no compiled model `{name}`; the compiled models are: {}",
-                    NAMES.join(", ")
-                ))),
-            }
-        }
+/// The compiled model `name` with its default parameters changed by `settings`.
+///
+/// Fails on an unknown model (listing the compiled ones) or parameter (listing the model's).
+pub fn load(name: &str, settings: &[Assignment]) -> Result<Compiled, CliError> {
+    let family = family(name)?;
+    let mut values = family.default_params();
+    let target = Target {
+        what: "parameter",
+        option: "--param",
+        model: family.name(),
     };
+    assign::apply(settings, family.param_names(), &mut values, target)?;
+    let model = family
+        .instantiate(&values)
+        .map_err(|e| CliError::usage(e.to_string()))?;
+    Ok(Compiled { model, family })
 }
 
-include!(concat!(env!("OUT_DIR"), "/compiled_models.rs"));
+/// Fails unless `family` was generated from the spec file at `path` as it is now: the file
+/// must describe the same model (its `name`) and have the digest the module recorded.
+pub fn check_current(family: &dyn ModelFamily, path: &Path) -> Result<(), CliError> {
+    let spec = gimbalgen_spec::load(path)?;
+    if spec.name != family.name() {
+        return Err(CliError::usage(format!(
+            "`{}` is the spec of model `{}`, not of the compiled `{}`; give the matching spec, \
+             or only one of SPEC and --model",
+            path.display(),
+            spec.name,
+            family.name()
+        )));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::usage(format!("{}: cannot read the spec: {e}", path.display())))?;
+    let digest = gimbalgen_spec::digest(&text);
+    if digest == family.spec_digest() {
+        return Ok(());
+    }
+    Err(CliError::usage(format!(
+        "compiled model `{}` is stale: `{}` has changed since it was generated from `{}` \
+         (digest {} then, {digest} now); rebuild (cargo build) so gimbalgen-models regenerates \
+         it, or drop --model to evaluate the spec as it is",
+        family.name(),
+        path.display(),
+        family.spec_file(),
+        family.spec_digest(),
+    )))
+}

@@ -37,18 +37,6 @@ impl SpecModel {
             scratch: RefCell::new(scratch),
         }
     }
-
-    /// The units of the states, in state order.
-    pub fn state_units(&self) -> Vec<String> {
-        let states = &self.evaluator.model.layout.states;
-        states.iter().map(|s| s.unit.clone()).collect()
-    }
-
-    /// The units of the outputs, in output order.
-    pub fn output_units(&self) -> Vec<String> {
-        let outputs = &self.evaluator.model.outputs;
-        outputs.iter().map(|s| s.unit.clone()).collect()
-    }
 }
 
 impl Model for SpecModel {
@@ -72,6 +60,15 @@ impl Model for SpecModel {
     }
     fn output_name(&self, i: usize) -> &str {
         &self.evaluator.model.outputs[i].name
+    }
+    fn state_unit(&self, i: usize) -> &str {
+        &self.evaluator.model.layout.states[i].unit
+    }
+    fn input_unit(&self, i: usize) -> &str {
+        &self.evaluator.model.layout.inputs[i].unit
+    }
+    fn output_unit(&self, i: usize) -> &str {
+        &self.evaluator.model.outputs[i].unit
     }
     fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
         let s = &mut *self.scratch.borrow_mut();

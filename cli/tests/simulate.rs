@@ -293,3 +293,22 @@ fn rate_gyro_settles_at_h_omega_over_k_with_the_stiff_method_and_the_evaluator_j
         "beta = {beta}, H Ω / K = {expected}"
     );
 }
+
+#[test]
+fn a_spec_edited_since_the_build_makes_its_compiled_model_stale() {
+    let dir = temp_dir("simulate-stale");
+    let text = std::fs::read_to_string(spec("simple_pendulum")).unwrap();
+    let copy = dir.join("simple_pendulum.json");
+    // the same text elsewhere is the same spec
+    std::fs::write(&copy, &text).unwrap();
+    let same = ["simulate", copy.to_str().unwrap(), "--model", "simple_pendulum"];
+    gimbalgen(&dir, same).ok();
+    // any edit, even one that leaves the equations as they are, asks for a rebuild
+    std::fs::write(&copy, format!("{text}\n")).unwrap();
+    let err = gimbalgen(&dir, same).failed().stderr;
+    assert!(
+        err.contains("compiled model `simple_pendulum` is stale")
+            && err.contains("rebuild (cargo build)"),
+        "{err}"
+    );
+}

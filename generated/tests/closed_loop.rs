@@ -15,7 +15,7 @@ mod fixtures;
 use appendix_d::{Namelist, Program, Record};
 use fixtures::balloon_report::{ReportParams, report_state_space};
 use gimbalgen_runtime::control::PointingGains;
-use gimbalgen_runtime::plant_factory::PlantFactory;
+use gimbalgen_runtime::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_runtime::scenario::{
     ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
 };
@@ -34,7 +34,7 @@ fn scenarios() -> PathBuf {
 }
 
 fn factory() -> impl PlantFactory {
-    gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing)
+    GeneratedPlants(&gimbalgen_models::balloon_pointing::Family)
 }
 
 fn load(name: &str) -> Scenario {

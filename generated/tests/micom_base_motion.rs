@@ -116,7 +116,8 @@ fn digital_loops_at_2_khz_hold_the_line_of_sight_as_the_analog_loops_do() {
     // gyro pick-offs, sampled at 2 kHz with a zero-order hold, base motion from sine profiles.
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
     let file = Scenario::load(&dir.join("micom_base_motion.json")).unwrap();
-    let factory = gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::micom_mirror);
+    let factory =
+        gimbalgen_runtime::plant_factory::GeneratedPlants(&gimbalgen_models::micom_mirror::Family);
     let digital = Prepared::new(&file, &dir, &factory, None)
         .unwrap()
         .run(None, None)

@@ -20,7 +20,8 @@
 //!   balloon acceleration); step-response numbers ([`summary`]).
 //! * With the default feature `scenario`: scenario files ([`scenario`](mod@scenario)) and
 //!   sweeps / Monte Carlo runs in parallel with shards and merging ([`sweep`](mod@sweep)), for
-//!   any generated model through [`generated_plant_factory!`].
+//!   any generated model through its registry entry
+//!   ([`GeneratedPlants`](plant_factory::GeneratedPlants)).
 //!
 //! # Example
 //!

@@ -1,16 +1,16 @@
 //! [`PlantFactory`]: how a scenario gets its plant — the nonlinear model or its linearization —
-//! for any parameter values, and [`generated_plant_factory!`](crate::generated_plant_factory),
-//! which implements it for a generated model module.
+//! for any parameter values, and [`GeneratedPlants`], which implements it for any generated
+//! model from its registry entry (its [`ModelFamily`]).
 //!
 //! The runtime does not depend on the generated models (they depend on it); a crate that has
-//! both (the CLI, tests, benches) names a module and gets its factory:
+//! both (the CLI, tests, benches) names a family and gets its factory:
 //!
 //! ```ignore
-//! let factory = gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing);
+//! let factory = GeneratedPlants(&gimbalgen_models::balloon_pointing::Family);
 //! ```
 
 use crate::linear_plant::{LinearPlant, LinearPlantError};
-use crate::model::Model;
+use crate::model::{Model, ModelFamily};
 
 /// Builds a model's plants for given parameter values (in the model's parameter order).
 pub trait PlantFactory: Sync {
@@ -46,94 +46,57 @@ pub fn check_param_count(params: &[f64], expected: usize) -> Result<(), LinearPl
     }
 }
 
-/// Copies a row-major `R × C` array of arrays into `out` (`R·C` entries).
-pub fn flatten_into<const R: usize, const C: usize>(m: &[[f64; C]; R], out: &mut [f64]) {
-    for (chunk, row) in out.chunks_mut(C.max(1)).zip(m) {
-        chunk.copy_from_slice(&row[..chunk.len()]);
+/// The plants of a generated model: its registry [`ModelFamily`] (`gimbalgen_models::MODELS`,
+/// or a module's `Family`) as a [`PlantFactory`], its linearization built from the model's own
+/// exact Jacobians ([`Model::jacobians`], [`Model::output_jacobians`]).
+#[derive(Clone, Copy)]
+pub struct GeneratedPlants(pub &'static dyn ModelFamily);
+
+impl GeneratedPlants {
+    fn model(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+        self.0
+            .instantiate(params)
+            .map_err(|e| LinearPlantError::Size {
+                what: "parameters",
+                expected: e.expected,
+                got: e.got,
+            })
     }
 }
 
-/// A [`PlantFactory`] for a generated model module: `generated_plant_factory!(path::to::module)`
-/// uses its `NAME`, `PARAM_NAMES`, `Params`, `System`, `jacobians` and `output_jacobians`.
-#[macro_export]
-macro_rules! generated_plant_factory {
-    ($($module:ident)::+) => {{
-        use $($module)::+ as generated;
-        use $crate::linear_plant::{LinearPlant, LinearPlantError};
-        use $crate::plant_factory::{PlantFactory, check_param_count, flatten_into};
-
-        /// The factory of one generated model.
-        struct GeneratedPlant;
-
-        fn params_of(values: &[f64]) -> Result<generated::Params, LinearPlantError> {
-            check_param_count(values, generated::N_PARAMS)?;
-            let mut array = [0.0; generated::N_PARAMS];
-            array.copy_from_slice(values);
-            Ok(generated::Params::from_array(&array))
-        }
-
-        /// `x` and `u` as the generated functions' arrays, if they have the model's sizes.
-        fn arrays(
-            x: &[f64],
-            u: &[f64],
-        ) -> Option<([f64; generated::N_STATES], [f64; generated::N_INPUTS])> {
-            Some((x.try_into().ok()?, u.try_into().ok()?))
-        }
-
-        impl PlantFactory for GeneratedPlant {
-            fn model_name(&self) -> &str {
-                generated::NAME
+impl PlantFactory for GeneratedPlants {
+    fn model_name(&self) -> &str {
+        self.0.name()
+    }
+    fn param_names(&self) -> &[&str] {
+        self.0.param_names()
+    }
+    fn default_params(&self) -> Vec<f64> {
+        self.0.default_params()
+    }
+    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+        self.model(params)
+    }
+    fn linear(
+        &self,
+        params: &[f64],
+        x0: &[f64],
+        u0: &[f64],
+        scheduled: &[usize],
+    ) -> Result<LinearPlant, LinearPlantError> {
+        let model = self.model(params)?;
+        // a model without its linearization fills the matrices with NaN, which
+        // `LinearPlant::linearize` reports as a non-finite Jacobian
+        let jacobians = |t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
+            if !model.jacobians(t, x, u, a, b) {
+                a.fill(f64::NAN);
             }
-            fn param_names(&self) -> &[&str] {
-                &generated::PARAM_NAMES
+        };
+        let output_jacobians = |t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]| {
+            if !model.output_jacobians(t, x, u, c, d) {
+                c.fill(f64::NAN);
             }
-            fn default_params(&self) -> Vec<f64> {
-                generated::Params::default().to_array().to_vec()
-            }
-            fn nonlinear(
-                &self,
-                params: &[f64],
-            ) -> Result<Box<dyn $crate::Model + Send + Sync>, LinearPlantError> {
-                Ok(Box::new(generated::System {
-                    params: params_of(params)?,
-                }))
-            }
-            fn linear(
-                &self,
-                params: &[f64],
-                x0: &[f64],
-                u0: &[f64],
-                scheduled: &[usize],
-            ) -> Result<LinearPlant, LinearPlantError> {
-                let p = params_of(params)?;
-                let model = generated::System { params: p };
-                let jacobians = |t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
-                    let Some((x, u)) = arrays(x, u) else {
-                        a.fill(f64::NAN);
-                        return;
-                    };
-                    let mut am = [[0.0; generated::N_STATES]; generated::N_STATES];
-                    let mut bm = [[0.0; generated::N_INPUTS]; generated::N_STATES];
-                    generated::jacobians(t, &x, &u, &p, &mut am, &mut bm);
-                    flatten_into(&am, a);
-                    flatten_into(&bm, b);
-                };
-                let output_jacobians =
-                    |t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]| {
-                        let Some((x, u)) = arrays(x, u) else {
-                            c.fill(f64::NAN);
-                            return;
-                        };
-                        let mut cm = [[0.0; generated::N_STATES]; generated::N_OUTPUTS];
-                        let mut dm = [[0.0; generated::N_INPUTS]; generated::N_OUTPUTS];
-                        generated::output_jacobians(t, &x, &u, &p, &mut cm, &mut dm);
-                        flatten_into(&cm, c);
-                        flatten_into(&dm, d);
-                    };
-                LinearPlant::linearize(&model, &jacobians, &output_jacobians, x0, u0, scheduled)
-            }
-        }
-
-        GeneratedPlant
-    }};
+        };
+        LinearPlant::linearize(&*model, &jacobians, &output_jacobians, x0, u0, scheduled)
+    }
 }

@@ -10,7 +10,7 @@
 
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use gimbalgen_runtime::plant_factory::PlantFactory;
+use gimbalgen_runtime::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_runtime::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
 use gimbalgen_runtime::summary::compare;
 use gimbalgen_runtime::{PlotOptions, Trajectory, save_csv, save_plot};
@@ -64,24 +64,20 @@ pub(super) fn scenario_error(e: ScenarioError) -> CliError {
     CliError::usage(e.to_string())
 }
 
-macro_rules! compiled_models {
-    ($($module:ident),* $(,)?) => {
-        /// The plant factory of the compiled model `name`.
-        pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
-            match name {
-                $(stringify!($module) => Ok(Box::new(
-                    gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::$module),
-                )),)*
-                _ => Err(scenario_error(ScenarioError::UnknownModel {
-                    name: name.to_string(),
-                    available: [$(stringify!($module)),*].join(", "),
-                })),
-            }
-        }
-    };
+/// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
+pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
+    match gimbalgen_models::find_model(name) {
+        Some(family) => Ok(Box::new(GeneratedPlants(family))),
+        None => Err(scenario_error(ScenarioError::UnknownModel {
+            name: name.to_string(),
+            available: gimbalgen_models::MODELS
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", "),
+        })),
+    }
 }
-
-include!(concat!(env!("OUT_DIR"), "/compiled_models.rs"));
 
 /// Loads the scenario at `path` with the factory of its model.
 pub(super) fn load(path: &Path) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {

@@ -3,14 +3,12 @@
 //! constant inputs; writes the trajectory as CSV and a plot, and prints a summary (final state,
 //! energy change when the inputs are zero, samples and right-hand-side evaluations).
 
-use super::{derive, evaluator};
+use super::evaluator;
 use crate::assign::{Assignment, PointSettings};
-use crate::compiled::{self, Compiled};
+use crate::compiled;
 use crate::error::CliError;
 use crate::spec_model::SpecModel;
 use clap::{Args, ValueEnum};
-use gimbalgen_codegen::DerivedModel;
-use gimbalgen_codegen::model::Signal;
 use gimbalgen_runtime::{Method, Model, PlotOptions, SimOptions, Trajectory, save_csv, save_plot};
 use std::cell::Cell;
 use std::io::Write;
@@ -21,9 +19,8 @@ use std::time::Instant;
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The spec file (JSON). Without `--model` it runs through the evaluator. With `--model`
-    /// it is optional; when given, the compiled model must match it (same name, states,
-    /// inputs, outputs, parameters, defaults and initial state), else the run stops and asks
-    /// for a rebuild.
+    /// it is optional; when given, the compiled model must have been generated from it as it
+    /// is now (same model name and spec digest), else the run stops and asks for a rebuild.
     #[arg(required_unless_present = "model")]
     pub spec: Option<PathBuf>,
     /// Run the model compiled into the binary (a module of gimbalgen-models) instead of
@@ -100,11 +97,9 @@ const RK4_STEP: f64 = 1e-3;
 const RTOL: f64 = 1e-8;
 const ATOL: f64 = 1e-10;
 
-/// The model to run, the units of its signals, and where it came from.
+/// The model to run, and where it came from.
 struct Runnable {
     model: Box<dyn Model>,
-    state_units: Vec<String>,
-    output_units: Vec<String>,
     /// `evaluator` or `compiled`.
     kind: &'static str,
 }
@@ -236,8 +231,6 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
     let (_, eval) = evaluator(path, &args.params)?;
     let model = SpecModel::new(eval);
     Ok(Runnable {
-        state_units: model.state_units(),
-        output_units: model.output_units(),
         model: Box::new(model),
         kind: "evaluator",
     })
@@ -247,77 +240,12 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
 fn from_compiled(name: &str, args: &SimulateArgs) -> Result<Runnable, CliError> {
     let compiled = compiled::load(name, &args.params)?;
     if let Some(path) = &args.spec {
-        let (_, derived) = derive(path)?;
-        check_same(&compiled::load(name, &[])?, &derived, path)?;
+        compiled::check_current(compiled.family, path)?;
     }
-    let units = |u: &[&str]| u.iter().map(|s| s.to_string()).collect();
     Ok(Runnable {
-        state_units: units(compiled.state_units),
-        output_units: units(compiled.output_units),
         model: compiled.model,
         kind: "compiled",
     })
-}
-
-/// Fails unless the compiled model, with its default parameters, is the one `derived` (from
-/// the spec at `path`) describes.
-fn check_same(compiled: &Compiled, derived: &DerivedModel, path: &Path) -> Result<(), CliError> {
-    let m = compiled.model.as_ref();
-    if m.name() != derived.name {
-        return Err(CliError::usage(format!(
-            "`{}` is the spec of model `{}`, not of the compiled `{}`; give the matching spec, \
-             or only one of SPEC and --model",
-            path.display(),
-            derived.name,
-            m.name()
-        )));
-    }
-    let layout = &derived.layout;
-    let same_names = |n: usize, f: &dyn Fn(usize) -> String, spec: &[Signal]| {
-        (0..n).map(f).eq(spec.iter().map(|s| s.name.clone()))
-    };
-    let checks = [
-        (
-            "states",
-            same_names(m.n_states(), &|i| m.state_name(i).into(), &layout.states),
-        ),
-        (
-            "inputs",
-            same_names(m.n_inputs(), &|i| m.input_name(i).into(), &layout.inputs),
-        ),
-        (
-            "outputs",
-            same_names(
-                m.n_outputs(),
-                &|i| m.output_name(i).into(),
-                &derived.outputs,
-            ),
-        ),
-        (
-            "parameters",
-            compiled
-                .params
-                .iter()
-                .copied()
-                .eq(layout.params.iter().map(|p| (p.name.as_str(), p.default))),
-        ),
-        ("initial state", m.initial_state() == layout.initial),
-    ];
-    let differ: Vec<&str> = checks
-        .iter()
-        .filter(|(_, same)| !same)
-        .map(|(what, _)| *what)
-        .collect();
-    if differ.is_empty() {
-        return Ok(());
-    }
-    Err(CliError::usage(format!(
-        "compiled model `{}` differs from `{}` in its {}; rebuild (cargo build) so \
-         gimbalgen-models regenerates it, or drop --model to evaluate the spec as it is",
-        m.name(),
-        path.display(),
-        differ.join(", ")
-    )))
 }
 
 /// Fails early, before the run, on a plot file name that is not `.png` or `.svg`.
@@ -348,8 +276,10 @@ fn panels(args: &SimulateArgs, runnable: &Runnable) -> Result<Vec<Vec<String>>, 
         .map(|i| model.output_name(i).to_string())
         .collect();
     if args.signals.is_empty() {
-        let mut panels = by_unit(&states, &runnable.state_units);
-        panels.extend(by_unit(&outputs, &runnable.output_units));
+        let state_units = (0..model.n_states()).map(|i| model.state_unit(i));
+        let output_units = (0..model.n_outputs()).map(|i| model.output_unit(i));
+        let mut panels = by_unit(&states, state_units);
+        panels.extend(by_unit(&outputs, output_units));
         return Ok(panels);
     }
     let available: Vec<String> = std::iter::once("t".to_string())
@@ -383,10 +313,10 @@ fn panels(args: &SimulateArgs, runnable: &Runnable) -> Result<Vec<Vec<String>>, 
 }
 
 /// `names` grouped by their `units`, groups in the order their unit first appears.
-fn by_unit(names: &[String], units: &[String]) -> Vec<Vec<String>> {
+fn by_unit<'a>(names: &[String], units: impl Iterator<Item = &'a str>) -> Vec<Vec<String>> {
     let mut groups: Vec<(&str, Vec<String>)> = Vec::new();
     for (name, unit) in names.iter().zip(units) {
-        match groups.iter_mut().find(|(u, _)| u == unit) {
+        match groups.iter_mut().find(|(u, _)| *u == unit) {
             Some((_, group)) => group.push(name.clone()),
             None => groups.push((unit, vec![name.clone()])),
         }
