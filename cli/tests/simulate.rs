@@ -301,7 +301,12 @@ fn a_spec_edited_since_the_build_makes_its_compiled_model_stale() {
     let copy = dir.join("simple_pendulum.json");
     // the same text elsewhere is the same spec
     std::fs::write(&copy, &text).unwrap();
-    let same = ["simulate", copy.to_str().unwrap(), "--model", "simple_pendulum"];
+    let same = [
+        "simulate",
+        copy.to_str().unwrap(),
+        "--model",
+        "simple_pendulum",
+    ];
     gimbalgen(&dir, same).ok();
     // any edit, even one that leaves the equations as they are, asks for a rebuild
     std::fs::write(&copy, format!("{text}\n")).unwrap();

@@ -88,15 +88,12 @@ macro_rules! same_as_module {
         assert_eq!(c.as_flattened(), &c2[..], "{} C", m::NAME);
         assert_eq!(d.as_flattened(), &d2[..], "{} D", m::NAME);
 
-        for i in 0..m::N_STATES {
-            assert_eq!(model.state_unit(i), m::STATE_UNITS[i]);
-        }
-        for i in 0..m::N_INPUTS {
-            assert_eq!(model.input_unit(i), m::INPUT_UNITS[i]);
-        }
-        for i in 0..m::N_OUTPUTS {
-            assert_eq!(model.output_unit(i), m::OUTPUT_UNITS[i]);
-        }
+        let same = |units: &[&str], unit: &dyn Fn(usize) -> String| {
+            units.iter().enumerate().all(|(i, u)| unit(i) == *u)
+        };
+        assert!(same(&m::STATE_UNITS, &|i| model.state_unit(i).into()));
+        assert!(same(&m::INPUT_UNITS, &|i| model.input_unit(i).into()));
+        assert!(same(&m::OUTPUT_UNITS, &|i| model.output_unit(i).into()));
         1
     }};
 }
