@@ -28,13 +28,7 @@ fn assert_close(what: &str, emitted: &[f64], tape: &[f64]) {
 macro_rules! check_model {
     ($m:ident, $rng:expr) => {{
         use gimbalgen_models::$m as m;
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../model-spec/models/",
-            stringify!($m),
-            ".json"
-        );
-        let spec = gimbalgen_spec::load(std::path::Path::new(path)).unwrap();
+        let spec = gimbalgen_spec::load(std::path::Path::new(m::SPEC_FILE)).unwrap();
         let eval = Evaluator::from_spec(&spec).unwrap();
         let p = m::Params::default();
         assert_eq!(eval.params, p.to_array().to_vec());
@@ -82,16 +76,13 @@ macro_rules! check_model {
 #[test]
 fn emitted_functions_equal_the_evaluator_tape_for_every_shipped_model() {
     let mut rng = Rng(7);
-    let checked = [
-        check_model!(simple_pendulum, rng),
-        check_model!(pivot_accel_pendulum, rng),
-        check_model!(double_pendulum, rng),
-        check_model!(rate_gyro, rng),
-        check_model!(gimbal_chain, rng),
-        check_model!(balloon_pointing, rng),
-        check_model!(balloon_pointing_dahl, rng),
-        check_model!(micom_mirror, rng),
-    ];
+    let mut checked = Vec::new();
+    macro_rules! check {
+        ($m:ident) => {
+            checked.push(check_model!($m, rng))
+        };
+    }
+    gimbalgen_models::for_each_model!(check);
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../model-spec/models");
     let mut shipped: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -106,6 +97,6 @@ fn emitted_functions_equal_the_evaluator_tape_for_every_shipped_model() {
     checked.sort();
     assert_eq!(
         checked, shipped,
-        "every shipped model must be listed in this test"
+        "every shipped model must be in the registry"
     );
 }

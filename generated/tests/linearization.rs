@@ -135,14 +135,12 @@ macro_rules! check_model {
 #[test]
 fn jacobians_of_every_shipped_model_equal_finite_differences() {
     let mut rng = Rng(99);
-    check_model!(simple_pendulum, rng);
-    check_model!(pivot_accel_pendulum, rng);
-    check_model!(double_pendulum, rng);
-    check_model!(rate_gyro, rng);
-    check_model!(gimbal_chain, rng);
-    check_model!(balloon_pointing, rng);
-    check_model!(balloon_pointing_dahl, rng);
-    check_model!(micom_mirror, rng);
+    macro_rules! check {
+        ($m:ident) => {
+            check_model!($m, rng)
+        };
+    }
+    gimbalgen_models::for_each_model!(check);
 }
 
 #[test]
