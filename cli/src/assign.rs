@@ -88,6 +88,35 @@ pub fn apply<S: AsRef<str>>(
     Ok(())
 }
 
+/// The `--state`, `--input` and `--param` options of the commands that evaluate a model at a
+/// point (`eval`, `linearize`, `simulate`), as one argument group each of them flattens.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct PointArgs {
+    /// A state value, `name=value` (repeat for more). Unset states take the spec's initial
+    /// state.
+    #[arg(long = "state", visible_alias = "at", value_name = "NAME=VALUE")]
+    pub states: Vec<Assignment>,
+    /// An input value, `name=value` (repeat for more). Unset inputs are 0.
+    #[arg(long = "input", value_name = "NAME=VALUE")]
+    pub inputs: Vec<Assignment>,
+    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the spec's
+    /// defaults.
+    #[arg(long = "param", value_name = "NAME=VALUE")]
+    pub params: Vec<Assignment>,
+}
+
+impl PointArgs {
+    /// The state and input settings, for a point of model `model`.
+    pub fn point<'a>(&'a self, model: &'a str) -> PointSettings<'a> {
+        PointSettings {
+            states: &self.states,
+            state_option: "--state",
+            inputs: &self.inputs,
+            model,
+        }
+    }
+}
+
 /// The `--state` (or `--at`) and `--input` settings of a command's point in model `model`.
 #[derive(Debug, Clone, Copy)]
 pub struct PointSettings<'a> {

@@ -3,7 +3,7 @@
 //! the tape evaluator, and prints them as JSON keyed by name.
 
 use super::{check_time, evaluator};
-use crate::assign::{Assignment, PointSettings};
+use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_codegen::model::Signal;
@@ -17,17 +17,9 @@ use std::path::PathBuf;
 pub struct EvalArgs {
     /// The spec file (JSON).
     pub spec: PathBuf,
-    /// A state value, `name=value` (repeat the option for more). Unset states take the
-    /// spec's initial state.
-    #[arg(long = "state", value_name = "NAME=VALUE")]
-    pub states: Vec<Assignment>,
-    /// An input value, `name=value` (repeat for more). Unset inputs are 0.
-    #[arg(long = "input", value_name = "NAME=VALUE")]
-    pub inputs: Vec<Assignment>,
-    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the spec's
-    /// defaults.
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub params: Vec<Assignment>,
+    /// The point: states, inputs and parameters by name.
+    #[command(flatten)]
+    pub point: PointArgs,
     /// The time (s).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub t: f64,
@@ -70,7 +62,7 @@ struct Report<'a> {
 /// Runs `eval`.
 pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (spec, eval) = evaluator(&args.spec, &args.params)?;
+    let (spec, eval) = evaluator(&args.spec, &args.point.params)?;
     let m = &eval.model;
     let layout = &m.layout;
     let names = |list: &[Signal]| -> Vec<String> { list.iter().map(|s| s.name.clone()).collect() };
@@ -79,13 +71,9 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
 
     let mut x = layout.initial.clone();
     let mut u = vec![0.0; input_names.len()];
-    PointSettings {
-        states: &args.states,
-        state_option: "--state",
-        inputs: &args.inputs,
-        model: &m.name,
-    }
-    .apply(&state_names, &mut x, &input_names, &mut u)?;
+    args.point
+        .point(&m.name)
+        .apply(&state_names, &mut x, &input_names, &mut u)?;
 
     let nq = layout.n_speeds;
     let free_coordinates = spec

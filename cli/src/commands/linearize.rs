@@ -6,7 +6,7 @@
 //! that says so.
 
 use super::{check_time, evaluator};
-use crate::assign::{Assignment, PointSettings};
+use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
 use gimbalgen_codegen::{Linearization, linearize};
@@ -18,17 +18,9 @@ use std::path::{Path, PathBuf};
 pub struct LinearizeArgs {
     /// The spec file (JSON).
     pub spec: PathBuf,
-    /// A state of the operating point, `name=value` (repeat for more). Unset states take the
-    /// spec's initial state, as the linearization the build writes does.
-    #[arg(long = "at", visible_alias = "state", value_name = "NAME=VALUE")]
-    pub at: Vec<Assignment>,
-    /// An input of the operating point, `name=value` (repeat for more). Unset inputs are 0.
-    #[arg(long = "input", value_name = "NAME=VALUE")]
-    pub inputs: Vec<Assignment>,
-    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the spec's
-    /// defaults.
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub params: Vec<Assignment>,
+    /// The point: states, inputs and parameters by name.
+    #[command(flatten)]
+    pub point: PointArgs,
     /// The time of the operating point (s).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub t: f64,
@@ -81,20 +73,16 @@ impl Format {
 /// Runs `linearize`.
 pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (_, eval) = evaluator(&args.spec, &args.params)?;
+    let (_, eval) = evaluator(&args.spec, &args.point.params)?;
     let m = &eval.model;
     let layout = &m.layout;
     let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
     let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
     let mut x = layout.initial.clone();
     let mut u = vec![0.0; input_names.len()];
-    PointSettings {
-        states: &args.at,
-        state_option: "--at",
-        inputs: &args.inputs,
-        model: &m.name,
-    }
-    .apply(&state_names, &mut x, &input_names, &mut u)?;
+    args.point
+        .point(&m.name)
+        .apply(&state_names, &mut x, &input_names, &mut u)?;
     let lin =
         linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
             file: args.spec.clone(),

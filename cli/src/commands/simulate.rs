@@ -4,7 +4,7 @@
 //! energy change when the inputs are zero, samples and right-hand-side evaluations).
 
 use super::evaluator;
-use crate::assign::{Assignment, PointSettings};
+use crate::assign::PointArgs;
 use crate::compiled;
 use crate::error::CliError;
 use crate::spec_model::SpecModel;
@@ -56,17 +56,9 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub output_interval: f64,
-    /// An initial state value, `name=value` (repeat for more). Unset states take the spec's
-    /// initial state.
-    #[arg(long = "state", value_name = "NAME=VALUE")]
-    pub states: Vec<Assignment>,
-    /// A constant input, `name=value` (repeat for more). Unset inputs are 0.
-    #[arg(long = "input", value_name = "NAME=VALUE")]
-    pub inputs: Vec<Assignment>,
-    /// A numeric parameter, `name=value` (repeat for more). Unset parameters take the
-    /// defaults.
-    #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub params: Vec<Assignment>,
+    /// The point: states, inputs and parameters by name.
+    #[command(flatten)]
+    pub point: PointArgs,
     /// The CSV file of the trajectory (time, states, inputs, outputs) [default: out/<model>.csv].
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -124,13 +116,9 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let input_names: Vec<&str> = (0..model.n_inputs()).map(|i| model.input_name(i)).collect();
     let mut x0 = model.initial_state();
     let mut u = vec![0.0; input_names.len()];
-    PointSettings {
-        states: &args.states,
-        state_option: "--state",
-        inputs: &args.inputs,
-        model: &name,
-    }
-    .apply(&state_names, &mut x0, &input_names, &mut u)?;
+    args.point
+        .point(&name)
+        .apply(&state_names, &mut x0, &input_names, &mut u)?;
 
     let csv = args
         .csv
@@ -228,7 +216,7 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
         .spec
         .as_ref()
         .ok_or_else(|| CliError::usage("give a spec file or --model NAME"))?;
-    let (_, eval) = evaluator(path, &args.params)?;
+    let (_, eval) = evaluator(path, &args.point.params)?;
     let model = SpecModel::new(eval);
     Ok(Runnable {
         model: Box::new(model),
@@ -238,7 +226,7 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
 
 /// The compiled model `name`, checked against the spec when one is given.
 fn from_compiled(name: &str, args: &SimulateArgs) -> Result<Runnable, CliError> {
-    let compiled = compiled::load(name, &args.params)?;
+    let compiled = compiled::load(name, &args.point.params)?;
     if let Some(path) = &args.spec {
         compiled::check_current(compiled.family, path)?;
     }
