@@ -6,8 +6,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gimbalgen_benches::sample::Rng;
 use gimbalgen_models::balloon_pointing as bp;
+use gimbalgen_test_support::Rng;
 
 fn balloon(c: &mut Criterion) {
     let p = bp::Params::default();

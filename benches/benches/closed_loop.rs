@@ -1,21 +1,21 @@
-//! One 15 s closed-loop run of the balloon report's step response — the runtime's
+//! One 15 s closed-loop run of the balloon report's step response —
 //! `scenarios/balloon_step.json`: the report's pointing law sampled every 0.05 s (301 samples),
 //! Dormand–Prince at rtol 1e-11 between samples — on the generated linearization (`linear`,
 //! `a_B1` scheduled into `A`) and on the generated nonlinear model (`nonlinear`).
 //!
-//! The controller is built here from the runtime's blocks with the scenario's values, because
-//! this crate uses the runtime without its `scenario` feature (no serde).
+//! The controller is built here from gimbalgen-sim's blocks with the scenario's values, so only
+//! the run is timed, not reading and preparing the scenario file.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gimbalgen_models::balloon_pointing as bp;
-use gimbalgen_runtime::control::{
-    AntiWindup, PointingGains, PointingLaw, PointingLawConfig, SignalRef,
-};
-use gimbalgen_runtime::plant_factory::PlantFactory;
-use gimbalgen_runtime::{Method, Model, Profile, SampledOptions, simulate_sampled, zero_input};
+use gimbalgen_runtime::{Method, Model, zero_input};
+use gimbalgen_sim::control::{AntiWindup, SignalRef};
+use gimbalgen_sim::plant_factory::PlantFactory;
+use gimbalgen_sim::reports::balloon_pointing_law::{PointingGains, PointingLaw, PointingLawConfig};
+use gimbalgen_sim::{Profile, SampledOptions, simulate_sampled};
 
 /// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
 #[allow(clippy::approx_constant)]
@@ -79,7 +79,7 @@ fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
 }
 
 fn closed_loop(c: &mut Criterion) {
-    let factory = gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing);
+    let factory = gimbalgen_sim::generated_plant_factory!(gimbalgen_models::balloon_pointing);
     let params = factory.default_params();
     let Some(a_b1) = bp::INPUT_NAMES.iter().position(|n| *n == "a_B1") else {
         fail("balloon_pointing has no input a_B1")

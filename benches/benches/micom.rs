@@ -1,6 +1,6 @@
 //! The MICOM mirror (report 001): the generated `rhs` and exact `jacobians` at random operating
 //! points, and one second of its base-motion scenario
-//! ([`gimbalgen_models::micom_base_motion`]: the mount pitching 0.05 rad at 2 Hz, analog loops
+//! ([`gimbalgen_sim::reports::micom_base_motion`]: the mount pitching 0.05 rad at 2 Hz, analog loops
 //! on both gyros) integrated by the stiff RODAS method with the loop's exact Jacobian and by
 //! adaptive Dormand–Prince, at the same tolerances, in one criterion run. The step counts of
 //! each are printed before the timings (they do not depend on the machine).
@@ -9,9 +9,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gimbalgen_benches::sample::Rng;
-use gimbalgen_models::micom_base_motion as scenario;
 use gimbalgen_models::micom_mirror as mm;
+use gimbalgen_sim::reports::micom_base_motion::{self as scenario, BaseMotion};
+use gimbalgen_test_support::Rng;
 
 /// The tolerances of both integrators: engineering accuracy (1e-4 relative, 1e-7 absolute).
 const RTOL: f64 = 1e-4;
@@ -29,7 +29,11 @@ fn functions(c: &mut Criterion) {
 
 fn scenario_one_second(c: &mut Criterion) {
     let model = mm::System::default();
-    let plant = scenario::closed_loop(&model).expect("the scenario's gain has the model's shape");
+    let motion = BaseMotion::of(&model).expect("the study's inputs and states are the model's");
+    let feedforward = |t: f64, u: &mut [f64]| motion.feedforward(t, u);
+    let plant = motion
+        .closed_loop(&model, &feedforward)
+        .expect("the study's gain has the model's shape");
     let (_, dp) = scenario::integrate_dopri5(&plant, 1.0, RTOL, ATOL).expect("DP5 runs");
     let (_, rb) = scenario::integrate_rodas(&plant, 1.0, RTOL, ATOL).expect("RODAS runs");
     eprintln!(

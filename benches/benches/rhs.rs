@@ -6,7 +6,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use gimbalgen_benches::{ModelInfo, ModelVisitor, sample::Rng, visit_models};
+use gimbalgen_benches::{ModelInfo, ModelVisitor, visit_models};
+use gimbalgen_test_support::Rng;
 
 /// Benchmarks each visited model in `criterion`.
 struct RhsBench<'a> {

@@ -21,7 +21,8 @@
 //! emitted code against the tape.
 //!
 //! ```
-//! use gimbalgen_benches::{chain_4, sample::Rng};
+//! use gimbalgen_benches::chain_4;
+//! use gimbalgen_test_support::Rng;
 //!
 //! let mut rng = Rng::new(7);
 //! let (x, u) = (rng.state::<{ chain_4::N_STATES }>(), rng.input::<{ chain_4::N_INPUTS }>());
@@ -33,7 +34,6 @@
 
 pub mod chain;
 pub mod registry;
-pub mod sample;
 
 pub use registry::{Family, MODELS, ModelInfo, ModelVisitor, visit_models};
 

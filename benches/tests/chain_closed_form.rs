@@ -2,7 +2,8 @@
 //! (link 0, about z, its centre of mass on the axis) carrying a pendulum (link 1, about the
 //! turntable's y axis, 0.5 m below it), each joint with a spring, a damper and a torque.
 
-use gimbalgen_benches::{chain_2, sample::Rng};
+use gimbalgen_benches::chain_2;
+use gimbalgen_test_support::Rng;
 
 const G: f64 = 9.80665;
 const K: f64 = 2.0;

@@ -3,10 +3,9 @@
 //! against the evaluator tape of the same spec.
 
 use gimbalgen_benches::chain::{CHAIN_SIZES, chain_name, chain_spec_json};
-use gimbalgen_benches::{
-    Family, MODELS, ModelInfo, ModelVisitor, chain_16, sample::Rng, visit_models,
-};
+use gimbalgen_benches::{Family, MODELS, ModelInfo, ModelVisitor, chain_16, visit_models};
 use gimbalgen_codegen::DerivedModel;
+use gimbalgen_test_support::Rng;
 
 /// CasADi's operation count for the articulated-body `rhs` of the 16-link chain.
 const CASADI_CHAIN_16_OPS: usize = 4620;

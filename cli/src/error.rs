@@ -17,7 +17,7 @@ pub enum CliError {
     Sim(#[from] gimbalgen_runtime::SimError),
     /// Writing a CSV file or a plot failed.
     #[error("{0}")]
-    Output(#[from] gimbalgen_runtime::OutputError),
+    Output(#[from] gimbalgen_sim::OutputError),
     /// Writing a file failed.
     #[error("cannot write `{}`: {source}", path.display())]
     Write {

@@ -15,10 +15,8 @@
 //! assert!((xdot[1] + 9.80665 * 0.3f64.sin() / p.l).abs() < 1e-12);
 //! ```
 //!
-//! Beside the models, [`micom_base_motion`] is a hand-written reference scenario that tests,
-//! an example and a benchmark share.
+//! The studies run on these models (sampled control, scenarios, the MICOM base-motion study)
+//! are in `gimbalgen-sim`.
 #![warn(missing_docs)]
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
-
-pub mod micom_base_motion;

@@ -13,19 +13,7 @@ use fixtures::balloon_report::{
     INPUT_NAMES, LinAlgError, Mat16, N_INPUTS, N_STATES, ReportParams, STATE_NAMES, eigenvalues,
     inverse, mat_mul, mat_vec, report_model, report_state_space, solve,
 };
-
-/// A small deterministic generator (xorshift64*), uniform in [lo, hi).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        lo + (hi - lo) * ((r >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use gimbalgen_test_support::Rng;
 
 /// The largest distance between each expected eigenvalue and its nearest not yet matched
 /// computed one (greedy matching; the lists must have equal length).
@@ -130,7 +118,7 @@ fn similar_block_rotation_matrix_has_the_rotation_eigenvalues() {
         d[2 * k + 1][2 * k + 1] = c;
         expected.extend([(c, s), (c, -s)]);
     }
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let mut s = [[0.0; 16]; 16];
     for (i, row) in s.iter_mut().enumerate() {
         for (j, v) in row.iter_mut().enumerate() {
@@ -148,7 +136,7 @@ fn similar_block_rotation_matrix_has_the_rotation_eigenvalues() {
 
 #[test]
 fn triangular_matrix_eigenvalues_are_its_diagonal() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut a = [[0.0; 6]; 6];
     let diag = [-3.0, -1.5, 0.0, 0.25, 2.0, 7.0];
     for i in 0..6 {
@@ -165,7 +153,7 @@ fn triangular_matrix_eigenvalues_are_its_diagonal() {
 
 #[test]
 fn solve_recovers_a_known_solution_and_rejects_a_singular_matrix() {
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let mut m = [[0.0; 16]; 16];
     for row in m.iter_mut() {
         for v in row.iter_mut() {
@@ -219,7 +207,7 @@ fn report_mass_matrix_is_invertible_and_its_inverse_leaves_the_kinematic_rows_al
 #[test]
 fn state_matrices_solve_the_descriptor_form_on_random_vectors() {
     let p = ReportParams::default();
-    let mut rng = Rng(2024);
+    let mut rng = Rng::new(2024);
     for ab1 in [0.0, 3.0, -5.0] {
         let model = report_model(&p, ab1);
         let (a, b) = report_state_space(&p, ab1).unwrap();

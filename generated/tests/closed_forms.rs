@@ -2,19 +2,7 @@
 //! pendulum, the accelerated-pivot pendulum's equilibrium, the rate gyro's steady angle.
 
 use gimbalgen_models::{double_pendulum as dp, pivot_accel_pendulum as pivot, rate_gyro as gyro};
-
-/// A small deterministic generator (xorshift64*), uniform in [lo, hi).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        lo + (hi - lo) * ((r >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use gimbalgen_test_support::Rng;
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / 1f64.max(a.abs()).max(b.abs())
@@ -26,7 +14,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn double_pendulum_mass_matrix_and_forcing_equal_the_textbook_form() {
     let p = dp::Params::default();
     let g = 9.80665;
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     for _ in 0..100 {
         let x = [0, 1, 2, 3].map(|_| rng.uniform(-3.0, 3.0));
         let u = [rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0)];

@@ -14,14 +14,15 @@ mod fixtures;
 
 use appendix_d::{Namelist, Program, Record};
 use fixtures::balloon_report::{ReportParams, report_state_space};
-use gimbalgen_runtime::control::PointingGains;
-use gimbalgen_runtime::plant_factory::PlantFactory;
-use gimbalgen_runtime::scenario::{
+use gimbalgen_runtime::Trajectory;
+use gimbalgen_sim::plant_factory::PlantFactory;
+use gimbalgen_sim::reports::balloon_pointing_law::PointingGains;
+use gimbalgen_sim::scenario::{
     ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
 };
-use gimbalgen_runtime::summary::compare;
-use gimbalgen_runtime::sweep::{Shard, SweepSpec, run_sweep};
-use gimbalgen_runtime::{PlotOptions, Trajectory, save_plot};
+use gimbalgen_sim::summary::compare;
+use gimbalgen_sim::sweep::{Shard, SweepSpec, run_sweep};
+use gimbalgen_sim::{PlotOptions, save_plot};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -34,7 +35,7 @@ fn scenarios() -> PathBuf {
 }
 
 fn factory() -> impl PlantFactory {
-    gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::balloon_pointing)
+    gimbalgen_sim::generated_plant_factory!(gimbalgen_models::balloon_pointing)
 }
 
 fn load(name: &str) -> Scenario {

@@ -2,18 +2,7 @@
 //! evaluator's tapes of the same derivation at 100 random states.
 
 use gimbalgen_codegen::Evaluator;
-
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        lo + (hi - lo) * ((r >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use gimbalgen_test_support::Rng;
 
 fn assert_close(what: &str, emitted: &[f64], tape: &[f64]) {
     for (i, (a, b)) in emitted.iter().zip(tape).enumerate() {
@@ -81,7 +70,7 @@ macro_rules! check_model {
 
 #[test]
 fn emitted_functions_equal_the_evaluator_tape_for_every_shipped_model() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let checked = [
         check_model!(simple_pendulum, rng),
         check_model!(pivot_accel_pendulum, rng),

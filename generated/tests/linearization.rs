@@ -5,18 +5,7 @@
 #![allow(clippy::reversed_empty_ranges)]
 
 use gimbalgen_models::{double_pendulum as dp, simple_pendulum as pendulum};
-
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        lo + (hi - lo) * ((r >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use gimbalgen_test_support::Rng;
 
 /// Sixth-order central differences of `f` along direction `k` of `z` at several steps; for each
 /// component, the estimate where two neighbouring steps agree best (the step that balances
@@ -134,7 +123,7 @@ macro_rules! check_model {
 
 #[test]
 fn jacobians_of_every_shipped_model_equal_finite_differences() {
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     check_model!(simple_pendulum, rng);
     check_model!(pivot_accel_pendulum, rng);
     check_model!(double_pendulum, rng);

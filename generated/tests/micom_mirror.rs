@@ -3,7 +3,7 @@
 //! rate, and where its parameter set puts the wire drive's modes.
 
 use gimbalgen_models::micom_mirror as mm;
-use gimbalgen_runtime::control::StateFeedback;
+use gimbalgen_runtime::StateFeedback;
 use gimbalgen_runtime::{Method, Model, SimOptions, Trajectory, simulate, zero_input};
 
 mod micom_common;

@@ -1,7 +1,6 @@
-//! The errors of the runtime: [`SimError`] for integration and simulation, [`OutputError`] for
-//! writing CSV files and plots.
-
-use std::path::PathBuf;
+//! The errors of the runtime: [`SimError`] for integration and simulation, with the stiff
+//! integrator's [`StiffFailure`], and [`invalid_option`], which option checks (here and in the
+//! crates built on this one) fail with.
 
 /// Why an integration or a simulation stopped or could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -184,50 +183,8 @@ fn non_finite_message(name: &str, time: f64, value: f64) -> String {
     }
 }
 
-/// Why a trajectory could not be written as CSV or drawn as a plot.
-#[derive(Debug, thiserror::Error)]
-pub enum OutputError {
-    /// Creating or writing the file failed.
-    #[error("cannot write `{}`: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// A signal to plot is not in the trajectory.
-    #[error("no signal named `{name}` in the trajectory; available: {available}")]
-    UnknownSignal {
-        /// The name asked for.
-        name: String,
-        /// The trajectory's signal names, comma separated.
-        available: String,
-    },
-    /// The plot file's extension names no supported format.
-    #[error("cannot tell the plot format of `{}`: use a file name ending in .png or .svg", path.display())]
-    UnsupportedFormat {
-        /// The file.
-        path: PathBuf,
-    },
-    /// The plot has nothing to draw.
-    #[error("nothing to plot: {reason}")]
-    NothingToPlot {
-        /// What is missing.
-        reason: String,
-    },
-    /// The drawing library failed.
-    #[error("drawing `{}` failed: {message}", path.display())]
-    Draw {
-        /// The file.
-        path: PathBuf,
-        /// The drawing library's message.
-        message: String,
-    },
-}
-
 /// `Err(SimError::InvalidOption)` for `option` = `value`, which must be as `reason` says.
-pub(crate) fn invalid_option<T>(
+pub fn invalid_option<T>(
     option: &'static str,
     value: f64,
     reason: impl Into<String>,

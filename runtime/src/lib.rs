@@ -10,17 +10,15 @@
 //!   be a feedback law) into a [`Trajectory`], sampled every step or on a uniform time grid. A
 //!   state, derivative or input that stops being finite stops the run with
 //!   [`SimError::NonFinite`], naming it and the time.
-//! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
-//!   (`save_plot`). Crates that only implement [`Model`] depend on
-//!   this crate with `default-features = false`, which leaves out plotters.
-//! * Closed loops: sampled controllers ([`control`]: saturation, slew limits, anti-windup
-//!   integrators, PID loops, matrix gains, the balloon report's pointing law) run by
-//!   [`simulate_sampled`] with a zero-order hold; prescribed inputs as [`Profile`]s; a model's
-//!   linearization as a [`LinearPlant`] (with inputs that enter `A`, as the report's vertical
-//!   balloon acceleration); step-response numbers ([`summary`]).
-//! * With the default feature `scenario`: scenario files ([`scenario`](mod@scenario)) and
-//!   sweeps / Monte Carlo runs in parallel with shards and merging ([`sweep`](mod@sweep)), for
-//!   any generated model through [`generated_plant_factory!`].
+//! * Model adapters ([`adapters`]): a model's linearization as a [`LinearPlant`] (with inputs
+//!   that enter `A`, as the balloon report's vertical balloon acceleration) and a continuous
+//!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
+//!   exact closed-loop one.
+//! * Errors ([`error`]): [`SimError`] and the stiff integrator's [`StiffFailure`].
+//!
+//! This crate is what every model user compiles: its only dependency is `thiserror`, and it has
+//! no features. Sampled control, controllers, input profiles, scenario files, sweeps,
+//! summaries, CSV files and plots are in the crate `gimbalgen-sim`.
 //!
 //! # Example
 //!
@@ -65,37 +63,20 @@
 //! ```
 #![warn(missing_docs)]
 
-pub mod control;
+pub mod adapters;
 pub mod error;
 pub mod integrate;
-pub mod linear_plant;
 pub mod model;
-pub mod output;
-pub mod plant_factory;
-pub mod profile;
-pub mod random;
 mod sample_grid;
-pub mod sampled;
-#[cfg(feature = "scenario")]
-pub mod scenario;
 pub mod simulate;
-pub mod summary;
-#[cfg(feature = "scenario")]
-pub mod sweep;
 pub mod trajectory;
 
-pub use control::{Controller, Measurement};
-pub use error::{OutputError, SimError, StiffFailure};
+pub use adapters::{Feedforward, LinearPlant, LinearPlantError, StateFeedback, no_feedforward};
+pub use error::{SimError, StiffFailure, invalid_option};
 pub use integrate::{
     Dopri5, Dopri5Options, Dopri5Stats, InputFn, JacobianSource, Rk4, Rosenbrock,
     RosenbrockOptions, RosenbrockStats, zero_input,
 };
-pub use linear_plant::LinearPlant;
 pub use model::Model;
-pub use output::csv::{save_csv, write_csv};
-#[cfg(feature = "plot")]
-pub use output::plot::{PlotOptions, save_plot};
-pub use profile::Profile;
-pub use sampled::{SampledOptions, SampledRun, simulate_sampled};
 pub use simulate::{Method, SimOptions, simulate};
 pub use trajectory::Trajectory;

@@ -45,7 +45,7 @@ impl Trajectory {
     }
 
     /// Appends a sample.
-    pub(crate) fn push(&mut self, t: f64, x: &[f64], u: &[f64], y: &[f64]) {
+    pub fn push(&mut self, t: f64, x: &[f64], u: &[f64], y: &[f64]) {
         self.t.push(t);
         self.x.push(x.to_vec());
         self.u.push(u.to_vec());

@@ -1,10 +1,8 @@
 //! The integrators against closed-form solutions: convergence orders of RK4, Dopri5's step and
 //! dense output, its accuracy at tight tolerances, and its step-control bookkeeping.
 
-mod common;
-
-use common::{Decay, Oscillator, Riccati};
 use gimbalgen_runtime::{Dopri5, Dopri5Options, Rk4, SimError, zero_input};
+use gimbalgen_test_support::models::{Decay, Oscillator, Riccati};
 
 /// RK4 error at t = 10 of the unit oscillator from (1, 0) with step `h`.
 fn rk4_error(h: f64) -> f64 {

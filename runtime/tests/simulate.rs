@@ -1,10 +1,8 @@
 //! `simulate` against closed forms: sampling grids, inputs `u(t)` and feedback `u(t, x)`,
 //! outputs and energy, non-finite values stopping the run, and invalid options.
 
-mod common;
-
-use common::{Decay, DoubleIntegrator, Forced, NanAfter, Oscillator};
 use gimbalgen_runtime::{Method, SimError, SimOptions, simulate, zero_input};
+use gimbalgen_test_support::models::{Decay, DoubleIntegrator, Forced, NanAfter, Oscillator};
 
 #[test]
 fn dopri5_samples_on_the_output_grid_through_dense_output() {
@@ -130,7 +128,7 @@ fn forced_system_follows_the_closed_form_under_a_time_input() {
 #[test]
 fn feedback_input_sees_the_state_at_every_evaluation() {
     // x'' = -x - 2x' is critically damped: x = (x0 + (v0 + x0)·t)·e^{-t}.
-    let model = DoubleIntegrator;
+    let model = DoubleIntegrator { mass: 1.0 };
     let law = |_t: f64, x: &[f64], u: &mut [f64]| u[0] = -x[0] - 2.0 * x[1];
     let (x0, v0) = (1.0, 0.5);
     for method in [Method::rk4(1e-3), Method::dopri5(1e-10, 1e-12)] {

@@ -7,7 +7,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use gimbalgen_runtime::Model;
-use gimbalgen_runtime::control::StateFeedback;
+use gimbalgen_runtime::StateFeedback;
 
 struct Counting;
 

@@ -10,10 +10,11 @@
 
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use gimbalgen_runtime::plant_factory::PlantFactory;
-use gimbalgen_runtime::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
-use gimbalgen_runtime::summary::compare;
-use gimbalgen_runtime::{PlotOptions, Trajectory, save_csv, save_plot};
+use gimbalgen_runtime::Trajectory;
+use gimbalgen_sim::plant_factory::PlantFactory;
+use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
+use gimbalgen_sim::summary::compare;
+use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -70,7 +71,7 @@ macro_rules! compiled_models {
         pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
             match name {
                 $(stringify!($module) => Ok(Box::new(
-                    gimbalgen_runtime::generated_plant_factory!(gimbalgen_models::$module),
+                    gimbalgen_sim::generated_plant_factory!(gimbalgen_models::$module),
                 )),)*
                 _ => Err(scenario_error(ScenarioError::UnknownModel {
                     name: name.to_string(),

@@ -6,8 +6,8 @@
 use super::run::{Progress, base_dir, factory, scenario_error};
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_runtime::scenario::{Prepared, Scenario};
-use gimbalgen_runtime::sweep::{
+use gimbalgen_sim::scenario::{Prepared, Scenario};
+use gimbalgen_sim::sweep::{
     Shard, SweepSpec, SweepTable, merge, run_sweep, thread_count, write_statistics_csv,
 };
 use std::fs::File;

@@ -19,7 +19,7 @@ pub enum JacobianSource {
     /// Held inputs are what sampled control gives, so the exact Jacobian is the right one
     /// there. A continuous state-feedback input `u(t, x)` adds `∂f/∂u·∂u/∂x`, which the model
     /// cannot know: close a linear loop with
-    /// [`StateFeedback`](crate::control::StateFeedback) instead (its Jacobian is the exact
+    /// [`StateFeedback`](crate::StateFeedback) instead (its Jacobian is the exact
     /// `A + B K`), or use [`FiniteDifference`](Self::FiniteDifference) for any other law.
     #[default]
     Model,

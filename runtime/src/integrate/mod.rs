@@ -15,4 +15,4 @@ pub use jacobian::JacobianSource;
 pub use rk4::Rk4;
 pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockStats};
 pub use system::{InputFn, zero_input};
-pub(crate) use system::{check_inputs, check_start_time, check_state_length};
+pub use system::{check_inputs, check_start_time, check_state_length};

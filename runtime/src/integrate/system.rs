@@ -86,11 +86,7 @@ pub(crate) fn check_state<M: Model + ?Sized>(model: &M, t: f64, x: &[f64]) -> Re
 }
 
 /// Fails with [`SimError::NonFinite`] naming the first input of `u` that is not finite.
-pub(crate) fn check_inputs<M: Model + ?Sized>(
-    model: &M,
-    t: f64,
-    u: &[f64],
-) -> Result<(), SimError> {
+pub fn check_inputs<M: Model + ?Sized>(model: &M, t: f64, u: &[f64]) -> Result<(), SimError> {
     match u.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(SimError::NonFinite {
             time: t,
@@ -102,7 +98,7 @@ pub(crate) fn check_inputs<M: Model + ?Sized>(
 }
 
 /// Fails with [`SimError::StateLength`] unless `x0` has one entry per state.
-pub(crate) fn check_state_length<M: Model + ?Sized>(model: &M, x0: &[f64]) -> Result<(), SimError> {
+pub fn check_state_length<M: Model + ?Sized>(model: &M, x0: &[f64]) -> Result<(), SimError> {
     let n = model.n_states();
     if x0.len() == n {
         return Ok(());
@@ -119,7 +115,7 @@ pub(crate) fn check_state_length<M: Model + ?Sized>(model: &M, x0: &[f64]) -> Re
 }
 
 /// Fails with [`SimError::InvalidOption`] if the start time `t0` is not finite.
-pub(crate) fn check_start_time(t0: f64) -> Result<(), SimError> {
+pub fn check_start_time(t0: f64) -> Result<(), SimError> {
     if !t0.is_finite() {
         return invalid_option("t0", t0, "the start time must be a finite number");
     }

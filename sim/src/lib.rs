@@ -1,0 +1,41 @@
+//! Studies of gimbalgen models, on top of the runtime (`gimbalgen-runtime`, re-exported as
+//! [`runtime`]), which has the `Model` trait, the integrators and `simulate`.
+//!
+//! * Sampled control: [`simulate_sampled`] ([`sampled`]) runs a plant closed by a
+//!   [`Controller`] with a zero-order hold; the controllers and their blocks are in
+//!   [`control`] (saturation, slew limits, anti-windup integrators, PID loops, matrix gains,
+//!   open-loop commands).
+//! * Prescribed inputs as [`Profile`]s ([`profile`]) and step-response numbers ([`summary`]).
+//! * Scenario files ([`scenario`](mod@scenario): format, preparation, controllers) run on any
+//!   generated model through a [`PlantFactory`] ([`plant_factory`],
+//!   [`generated_plant_factory!`]); sweeps and Monte Carlo runs with shards and merging
+//!   ([`sweep`](mod@sweep)), in parallel with the default feature `parallel`, drawing from
+//!   [`Rng`] ([`random`]).
+//! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
+//!   (`save_plot`).
+//! * The reports' studies ([`reports`]): the balloon report's pointing law and the MICOM
+//!   mirror's base-motion study, the only seed-specific code of the crate.
+#![warn(missing_docs)]
+
+pub use gimbalgen_runtime as runtime;
+
+pub mod control;
+pub mod output;
+pub mod plant_factory;
+pub mod profile;
+pub mod random;
+pub mod reports;
+pub mod sampled;
+pub mod scenario;
+pub mod summary;
+pub mod sweep;
+
+pub use control::{Controller, Measurement};
+pub use output::OutputError;
+pub use output::csv::{save_csv, write_csv};
+#[cfg(feature = "plot")]
+pub use output::plot::{PlotOptions, save_plot};
+pub use plant_factory::PlantFactory;
+pub use profile::Profile;
+pub use random::Rng;
+pub use sampled::{SampledOptions, SampledRun, simulate_sampled};

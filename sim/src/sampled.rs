@@ -1,0 +1,301 @@
+//! [`simulate_sampled`]: a plant closed by a sampled [`Controller`] — the controller runs at
+//! `t₀ + k·T`, its commands are held between samples (zero-order hold), and the integrator is
+//! restarted exactly at every sample instant, so no step straddles a jump of the held input.
+//!
+//! At each sample `t_k` the loop
+//! 1. evaluates the exogenous inputs (disturbances, prescribed motion) at `t_k` and the
+//!    outputs `y = h(t_k, x_k, u)` with the commands still held from the last sample;
+//! 2. runs the controller on `(t_k, x_k, y)`, which writes the new commands;
+//! 3. records `t_k`, `x_k`, the inputs with the new commands, the outputs and the controller's
+//!    signals (as the report's listing writes `T, X, U, THETA` before integrating on);
+//! 4. integrates to `t_{k+1}` with the new commands held and the exogenous inputs following
+//!    their profiles continuously.
+//!
+//! With Dormand–Prince each interval is a fresh integration from `t_k` (tolerances as asked),
+//! whose first step is the step the last interval ended with; with RK4 each interval is cut into
+//! equal steps no longer than the one asked for.
+
+use crate::control::{Controller, Measurement};
+use gimbalgen_runtime::Method;
+use gimbalgen_runtime::Model;
+use gimbalgen_runtime::Trajectory;
+use gimbalgen_runtime::integrate::{
+    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
+    check_start_time, check_state_length,
+};
+use gimbalgen_runtime::{SimError, invalid_option};
+
+/// Most samples a sampled run may take.
+const MAX_SAMPLES: f64 = 1e8;
+
+/// The time span, sample time and integrator of a sampled run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampledOptions {
+    /// Start time (s): the first sample.
+    pub t0: f64,
+    /// End time (s), ≥ `t0`. A sample falls on it when the span is a whole number of samples;
+    /// otherwise the last interval is shorter and ends in a record without a new sample.
+    pub t_end: f64,
+    /// The sample time `T` (s), > 0.
+    pub sample_time: f64,
+    /// The integrator between samples.
+    pub method: Method,
+}
+
+impl SampledOptions {
+    /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        check_start_time(self.t0)?;
+        if !(self.t_end.is_finite() && self.t_end >= self.t0) {
+            return invalid_option(
+                "t_end",
+                self.t_end,
+                "the end time must be finite and not before t0",
+            );
+        }
+        if !(self.sample_time.is_finite() && self.sample_time > 0.0) {
+            return invalid_option(
+                "sample_time",
+                self.sample_time,
+                "the sample time must be a positive number of seconds",
+            );
+        }
+        if (self.t_end - self.t0) / self.sample_time > MAX_SAMPLES {
+            return invalid_option(
+                "sample_time",
+                self.sample_time,
+                "gives more than 1e8 samples; sample less often or shorten the run",
+            );
+        }
+        match self.method {
+            Method::Rk4 { step } if !(step.is_finite() && step > 0.0) => invalid_option(
+                "step",
+                step,
+                "the RK4 step must be a positive number of seconds",
+            ),
+            Method::Rk4 { .. } => Ok(()),
+            Method::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => Dopri5Options::new(rtol, atol)
+                .with_max_step(max_step)
+                .validate(),
+            Method::Rosenbrock {
+                rtol,
+                atol,
+                max_step,
+            } => RosenbrockOptions::new(rtol, atol)
+                .with_max_step(max_step)
+                .validate(),
+        }
+    }
+
+    /// The sample instants: `t0 + k·T` for `k = 0..=K`, then `t_end` when it is not one of them
+    /// (within `1e-9·T`). Returns the instants and whether the last is a sample.
+    fn instants(&self) -> (Vec<f64>, bool) {
+        let intervals = (self.t_end - self.t0) / self.sample_time;
+        let whole = (intervals + 1e-9).floor() as usize;
+        let mut times: Vec<f64> = (0..=whole)
+            .map(|k| self.t0 + k as f64 * self.sample_time)
+            .collect();
+        let on_grid = intervals - whole as f64 <= 1e-9;
+        if let Some(last) = times.last_mut().filter(|_| on_grid) {
+            *last = self.t_end;
+        } else {
+            times.push(self.t_end);
+        }
+        (times, on_grid)
+    }
+}
+
+/// The result of [`simulate_sampled`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledRun {
+    /// One record per sample (and at `t_end`): its outputs are the plant's outputs followed by
+    /// the controller's signals.
+    pub trajectory: Trajectory,
+    /// The sample time (s).
+    pub sample_time: f64,
+    /// The controller's channels (plant input indices) and their limits.
+    pub channel_limits: Vec<(usize, Option<(f64, f64)>)>,
+    /// Right-hand-side evaluations of the plant.
+    pub rhs_evaluations: usize,
+}
+
+/// Simulates `plant` from `x0` closed by `controller`, sampled every `opts.sample_time`.
+///
+/// `exogenous` writes every input at `(t, x)`; the controller's channels are then overwritten
+/// by its held commands. `progress`, when given, is called with the time reached after every
+/// interval. The controller is [`reset`](Controller::reset) first. Fails on invalid options, an
+/// `x0` of the wrong length, a channel that is not an input of the plant, or a state,
+/// derivative, input or command that stops being finite.
+pub fn simulate_sampled<M: Model + ?Sized>(
+    plant: &M,
+    controller: &mut dyn Controller,
+    x0: &[f64],
+    exogenous: &InputFn<'_>,
+    opts: &SampledOptions,
+    mut progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SampledRun, SimError> {
+    opts.validate()?;
+    check_state_length(plant, x0)?;
+    let channels = controller.channels().to_vec();
+    if let Some(&bad) = channels.iter().find(|&&c| c >= plant.n_inputs()) {
+        return Err(SimError::InvalidOption {
+            option: "controller channel",
+            value: bad.to_string(),
+            reason: format!(
+                "model `{}` has {} inputs; a controller may drive only those",
+                plant.name(),
+                plant.n_inputs()
+            ),
+        });
+    }
+    let limits = controller.channel_limits();
+    controller.reset();
+
+    let mut trajectory = Trajectory::new(plant);
+    trajectory.output_names.extend(controller.signal_names());
+    let n_signals = trajectory.output_names.len() - plant.n_outputs();
+
+    let (times, last_is_sample) = opts.instants();
+    let mut x = x0.to_vec();
+    let mut held = vec![0.0; channels.len()];
+    let mut signals = vec![0.0; n_signals];
+    let mut u = vec![0.0; plant.n_inputs()];
+    let mut y = vec![0.0; plant.n_outputs()];
+    let mut record = vec![0.0; plant.n_outputs() + n_signals];
+    let mut stepper = IntervalStepper::new(opts.method);
+
+    for (k, &t) in times.iter().enumerate() {
+        let is_sample = k + 1 < times.len() || last_is_sample;
+        let inputs = |t: f64, x: &[f64], u: &mut [f64], held: &[f64]| {
+            exogenous(t, x, u);
+            for (&c, &h) in channels.iter().zip(held) {
+                u[c] = h;
+            }
+        };
+        if is_sample {
+            inputs(t, &x, &mut u, &held);
+            plant.outputs(t, &x, &u, &mut y);
+            let m = Measurement { t, x: &x, y: &y };
+            controller.sample(&m, opts.sample_time, &mut held, &mut signals);
+        }
+        inputs(t, &x, &mut u, &held);
+        check_inputs(plant, t, &u)?;
+        plant.outputs(t, &x, &u, &mut y);
+        record[..y.len()].copy_from_slice(&y);
+        record[y.len()..].copy_from_slice(&signals);
+        trajectory.push(t, &x, &u, &record);
+
+        if let Some(&t_next) = times.get(k + 1) {
+            let closed = |t: f64, x: &[f64], u: &mut [f64]| inputs(t, x, u, &held);
+            x = stepper.advance(plant, t, t_next, &x, &closed)?;
+            if let Some(p) = progress.as_deref_mut() {
+                p(t_next);
+            }
+        }
+    }
+    Ok(SampledRun {
+        trajectory,
+        sample_time: opts.sample_time,
+        channel_limits: channels.into_iter().zip(limits).collect(),
+        rhs_evaluations: stepper.evaluations,
+    })
+}
+
+/// Integrates one interval between samples, carrying Dormand–Prince's step size across.
+struct IntervalStepper {
+    method: Method,
+    next_step: Option<f64>,
+    evaluations: usize,
+}
+
+impl IntervalStepper {
+    fn new(method: Method) -> Self {
+        Self {
+            method,
+            next_step: None,
+            evaluations: 0,
+        }
+    }
+
+    /// The state at `b` from `x` at `a`, with the inputs `input`.
+    fn advance<M: Model + ?Sized>(
+        &mut self,
+        plant: &M,
+        a: f64,
+        b: f64,
+        x: &[f64],
+        input: &InputFn<'_>,
+    ) -> Result<Vec<f64>, SimError> {
+        match self.method {
+            Method::Rk4 { step } => {
+                let mut rk4 = Rk4::new(plant, a, x, input)?;
+                let m = ((b - a) / step - 1e-9).ceil().max(1.0) as usize;
+                for i in 1..m {
+                    rk4.step_to(a + (b - a) * (i as f64 / m as f64))?;
+                }
+                rk4.step_to(b)?;
+                self.evaluations += rk4.rhs_evaluations();
+                Ok(rk4.x().to_vec())
+            }
+            Method::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let mut dopts = Dopri5Options::new(rtol, atol)
+                    .with_max_step(max_step)
+                    .with_t_end(b);
+                if let Some(h) = self.next_step {
+                    dopts = dopts.with_initial_step(h.min(b - a));
+                }
+                let mut dp = Dopri5::new(plant, a, x, input, &dopts)?;
+                while !dp.is_finished() {
+                    let proposed = dp.next_step_size();
+                    dp.step()?;
+                    let (start, end) = dp.last_step();
+                    // A last step shortened to land on `b` says little about the next interval:
+                    // carry the step it was shortened from.
+                    let shortened = dp.is_finished() && end - start < proposed;
+                    self.next_step = Some(if shortened {
+                        proposed
+                    } else {
+                        dp.next_step_size()
+                    });
+                }
+                self.evaluations += dp.stats().rhs_evaluations;
+                Ok(dp.x().to_vec())
+            }
+            Method::Rosenbrock {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let mut ropts = RosenbrockOptions::new(rtol, atol)
+                    .with_max_step(max_step)
+                    .with_t_end(b);
+                if let Some(h) = self.next_step {
+                    ropts = ropts.with_initial_step(h.min(b - a));
+                }
+                let mut rb = Rosenbrock::new(plant, a, x, input, &ropts)?;
+                while !rb.is_finished() {
+                    let proposed = rb.next_step_size();
+                    rb.step()?;
+                    let (start, end) = rb.last_step();
+                    // As for Dormand–Prince: carry the step a shortened last step came from.
+                    let shortened = rb.is_finished() && end - start < proposed;
+                    self.next_step = Some(if shortened {
+                        proposed
+                    } else {
+                        rb.next_step_size()
+                    });
+                }
+                self.evaluations += rb.stats().rhs_evaluations;
+                Ok(rb.x().to_vec())
+            }
+        }
+    }
+}

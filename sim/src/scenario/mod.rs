@@ -1,0 +1,27 @@
+//! Scenarios: the JSON files that say what to run — model, plant (nonlinear, or linearized),
+//! span, sample time, integrator, parameters, initial state, input profiles, controller,
+//! summary and plots — and [`Prepared`], a scenario checked against its model and ready to run
+//! any number of times (with other plant parameters, for sweeps).
+//!
+//! * [`format`]: the serde types of the file ([`Scenario`] and its parts) and reading it;
+//! * [`preparation`]: name resolution against the model and building the plant's inputs,
+//!   operating point and run options ([`Prepared`], [`ScenarioRun`]);
+//! * `controllers` (private): building the controller a [`ControllerSpec`] describes;
+//! * [`error`]: [`ScenarioError`].
+//!
+//! The format is described, with examples, in `scenarios/README.md` at the repository's top.
+//! Every name (state, input, output, parameter) is checked against the model when the scenario
+//! is prepared, and an error names the field (`controller.pointing_law.torques[1]`) and lists
+//! what the model has.
+
+mod controllers;
+pub mod error;
+pub mod format;
+pub mod preparation;
+
+pub use error::ScenarioError;
+pub use format::{
+    ControllerSpec, IntegratorSpec, IntervalSpec, PidLoopSpec, PlantKind, PlantSpec, PlotSpec,
+    PointingLawSpec, ProfileSpec, Scenario, SummarySignalSpec, SummarySpec, ValueSpec,
+};
+pub use preparation::{Prepared, ScenarioRun};

@@ -1,0 +1,346 @@
+//! Preparing a scenario: its names resolved against the model ([`ModelNames`]), parameters,
+//! initial and operating states set, profiles and tables loaded, the controller built, the run
+//! options checked — a [`Prepared`] scenario, which runs any number of times ([`ScenarioRun`]),
+//! with other plant parameters for sweeps.
+
+use super::controllers::{ControllerProto, build_controller};
+use super::error::{ScenarioError, invalid};
+use super::format::{PlantKind, Scenario};
+use crate::control::SignalRef;
+use crate::plant_factory::PlantFactory;
+use crate::profile::Profile;
+use crate::sampled::{SampledOptions, SampledRun, simulate_sampled};
+use crate::summary::{RunSummary, SignalRequest, summarize};
+use gimbalgen_runtime::Model;
+use std::path::Path;
+
+/// A scenario checked against its model: names resolved, profiles and tables loaded, the
+/// controller built on the nominal parameters.
+pub struct Prepared<'f> {
+    scenario: Scenario,
+    factory: &'f dyn PlantFactory,
+    kind: PlantKind,
+    nominal: Vec<f64>,
+    x0: Vec<f64>,
+    operating_state: Vec<f64>,
+    operating_inputs: Vec<f64>,
+    scheduled: Vec<usize>,
+    inputs: Vec<Option<Profile>>,
+    controller: ControllerProto,
+    requests: Vec<SignalRequest>,
+    options: SampledOptions,
+    names: ModelNames,
+}
+
+/// The names of a model's states, inputs, outputs and parameters.
+#[derive(Debug, Clone)]
+pub(super) struct ModelNames {
+    pub(super) model: String,
+    pub(super) states: Vec<String>,
+    pub(super) inputs: Vec<String>,
+    pub(super) outputs: Vec<String>,
+    pub(super) params: Vec<String>,
+}
+
+impl ModelNames {
+    pub(super) fn of(model: &dyn Model, params: &[&str]) -> Self {
+        Self {
+            model: model.name().to_string(),
+            states: (0..model.n_states())
+                .map(|i| model.state_name(i).into())
+                .collect(),
+            inputs: (0..model.n_inputs())
+                .map(|i| model.input_name(i).into())
+                .collect(),
+            outputs: (0..model.n_outputs())
+                .map(|i| model.output_name(i).into())
+                .collect(),
+            params: params.iter().map(|p| p.to_string()).collect(),
+        }
+    }
+
+    fn find(
+        &self,
+        kind: &str,
+        list: &[String],
+        name: &str,
+        field: &str,
+    ) -> Result<usize, ScenarioError> {
+        list.iter().position(|n| n == name).ok_or_else(|| {
+            invalid(
+                field,
+                format!(
+                    "model `{}` has no {kind} `{name}`; its {kind}s are: {}",
+                    self.model,
+                    list.join(", ")
+                ),
+            )
+        })
+    }
+
+    pub(super) fn state(&self, name: &str, field: &str) -> Result<usize, ScenarioError> {
+        self.find("state", &self.states, name, field)
+    }
+
+    pub(super) fn input(&self, name: &str, field: &str) -> Result<usize, ScenarioError> {
+        self.find("input", &self.inputs, name, field)
+    }
+
+    pub(super) fn param(&self, name: &str, field: &str) -> Result<usize, ScenarioError> {
+        self.find("parameter", &self.params, name, field)
+    }
+
+    /// An output, or else a state, named `name`.
+    pub(super) fn signal(&self, name: &str, field: &str) -> Result<SignalRef, ScenarioError> {
+        if let Some(i) = self.outputs.iter().position(|n| n == name) {
+            return Ok(SignalRef::Output(i));
+        }
+        if let Some(i) = self.states.iter().position(|n| n == name) {
+            return Ok(SignalRef::State(i));
+        }
+        Err(invalid(
+            field,
+            format!(
+                "model `{}` has no output or state `{name}`; its outputs are: {}; its states \
+                 are: {}",
+                self.model,
+                self.outputs.join(", "),
+                self.states.join(", ")
+            ),
+        ))
+    }
+}
+
+/// One run of a prepared scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioRun {
+    /// The sampled run (trajectory, evaluations).
+    pub run: SampledRun,
+    /// Its summary.
+    pub summary: RunSummary,
+}
+
+impl<'f> Prepared<'f> {
+    /// Checks `scenario` against the model of `factory`; tables are read relative to `base`
+    /// (the scenario file's folder). `kind` overrides the scenario's plant kind.
+    pub fn new(
+        scenario: &Scenario,
+        base: &Path,
+        factory: &'f dyn PlantFactory,
+        kind: Option<PlantKind>,
+    ) -> Result<Self, ScenarioError> {
+        if scenario.model != factory.model_name() {
+            return Err(invalid(
+                "model",
+                format!(
+                    "the scenario is for `{}` but the plant given is `{}`",
+                    scenario.model,
+                    factory.model_name()
+                ),
+            ));
+        }
+        let param_names = factory.param_names();
+        let mut nominal = factory.default_params();
+        let probe = factory.nonlinear(&nominal)?;
+        let names = ModelNames::of(probe.as_ref(), param_names);
+        for (name, &value) in &scenario.parameters {
+            let field = format!("parameters.{name}");
+            let i = names.param(name, &field)?;
+            if !value.is_finite() {
+                return Err(invalid(field, "must be a finite number"));
+            }
+            nominal[i] = value;
+        }
+        let model = factory.nonlinear(&nominal)?;
+        let mut x0 = model.initial_state();
+        for (name, &value) in &scenario.initial_state {
+            x0[names.state(name, &format!("initial_state.{name}"))?] = value;
+        }
+        let plant = &scenario.plant;
+        let mut operating_state = model.initial_state();
+        for (name, &value) in &plant.state {
+            operating_state[names.state(name, &format!("plant.state.{name}"))?] = value;
+        }
+        let mut operating_inputs = vec![0.0; model.n_inputs()];
+        for (name, &value) in &plant.inputs {
+            operating_inputs[names.input(name, &format!("plant.inputs.{name}"))?] = value;
+        }
+        let scheduled = plant
+            .scheduled_inputs
+            .iter()
+            .enumerate()
+            .map(|(k, name)| names.input(name, &format!("plant.scheduled_inputs[{k}]")))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut inputs = vec![None; model.n_inputs()];
+        for (name, spec) in &scenario.inputs {
+            let field = format!("inputs.{name}");
+            let i = names.input(name, &field)?;
+            inputs[i] = Some(spec.resolve(base, &field)?);
+        }
+        let controller = match &scenario.controller {
+            None => ControllerProto::None,
+            Some(spec) => build_controller(spec, &names, &nominal, base)?,
+        };
+        let channels = controller.instance().channels().to_vec();
+        if let Some(&c) = channels.iter().find(|&&c| inputs[c].is_some()) {
+            return Err(invalid(
+                format!("inputs.{}", names.inputs[c]),
+                "the controller drives this input; remove its profile",
+            ));
+        }
+        let requests = if scenario.summary.signals.is_empty() {
+            names
+                .outputs
+                .iter()
+                .map(|n| SignalRequest {
+                    name: n.clone(),
+                    target: None,
+                })
+                .collect()
+        } else {
+            scenario
+                .summary
+                .signals
+                .iter()
+                .map(|s| SignalRequest {
+                    name: s.signal.clone(),
+                    target: s.target,
+                })
+                .collect()
+        };
+        let band = scenario.summary.band;
+        if !(band > 0.0 && band < 1.0) {
+            return Err(invalid(
+                "summary.band",
+                "must be a fraction between 0 and 1, e.g. 0.02",
+            ));
+        }
+        let options = SampledOptions {
+            t0: scenario.t0,
+            t_end: scenario.t0 + scenario.duration,
+            sample_time: scenario.sample_time,
+            method: scenario.integrator.method(),
+        };
+        options
+            .validate()
+            .map_err(|e| invalid("duration / sample_time / integrator", e.to_string()))?;
+        Ok(Self {
+            scenario: scenario.clone(),
+            factory,
+            kind: kind.unwrap_or(plant.kind),
+            nominal,
+            x0,
+            operating_state,
+            operating_inputs,
+            scheduled,
+            inputs,
+            controller,
+            requests,
+            options,
+            names,
+        })
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The plant kind it runs.
+    pub fn kind(&self) -> PlantKind {
+        self.kind
+    }
+
+    /// The nominal parameter values (defaults with the scenario's changes).
+    pub fn nominal_params(&self) -> &[f64] {
+        &self.nominal
+    }
+
+    /// The model's parameter names.
+    pub fn param_names(&self) -> &[String] {
+        &self.names.params
+    }
+
+    /// The index of parameter `name`; `field` names where it was asked for in errors.
+    pub fn param_index(&self, name: &str, field: &str) -> Result<usize, ScenarioError> {
+        self.names.param(name, field)
+    }
+
+    /// The simulated span and sample time.
+    pub fn options(&self) -> &SampledOptions {
+        &self.options
+    }
+
+    /// The names of the numbers [`RunSummary::metrics`] gives for every run, in order.
+    pub fn metric_names(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for r in &self.requests {
+            for m in [
+                "peak",
+                "peak_time",
+                "overshoot_pct",
+                "settling_time",
+                "final",
+            ] {
+                out.push(format!("{}.{m}", r.name));
+            }
+        }
+        let controller = self.controller.instance();
+        for (c, limit) in controller
+            .channels()
+            .iter()
+            .zip(controller.channel_limits())
+        {
+            if limit.is_some() {
+                out.push(format!("{}.time_at_limit", self.names.inputs[*c]));
+            }
+        }
+        out
+    }
+
+    /// Runs the scenario on the plant with parameters `plant_params` (the nominal ones when
+    /// `None`); the controller always uses the nominal ones. `progress` gets the time reached.
+    pub fn run(
+        &self,
+        plant_params: Option<&[f64]>,
+        progress: Option<&mut dyn FnMut(f64)>,
+    ) -> Result<ScenarioRun, ScenarioError> {
+        let params = plant_params.unwrap_or(&self.nominal);
+        let plant: Box<dyn Model + Send + Sync> = match self.kind {
+            PlantKind::Nonlinear => self.factory.nonlinear(params)?,
+            PlantKind::Linear => Box::new(self.factory.linear(
+                params,
+                &self.operating_state,
+                &self.operating_inputs,
+                &self.scheduled,
+            )?),
+        };
+        let profiles = &self.inputs;
+        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
+            for (ui, p) in u.iter_mut().zip(profiles) {
+                *ui = p.as_ref().map_or(0.0, |p| p.value(t));
+            }
+        };
+        let mut controller = self.controller.instance();
+        let run = simulate_sampled(
+            plant.as_ref(),
+            controller.as_mut(),
+            &self.x0,
+            &exogenous,
+            &self.options,
+            progress,
+        )?;
+        let limits: Vec<(usize, (f64, f64))> = run
+            .channel_limits
+            .iter()
+            .filter_map(|&(c, l)| l.map(|l| (c, l)))
+            .collect();
+        let summary = summarize(
+            &run.trajectory,
+            &self.requests,
+            self.scenario.summary.band,
+            &limits,
+        )?;
+        Ok(ScenarioRun { run, summary })
+    }
+}

@@ -1,0 +1,296 @@
+//! [`RunSummary`]: the numbers a control engineer reads off a step or disturbance response —
+//! per signal its peak, overshoot, settling time and final value, and per limited command the
+//! time spent at its limit — and [`compare`], the largest difference between two runs.
+//!
+//! Definitions, for a signal `v` sampled at `t_j` with initial value `v₀` and target `r`
+//! (the command, or the final value when none is given), step `s = r − v₀`:
+//! * peak: the sample of largest `|v|`, and its time;
+//! * overshoot: `max_j (v_j − r)·sign(s) / |s|` in percent, at least 0;
+//! * settling time: the first `t_j` after which every sample stays within `band·|s|` of `r`
+//!   (`None` when the last sample is outside);
+//! * a signal without a target whose final value is within `band` of its largest excursion
+//!   from where it started (a rate that returns to zero, a disturbance response) is a
+//!   *transient*: its overshoot is NaN and it has settled once it stays within `band` of its
+//!   largest departure from its final value;
+//! * time at limit: the total time a zero-order-held command sits at a bound of its limit
+//!   (each record holds until the next).
+
+use gimbalgen_runtime::Trajectory;
+use std::fmt;
+
+/// What to summarize about one signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalRequest {
+    /// The signal (a state, input or output of the trajectory).
+    pub name: String,
+    /// The value it should reach; `None` takes its final value.
+    pub target: Option<f64>,
+}
+
+/// The step-response numbers of one signal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalSummary {
+    /// The signal.
+    pub name: String,
+    /// The first value.
+    pub initial: f64,
+    /// The last value.
+    pub final_value: f64,
+    /// The target the overshoot and settling time refer to.
+    pub target: f64,
+    /// The value of largest magnitude.
+    pub peak: f64,
+    /// When it occurs (s).
+    pub peak_time: f64,
+    /// Overshoot beyond the target, percent of the step (NaN for a transient).
+    pub overshoot_percent: f64,
+    /// When the signal enters the band for good (s), if it does.
+    pub settling_time: Option<f64>,
+}
+
+/// Time one limited command spent at its limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimitSummary {
+    /// The input.
+    pub name: String,
+    /// Its bounds.
+    pub bounds: (f64, f64),
+    /// Total time at a bound (s).
+    pub time_at_limit: f64,
+}
+
+/// The summary of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSummary {
+    /// The settling band, as a fraction of each step.
+    pub band: f64,
+    /// Per requested signal.
+    pub signals: Vec<SignalSummary>,
+    /// Per limited command.
+    pub limits: Vec<LimitSummary>,
+}
+
+/// Why a summary could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SummaryError {
+    /// A requested signal is not in the trajectory.
+    #[error("cannot summarize `{name}`: no such signal; available: {available}")]
+    UnknownSignal {
+        /// The name asked for.
+        name: String,
+        /// The trajectory's signals.
+        available: String,
+    },
+    /// The trajectory has no samples.
+    #[error("cannot summarize an empty trajectory")]
+    Empty,
+}
+
+/// Summarizes `traj`: the signals `requests` with settling band `band` (e.g. 0.02), and the
+/// time each input in `limits` (`(input index, (lower, upper))`) spends at a bound.
+pub fn summarize(
+    traj: &Trajectory,
+    requests: &[SignalRequest],
+    band: f64,
+    limits: &[(usize, (f64, f64))],
+) -> Result<RunSummary, SummaryError> {
+    if traj.is_empty() {
+        return Err(SummaryError::Empty);
+    }
+    let signals = requests
+        .iter()
+        .map(|r| {
+            let values = traj
+                .column(&r.name)
+                .ok_or_else(|| SummaryError::UnknownSignal {
+                    name: r.name.clone(),
+                    available: traj.signal_names().collect::<Vec<_>>().join(", "),
+                })?;
+            Ok(signal_summary(&r.name, &traj.t, &values, r.target, band))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let limits = limits
+        .iter()
+        .filter(|(i, _)| *i < traj.input_names.len())
+        .map(|&(i, bounds)| {
+            let time_at_limit = traj
+                .t
+                .windows(2)
+                .zip(&traj.u)
+                .filter(|(_, u)| {
+                    let v = u[i];
+                    v <= bounds.0 || v >= bounds.1
+                })
+                .map(|(w, _)| w[1] - w[0])
+                .fold(0.0, |sum, dt| sum + dt);
+            LimitSummary {
+                name: traj.input_names[i].clone(),
+                bounds,
+                time_at_limit,
+            }
+        })
+        .collect();
+    Ok(RunSummary {
+        band,
+        signals,
+        limits,
+    })
+}
+
+fn signal_summary(
+    name: &str,
+    t: &[f64],
+    v: &[f64],
+    target: Option<f64>,
+    band: f64,
+) -> SignalSummary {
+    let initial = v[0];
+    let final_value = v[v.len() - 1];
+    let (peak_index, peak) = v
+        .iter()
+        .copied()
+        .enumerate()
+        .fold((0, v[0]), |best, (j, x)| {
+            if x.abs() > best.1.abs() { (j, x) } else { best }
+        });
+    let excursion = v.iter().fold(0.0f64, |s, x| s.max((x - initial).abs()));
+    let step = target.unwrap_or(final_value) - initial;
+    let is_step = target.is_some() || step.abs() >= band * excursion;
+    let (target, overshoot_percent, tolerance) = if is_step && step != 0.0 && step.is_finite() {
+        let target = initial + step;
+        let beyond = v
+            .iter()
+            .map(|x| (x - target) * step.signum())
+            .fold(0.0f64, f64::max);
+        (target, 100.0 * beyond / step.abs(), band * step.abs())
+    } else {
+        // A transient that returns (near) to where it started: no step to overshoot; it has
+        // settled once it stays within the band of its largest departure from its final value.
+        let departure = v.iter().fold(0.0f64, |s, x| s.max((x - final_value).abs()));
+        (final_value, f64::NAN, band * departure)
+    };
+    let settled_from = v
+        .iter()
+        .rposition(|x| (x - target).abs() > tolerance)
+        .map_or(Some(0), |j| (j + 1 < v.len()).then_some(j + 1));
+    SignalSummary {
+        name: name.to_string(),
+        initial,
+        final_value,
+        target,
+        peak,
+        peak_time: t[peak_index],
+        overshoot_percent,
+        settling_time: settled_from.map(|j| t[j]),
+    }
+}
+
+impl RunSummary {
+    /// The summary as named numbers, in a fixed order (for one row of a sweep): per signal
+    /// `<name>.peak`, `.peak_time`, `.overshoot_pct`, `.settling_time` (NaN when not settled),
+    /// `.final`, then per limit `<input>.time_at_limit`.
+    pub fn metrics(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for s in &self.signals {
+            out.push((format!("{}.peak", s.name), s.peak));
+            out.push((format!("{}.peak_time", s.name), s.peak_time));
+            out.push((format!("{}.overshoot_pct", s.name), s.overshoot_percent));
+            out.push((
+                format!("{}.settling_time", s.name),
+                s.settling_time.unwrap_or(f64::NAN),
+            ));
+            out.push((format!("{}.final", s.name), s.final_value));
+        }
+        for l in &self.limits {
+            out.push((format!("{}.time_at_limit", l.name), l.time_at_limit));
+        }
+        out
+    }
+}
+
+impl fmt::Display for RunSummary {
+    /// A table: one line per signal, then one per limited command.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "{:<16} {:>13} {:>9} {:>11} {:>13} {:>13}",
+            "signal",
+            "peak",
+            "at [s]",
+            "overshoot",
+            format!("settle {}%", self.band * 100.0),
+            "final"
+        )?;
+        for s in &self.signals {
+            let overshoot = if s.overshoot_percent.is_nan() {
+                "-".to_string()
+            } else {
+                format!("{:.2}%", s.overshoot_percent)
+            };
+            let settle = s
+                .settling_time
+                .map_or("not settled".to_string(), |t| format!("{t:.3} s"));
+            writeln!(
+                f,
+                "{:<16} {:>13.6e} {:>9.3} {:>11} {:>13} {:>13.6e}",
+                s.name, s.peak, s.peak_time, overshoot, settle, s.final_value
+            )?;
+        }
+        for l in &self.limits {
+            writeln!(
+                f,
+                "{:<16} at its limit [{}, {}] for {:.3} s",
+                l.name, l.bounds.0, l.bounds.1, l.time_at_limit
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// How far one signal of two runs is apart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Difference {
+    /// The signal.
+    pub name: String,
+    /// `max_j |a_j − b_j|` over the common samples.
+    pub max_abs: f64,
+    /// `max_abs / max_j |b_j|` (the reference run's peak magnitude).
+    pub relative: f64,
+}
+
+/// The largest difference of each signal in `names` between `a` and the reference `b`, over
+/// the samples they share by index (runs of the same scenario have the same sample times).
+pub fn compare(
+    a: &Trajectory,
+    b: &Trajectory,
+    names: &[&str],
+) -> Result<Vec<Difference>, SummaryError> {
+    names
+        .iter()
+        .map(|&name| {
+            let column = |traj: &Trajectory| {
+                traj.column(name)
+                    .ok_or_else(|| SummaryError::UnknownSignal {
+                        name: name.to_string(),
+                        available: traj.signal_names().collect::<Vec<_>>().join(", "),
+                    })
+            };
+            let (va, vb) = (column(a)?, column(b)?);
+            let max_abs = va
+                .iter()
+                .zip(&vb)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            let scale = vb.iter().fold(0.0f64, |s, y| s.max(y.abs()));
+            Ok(Difference {
+                name: name.to_string(),
+                max_abs,
+                relative: if scale > 0.0 {
+                    max_abs / scale
+                } else {
+                    max_abs
+                },
+            })
+        })
+        .collect()
+}
