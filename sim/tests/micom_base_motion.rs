@@ -147,3 +147,11 @@ fn digital_loops_at_2_khz_hold_the_line_of_sight_as_the_analog_loops_do() {
         );
     }
 }
+
+#[test]
+fn a_model_without_the_studys_inputs_is_an_error_naming_the_missing_one() {
+    let model = gimbalgen_test_support::models::Forced { a: 1.0 };
+    let err = BaseMotion::of(&model).unwrap_err().to_string();
+    assert!(err.contains("`phi_E`"), "{err}");
+    assert!(err.contains("force"), "{err}");
+}

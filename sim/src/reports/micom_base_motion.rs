@@ -9,10 +9,8 @@
 //! reflected line of sight, `φ_E + 2 θ_M`, is as steady as the platform (`φ_E + θ_P`) plus twice
 //! the drive's stretch `θ_M − θ_P/2`.
 //!
-//! The study looks its inputs (`phi_E`, `phi_E_dot`, `phi_E_ddot`, `T_mP`, `T_mG`) and gyro
-//! states (`beta_1`, `beta_2` and their rates) up by name in any [`Model`] ([`BaseMotion::of`]),
-//! so it runs on the shipped `micom_mirror` (or a variant of it) without this crate depending
-//! on the generated models; a model without them is refused with the name it lacks.
+//! The study finds its inputs and states by name in any [`Model`] ([`BaseMotion::of`]), so this
+//! crate does not depend on the generated models; a model without them is an error naming it.
 //!
 //! ```
 //! use gimbalgen_models::micom_mirror as mm;
@@ -56,36 +54,19 @@ pub fn base_elevation(t: f64) -> [f64; 3] {
     [AMPLITUDE * s, AMPLITUDE * w * c, -AMPLITUDE * w * w * s]
 }
 
-/// The base-elevation inputs the study drives, in the order of [`base_elevation`].
-const ELEVATION_INPUTS: [&str; 3] = ["phi_E", "phi_E_dot", "phi_E_ddot"];
-/// The loops: motor input, gyro state (its rate is `<gyro>_dot`) and gains.
-const LOOPS: [(&str, &str, (f64, f64)); 2] = [
-    ("T_mP", "beta_2", PLATFORM_GAINS),
-    ("T_mG", "beta_1", GIMBAL_GAINS),
-];
-
-/// The study's inputs and loops located in a model: where the base elevation enters, and the
-/// loops' gain matrix.
-#[derive(Debug, Clone, PartialEq)]
+/// The study's base-elevation inputs (`phi_E`, `phi_E_dot`, `phi_E_ddot`) in one model.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BaseMotion {
-    /// Input positions of `φ_E`, `φ̇_E`, `φ̈_E`.
     elevation: [usize; 3],
-    /// `K` of `u = u₀(t) + K x`, `n_inputs × n_states`, row-major.
-    gain: Vec<f64>,
 }
 
 impl BaseMotion {
-    /// Looks the study's inputs and states up in `model` by name; fails with
-    /// [`SimError::InvalidOption`] (option `model`) naming the first one it lacks.
+    /// Looks the inputs up in `model` once (the feedforward runs at every right-hand side);
+    /// fails with [`SimError::InvalidOption`] naming the first it lacks.
     pub fn of<M: Model + ?Sized>(model: &M) -> Result<Self, SimError> {
-        let elevation = [
-            input(model, ELEVATION_INPUTS[0])?,
-            input(model, ELEVATION_INPUTS[1])?,
-            input(model, ELEVATION_INPUTS[2])?,
-        ];
+        let [e, e_dot, e_ddot] = ["phi_E", "phi_E_dot", "phi_E_ddot"].map(|n| input(model, n));
         Ok(Self {
-            elevation,
-            gain: gain(model)?,
+            elevation: [e?, e_dot?, e_ddot?],
         })
     }
 
@@ -98,28 +79,26 @@ impl BaseMotion {
         }
     }
 
-    /// The loops as the gain matrix of `u = u₀(t) + K x` (`n_inputs × n_states`, row-major):
-    /// `T_mP = −k_p β2 − k_d β̇2`, `T_mG = −k_p β1 − k_d β̇1`.
-    pub fn gain(&self) -> &[f64] {
-        &self.gain
-    }
-
-    /// `model` with both loops closed around the feedforward `feedforward` (normally
-    /// `|t, u| self.feedforward(t, u)`): an input-free model whose Jacobian is the loop's.
+    /// The model with both loops closed around `feedforward` (`|t, u| self.feedforward(t, u)`):
+    /// an input-free model whose Jacobian is the loop's.
     pub fn closed_loop<'a, M: Model>(
         &self,
         model: &'a M,
         feedforward: &'a Feedforward<'a>,
     ) -> Result<StateFeedback<'a, M>, SimError> {
-        StateFeedback::new(model, feedforward, self.gain.clone())
+        StateFeedback::new(model, feedforward, gain(model)?)
     }
 }
 
-/// The loops' gain matrix on `model` (see [`BaseMotion::gain`]).
-fn gain<M: Model + ?Sized>(model: &M) -> Result<Vec<f64>, SimError> {
+/// The loops as the gain matrix of `u = u₀(t) + K x` (`n_inputs × n_states`, row-major):
+/// `T_mP = −k_p β2 − k_d β̇2`, `T_mG = −k_p β1 − k_d β̇1`.
+pub fn gain<M: Model + ?Sized>(model: &M) -> Result<Vec<f64>, SimError> {
     let n = model.n_states();
     let mut k = vec![0.0; model.n_inputs() * n];
-    for (motor, gyro, (kp, kd)) in LOOPS {
+    for (motor, gyro, (kp, kd)) in [
+        ("T_mP", "beta_2", PLATFORM_GAINS),
+        ("T_mG", "beta_1", GIMBAL_GAINS),
+    ] {
         let row = input(model, motor)? * n;
         k[row + state(model, gyro)?] = -kp;
         k[row + state(model, &format!("{gyro}_dot"))?] = -kd;
@@ -174,35 +153,33 @@ pub fn integrate_rodas<M: Model>(
     Ok((rb.x().to_vec(), rb.stats()))
 }
 
-/// Index of the state `name` of `model`, or an error naming it and the study.
+/// Index of a state by name (the names used here are `micom_mirror`'s).
 fn state<M: Model + ?Sized>(model: &M, name: &str) -> Result<usize, SimError> {
     let names: Vec<&str> = (0..model.n_states()).map(|i| model.state_name(i)).collect();
-    find(model, "state", name, &names)
+    index(model, "state", &names, name)
 }
 
-/// Index of the input `name` of `model`, or an error naming it and the study.
+/// Index of an input by name.
 fn input<M: Model + ?Sized>(model: &M, name: &str) -> Result<usize, SimError> {
     let names: Vec<&str> = (0..model.n_inputs()).map(|i| model.input_name(i)).collect();
-    find(model, "input", name, &names)
+    index(model, "input", &names, name)
 }
 
-/// The position of `name` in `names` (the model's states or inputs, as `kind` says).
-fn find<M: Model + ?Sized>(
+/// The position of `name` among `names`, the model's states or inputs (`kind`).
+fn index<M: Model + ?Sized>(
     model: &M,
     kind: &str,
-    name: &str,
     names: &[&str],
+    name: &str,
 ) -> Result<usize, SimError> {
-    names
-        .iter()
-        .position(|n| *n == name)
-        .ok_or_else(|| SimError::InvalidOption {
-            option: "model",
-            value: model.name().to_string(),
-            reason: format!(
-                "the MICOM base-motion study needs the {kind} `{name}` (of `micom_mirror`), \
-                 which this model does not have; its {kind}s are: {}",
-                names.join(", ")
-            ),
-        })
+    let missing = || SimError::InvalidOption {
+        option: "model",
+        value: model.name().to_string(),
+        reason: format!(
+            "the MICOM base-motion study needs the {kind} `{name}` (of `micom_mirror`); this \
+             model's {kind}s are: {}",
+            names.join(", ")
+        ),
+    };
+    names.iter().position(|n| *n == name).ok_or_else(missing)
 }
