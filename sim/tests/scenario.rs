@@ -261,3 +261,33 @@ fn a_grid_runs_every_combination_in_name_order() {
     let bad: SweepSpec = serde_json::from_str(r#"{ "scenario": "x.json" }"#).unwrap();
     assert!(bad.plan(&prepared).is_err());
 }
+
+#[test]
+fn the_pointing_law_names_no_model_itself_a_missing_name_is_an_error_naming_the_field() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/balloon_step.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    Scenario::from_json(&text, &path).unwrap();
+    for field in [
+        "inertia",
+        "coarse_elevation",
+        "pointing_angles",
+        "body_rates",
+        "gimbal_angles",
+        "torques",
+    ] {
+        let key = format!("\"{field}\":");
+        let without: String = text
+            .lines()
+            .filter(|line| !line.trim_start().starts_with(&key))
+            .collect::<Vec<_>>()
+            .join("\n");
+        assert_ne!(without.lines().count(), text.lines().count(), "{field}");
+        let e = Scenario::from_json(&without, &path)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&format!("missing field `{field}`")) && e.contains("balloon_step.json:"),
+            "{e}"
+        );
+    }
+}

@@ -3,11 +3,11 @@
 //! summary and plots — and [`Prepared`], a scenario checked against its model and ready to run
 //! any number of times (with other plant parameters, for sweeps).
 //!
-//! * [`format`]: the serde types of the file ([`Scenario`] and its parts) and reading it;
+//! * [`format`](mod@format): the serde types of the file ([`Scenario`] and its parts) and reading it;
 //! * [`preparation`]: name resolution against the model and building the plant's inputs,
 //!   operating point and run options ([`Prepared`], [`ScenarioRun`]);
 //! * `controllers` (private): building the controller a [`ControllerSpec`] describes;
-//! * [`error`]: [`ScenarioError`].
+//! * [`error`]: why a scenario could not be read, prepared or run ([`ScenarioError`]).
 //!
 //! The format is described, with examples, in `scenarios/README.md` at the repository's top.
 //! Every name (state, input, output, parameter) is checked against the model when the scenario

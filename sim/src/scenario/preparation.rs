@@ -1,4 +1,4 @@
-//! Preparing a scenario: its names resolved against the model ([`ModelNames`]), parameters,
+//! Preparing a scenario: its names resolved against the model (`ModelNames`), parameters,
 //! initial and operating states set, profiles and tables loaded, the controller built, the run
 //! options checked — a [`Prepared`] scenario, which runs any number of times ([`ScenarioRun`]),
 //! with other plant parameters for sweeps.
