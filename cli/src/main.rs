@@ -8,7 +8,7 @@
 //! parameter sweeps. Run `gimbalgen --help` for the options.
 //!
 //! It is the one crate that depends on everything: the spec, the code generator and its
-//! evaluator, the compiled models and the runtime.
+//! evaluator, the compiled models, the runtime and the study crate (gimbalgen-sim).
 #![warn(missing_docs)]
 // The options' doc comments are clap's `--help` text, where `out/<model>.csv` reads as meant.
 #![allow(rustdoc::invalid_html_tags)]

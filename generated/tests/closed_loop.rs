@@ -1,6 +1,6 @@
-//! The runtime's closed-loop balloon scenarios (`scenarios/`) against the report's own
+//! The closed-loop balloon scenarios (`scenarios/`) against the report's own
 //! program: the Appendix D listing ported to Rust (`fixtures/appendix_d.rs`), on the listing's
-//! `A`, `B`; the runtime runs the scenario on the *generated* linearization
+//! `A`, `B`; gimbalgen-sim runs the scenario on the *generated* linearization
 //! (`balloon_pointing::jacobians` at rest, `a_B1` scheduled into `A`), so agreement checks the
 //! generated model, the sampled loop and the pointing law together. Then the nonlinear plant,
 //! the disturbance scenario, anti-windup and a small Monte Carlo sweep.
