@@ -1,15 +1,15 @@
 //! Runs gimbalgen models.
 //!
-//! * [`Model`]: what a generated (or evaluated) model offers — sizes, names, the right-hand
-//!   side `xdot = f(t, x, u)`, outputs and energy.
+//! * [`Model`] ([`model`]): what a generated (or evaluated) model offers — sizes, names, the
+//!   right-hand side `xdot = f(t, x, u)`, outputs and energy.
 //! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], adaptive Dormand–Prince 5(4)
 //!   [`Dopri5`] with Hairer's error control and order-4 dense output, and for stiff models the
 //!   Rosenbrock method RODAS ([`Rosenbrock`], order 4(3), L-stable) with the model's exact
 //!   Jacobian and order-3 dense output. All are steppers a caller can drive one step at a time.
-//! * [`simulate()`]: a whole run from an initial state and an input function `u(t, x)` (which may
-//!   be a feedback law) into a [`Trajectory`], sampled every step or on a uniform time grid. A
-//!   state, derivative or input that stops being finite stops the run with
-//!   [`SimError::NonFinite`], naming it and the time.
+//! * [`simulate()`] ([`simulate`](mod@simulate)): a whole run from an initial state and an input
+//!   function `u(t, x)` (which may be a feedback law) into a [`Trajectory`] ([`trajectory`]),
+//!   sampled every step or on a uniform time grid. A state, derivative or input that stops
+//!   being finite stops the run with [`SimError::NonFinite`], naming it and the time.
 //! * Model adapters ([`adapters`]): a model's linearization as a [`LinearPlant`] (with inputs
 //!   that enter `A`, as the balloon report's vertical balloon acceleration) and a continuous
 //!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
