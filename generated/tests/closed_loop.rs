@@ -1,6 +1,6 @@
-//! The runtime's closed-loop balloon scenarios (`scenarios/`) against the report's own
+//! The closed-loop balloon scenarios (`scenarios/`) against the report's own
 //! program: the Appendix D listing ported to Rust (`fixtures/appendix_d.rs`), on the listing's
-//! `A`, `B`; the runtime runs the scenario on the *generated* linearization
+//! `A`, `B`; gimbalgen-sim runs the scenario on the *generated* linearization
 //! (`balloon_pointing::jacobians` at rest, `a_B1` scheduled into `A`), so agreement checks the
 //! generated model, the sampled loop and the pointing law together. Then the nonlinear plant,
 //! the disturbance scenario, anti-windup and a small Monte Carlo sweep.
@@ -14,14 +14,15 @@ mod fixtures;
 
 use appendix_d::{Namelist, Program, Record};
 use fixtures::balloon_report::{ReportParams, report_state_space};
-use gimbalgen_runtime::control::PointingGains;
-use gimbalgen_runtime::plant_factory::{GeneratedPlants, PlantFactory};
-use gimbalgen_runtime::scenario::{
+use gimbalgen_runtime::Trajectory;
+use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
+use gimbalgen_sim::reports::balloon_pointing_law::PointingGains;
+use gimbalgen_sim::scenario::{
     ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
 };
-use gimbalgen_runtime::summary::compare;
-use gimbalgen_runtime::sweep::{Shard, SweepSpec, run_sweep};
-use gimbalgen_runtime::{PlotOptions, Trajectory, save_plot};
+use gimbalgen_sim::summary::compare;
+use gimbalgen_sim::sweep::{Shard, SweepSpec, run_sweep};
+use gimbalgen_sim::{PlotOptions, save_plot};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

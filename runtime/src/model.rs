@@ -56,7 +56,7 @@ pub trait Model {
     ///
     /// With [`jacobian`](Self::jacobian) it gives the exact Jacobian `A + B K` of a continuous
     /// state feedback `u = u₀(t) + K x` closed around the model
-    /// ([`StateFeedback`](crate::control::StateFeedback)), which stiff integrators need.
+    /// ([`StateFeedback`](crate::StateFeedback)), which stiff integrators need.
     fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
         let _ = (t, x, u, b);
         false

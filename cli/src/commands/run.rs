@@ -10,10 +10,11 @@
 
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use gimbalgen_runtime::plant_factory::{GeneratedPlants, PlantFactory};
-use gimbalgen_runtime::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
-use gimbalgen_runtime::summary::compare;
-use gimbalgen_runtime::{PlotOptions, Trajectory, save_csv, save_plot};
+use gimbalgen_runtime::Trajectory;
+use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
+use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
+use gimbalgen_sim::summary::compare;
+use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

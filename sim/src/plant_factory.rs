@@ -1,0 +1,101 @@
+//! [`PlantFactory`]: how a scenario gets its plant — the nonlinear model or its linearization —
+//! for any parameter values, and [`GeneratedPlants`], which implements it for any generated
+//! model from its registry entry (its [`ModelFamily`]).
+//!
+//! This crate does not depend on the generated models; a crate that has both (the CLI, tests,
+//! benches) names a family and gets its factory:
+//!
+//! ```ignore
+//! let factory = GeneratedPlants(&gimbalgen_models::balloon_pointing::Family);
+//! ```
+
+use gimbalgen_runtime::{LinearPlant, LinearPlantError, Model, ModelFamily};
+
+/// Builds a model's plants for given parameter values (in the model's parameter order).
+pub trait PlantFactory: Sync {
+    /// The model's name.
+    fn model_name(&self) -> &str;
+    /// The parameter names, in order.
+    fn param_names(&self) -> &[&str];
+    /// The default parameter values.
+    fn default_params(&self) -> Vec<f64>;
+    /// The nonlinear model with `params` bound.
+    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError>;
+    /// Its linearization at `(x0, u0)` with the inputs `scheduled` entering `A`
+    /// (see [`LinearPlant`]).
+    fn linear(
+        &self,
+        params: &[f64],
+        x0: &[f64],
+        u0: &[f64],
+        scheduled: &[usize],
+    ) -> Result<LinearPlant, LinearPlantError>;
+}
+
+/// Fails with [`LinearPlantError::Size`] unless there is one value per parameter.
+pub fn check_param_count(params: &[f64], expected: usize) -> Result<(), LinearPlantError> {
+    if params.len() == expected {
+        Ok(())
+    } else {
+        Err(LinearPlantError::Size {
+            what: "parameters",
+            expected,
+            got: params.len(),
+        })
+    }
+}
+
+/// The plants of a generated model: its registry [`ModelFamily`] (`gimbalgen_models::MODELS`,
+/// or a module's `Family`) as a [`PlantFactory`], its linearization built from the model's own
+/// exact Jacobians ([`Model::jacobians`], [`Model::output_jacobians`]).
+#[derive(Clone, Copy)]
+pub struct GeneratedPlants(pub &'static dyn ModelFamily);
+
+impl GeneratedPlants {
+    fn model(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+        self.0
+            .instantiate(params)
+            .map_err(|e| LinearPlantError::Size {
+                what: "parameters",
+                expected: e.expected,
+                got: e.got,
+            })
+    }
+}
+
+impl PlantFactory for GeneratedPlants {
+    fn model_name(&self) -> &str {
+        self.0.name()
+    }
+    fn param_names(&self) -> &[&str] {
+        self.0.param_names()
+    }
+    fn default_params(&self) -> Vec<f64> {
+        self.0.default_params()
+    }
+    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+        self.model(params)
+    }
+    fn linear(
+        &self,
+        params: &[f64],
+        x0: &[f64],
+        u0: &[f64],
+        scheduled: &[usize],
+    ) -> Result<LinearPlant, LinearPlantError> {
+        let model = self.model(params)?;
+        // a model without its linearization fills the matrices with NaN, which
+        // `LinearPlant::linearize` reports as a non-finite Jacobian
+        let jacobians = |t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
+            if !model.jacobians(t, x, u, a, b) {
+                a.fill(f64::NAN);
+            }
+        };
+        let output_jacobians = |t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]| {
+            if !model.output_jacobians(t, x, u, c, d) {
+                c.fill(f64::NAN);
+            }
+        };
+        LinearPlant::linearize(&*model, &jacobians, &output_jacobians, x0, u0, scheduled)
+    }
+}
