@@ -49,6 +49,7 @@ mod eval;
 mod formula;
 mod load;
 mod names;
+mod resolved;
 mod schema;
 mod suggest;
 pub mod types;
@@ -60,6 +61,9 @@ pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
 pub use load::{from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};
+pub use resolved::{
+    AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
+};
 pub use schema::json_schema;
 pub use types::*;
 pub use validate::{parameter_values, validate};

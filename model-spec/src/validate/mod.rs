@@ -15,6 +15,7 @@ use std::collections::HashMap;
 
 use crate::error::{Diagnostic, SpecError};
 use crate::names::{Declaration, NameRef};
+use crate::resolved::Resolved;
 use crate::suggest::did_you_mean;
 use crate::types::Spec;
 
@@ -26,7 +27,10 @@ use crate::types::Spec;
 /// unknown or non-free coordinates, Dahl friction numbers out of range, speeds that do not
 /// match the free coordinates, a state order that is not a permutation of the states, ...),
 /// each naming its field path.
-pub fn validate(spec: &Spec, file: &str) -> Result<(), SpecError> {
+///
+/// A spec that passes comes back [`Resolved`]: the coordinates, speeds and state order as
+/// validation established them, for the code generator to consume.
+pub fn validate<'a>(spec: &'a Spec, file: &str) -> Result<Resolved<'a>, SpecError> {
     let mut checker = Checker::new(spec);
     checker.model_name();
     checker.units();
@@ -38,7 +42,8 @@ pub fn validate(spec: &Spec, file: &str) -> Result<(), SpecError> {
     checker.outputs();
     checker.speeds();
     checker.states();
-    checker.finish(file)
+    checker.finish(file)?;
+    Ok(Resolved::of_valid(spec))
 }
 
 /// Default values of all parameters in declaration order, formulas evaluated, with the gravity
