@@ -6,9 +6,10 @@
 //!   exact differentiation, operation counts and a tape evaluator.
 //! * [`mechanics`]: the multibody tree and the algorithms over it (articulated-body
 //!   accelerations, composite-rigid-body mass matrix, Newton–Euler forcing, energy).
-//! * [`lower`] turns a spec into symbols; [`DerivedModel::derive`] derives every function.
+//! * [`lower`] turns a validated spec's resolved view into symbols ([`layout`] is the variable
+//!   layout, [`formulas`] lowers each formula); [`DerivedModel::derive`] derives every function.
 //! * [`forces`]: the force elements, one per file (springs, dampers, joint torques, Coulomb and
-//!   Dahl friction, wire drives, body torques).
+//!   Dahl friction, wire drives, body torques), each with its lowering and its physics.
 //! * [`emit`] prints the Rust module (and the equations as Markdown or LaTeX); [`Builder`] does it
 //!   all from a `build.rs`.
 //! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize()`] gives the
@@ -42,6 +43,8 @@ pub mod evaluator;
 pub mod export;
 pub mod expr;
 pub mod forces;
+pub mod formulas;
+pub mod layout;
 pub mod linearize;
 pub mod lower;
 pub mod mechanics;

@@ -1,20 +1,22 @@
-//! Lowering: a validated [`Spec`] becomes symbols in a [`Graph`] — the variable layout (time,
-//! states, inputs, parameters), parameter formulas, the multibody [`Tree`] with its loads, and
-//! the output expressions.
+//! Lowering: a validated spec's [`Resolved`] view becomes symbols in a [`Graph`] — the variable
+//! layout (time, states, inputs, parameters), parameter formulas, the multibody [`Tree`] with
+//! its loads (each force element lowers itself, see [`crate::forces`]), and the output
+//! expressions. What validation established (the coordinates and their motion, unit axes,
+//! speeds, state order) is taken from the resolved view, not checked again; what is left to
+//! fail here is a formula that cannot be lowered.
 
 use std::collections::HashMap;
 
-use gimbalgen_spec::{
-    Ast, Axis, BinOp, Coordinate, DahlForm, Force, Func, JointKind, Scalar, Spec, TorqueFrame,
-    parse_formula,
-};
+use gimbalgen_spec::{Resolved, Scalar, SpeedKind, StateRef};
 
 use crate::error::CodegenError;
-use crate::expr::{Binary, Graph, Id, Unary};
-use crate::forces;
-use crate::mechanics::spatial::{M3, Sv, V3, mt_vec, v_add, v_cross, v_sub};
+use crate::expr::{Graph, Id};
+use crate::forces::{self, LowerCx};
+use crate::formulas::Scope;
+use crate::layout::{Layout, ParamInfo, Signal};
+use crate::mechanics::base;
+use crate::mechanics::spatial::{M3, Sv};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
-use crate::model::{Layout, ParamInfo, Signal};
 
 /// Everything the derivation needs, as symbols.
 pub struct Lowered {
@@ -65,237 +67,31 @@ pub struct SpeedInfo {
     pub def: SpeedDef,
 }
 
-/// The state vector: which name sits where, and what each speed is.
-struct StatePlan {
-    signals: Vec<Signal>,
-    initial: Vec<f64>,
-    coordinate: Vec<usize>,
-    speed: Vec<usize>,
-    aux: Vec<usize>,
-    speeds: Vec<SpeedInfo>,
-    aux_names: Vec<String>,
-}
-
-impl StatePlan {
-    fn new(
-        spec: &Spec,
-        pending: &[PendingCoord],
-        free: &[usize],
-        body_link: &HashMap<&str, usize>,
-    ) -> Result<StatePlan, CodegenError> {
-        let speeds: Vec<SpeedInfo> = if spec.speeds.is_empty() {
-            free.iter()
-                .enumerate()
-                .map(|(k, &i)| SpeedInfo {
-                    name: format!("{}_dot", pending[i].name),
-                    def: SpeedDef::RateOf(k),
-                })
-                .collect()
-        } else {
-            let mut out = Vec::with_capacity(spec.speeds.len());
-            for (si, sp) in spec.speeds.iter().enumerate() {
-                let path = format!("speeds[{si}]");
-                let def = match (&sp.rate_of, &sp.body_rate) {
-                    (Some(c), None) => {
-                        let k = free
-                            .iter()
-                            .position(|&i| &pending[i].name == c)
-                            .ok_or_else(|| {
-                                CodegenError::field(
-                                    format!("{path}.rate_of"),
-                                    format!("`{c}` is not a free coordinate"),
-                                )
-                            })?;
-                        SpeedDef::RateOf(k)
-                    }
-                    (None, Some(br)) => {
-                        let link = *body_link.get(br.body.as_str()).ok_or_else(|| {
-                            CodegenError::field(
-                                format!("{path}.body_rate.body"),
-                                format!("unknown body `{}`", br.body),
-                            )
-                        })?;
-                        let axis = unit_axis(&br.axis).map_err(|m| {
-                            CodegenError::field(format!("{path}.body_rate.axis"), m)
-                        })?;
-                        SpeedDef::BodyRate { link, axis }
-                    }
-                    _ => {
-                        return Err(CodegenError::field(
-                            path,
-                            "give exactly one of `rate_of` and `body_rate`",
-                        ));
-                    }
-                };
-                out.push(SpeedInfo {
-                    name: sp.name.clone(),
-                    def,
-                });
-            }
-            if out.len() != free.len() {
-                return Err(CodegenError::field(
-                    "speeds".into(),
-                    format!(
-                        "{} speeds for {} free coordinates; give one per free coordinate",
-                        out.len(),
-                        free.len()
-                    ),
-                ));
-            }
-            out
-        };
-        let mut signals = Vec::new();
-        let mut initial = Vec::new();
-        for &i in free {
-            signals.push(Signal {
-                name: pending[i].name.clone(),
-                unit: "rad".into(),
-                doc: "joint angle".into(),
-            });
-            initial.push(match pending[i].spec {
-                Coordinate::Detailed(d) => d.initial.unwrap_or(0.0),
-                Coordinate::Free(_) => 0.0,
-            });
-        }
-        for (k, sp) in speeds.iter().enumerate() {
-            let (unit, doc) = match spec.speeds.get(k) {
-                Some(s) => (
-                    if s.unit.is_empty() {
-                        "rad/s".to_string()
-                    } else {
-                        s.unit.clone()
-                    },
-                    s.doc.clone(),
-                ),
-                None => ("rad/s".into(), "joint rate".into()),
-            };
-            let doc = if doc.is_empty() {
-                "generalized speed".into()
-            } else {
-                doc
-            };
-            signals.push(Signal {
-                name: sp.name.clone(),
-                unit,
-                doc,
-            });
-            initial.push(0.0);
-        }
-        let mut aux_names = Vec::new();
-        for f in &spec.forces {
-            if let Force::Dahl {
-                state,
-                form: DahlForm::Nonlinear,
-                initial: init,
-                ..
-            } = f
-            {
-                aux_names.push(state.clone());
-                signals.push(Signal {
-                    name: state.clone(),
-                    unit: String::new(),
-                    doc: "Dahl friction torque".into(),
-                });
-                initial.push(init.unwrap_or(0.0));
-            }
-        }
-        let n = signals.len();
-        let nf = free.len();
-        let mut order: Vec<usize> = (0..n).collect();
-        if let Some(names) = &spec.states {
-            let mut perm = Vec::with_capacity(n);
-            for (k, name) in names.iter().enumerate() {
-                let i = signals
-                    .iter()
-                    .position(|s| &s.name == name)
-                    .ok_or_else(|| {
-                        CodegenError::field(
-                            format!("states[{k}]"),
-                            format!("`{name}` is not a state of this model"),
-                        )
-                    })?;
-                if perm.contains(&i) {
-                    return Err(CodegenError::field(
-                        format!("states[{k}]"),
-                        format!("`{name}` is listed twice"),
-                    ));
-                }
-                perm.push(i);
-            }
-            if perm.len() != n {
-                let missing: Vec<&str> = (0..n)
-                    .filter(|i| !perm.contains(i))
-                    .map(|i| signals[i].name.as_str())
-                    .collect();
-                return Err(CodegenError::field(
-                    "states".into(),
-                    format!("missing states: {}", missing.join(", ")),
-                ));
-            }
-            order = perm;
-        }
-        // order[pos] = natural index; position of natural index i:
-        let mut pos = vec![0; n];
-        for (p, &i) in order.iter().enumerate() {
-            pos[i] = p;
-        }
-        Ok(StatePlan {
-            signals: order.iter().map(|&i| signals[i].clone()).collect(),
-            initial: order.iter().map(|&i| initial[i]).collect(),
-            coordinate: (0..nf).map(|k| pos[k]).collect(),
-            speed: (0..nf).map(|k| pos[nf + k]).collect(),
-            aux: (0..aux_names.len()).map(|k| pos[2 * nf + k]).collect(),
-            speeds,
-            aux_names,
-        })
-    }
-}
-
-/// A joint coordinate before lowering its formulas.
-struct PendingCoord<'a> {
-    name: String,
-    spec: &'a Coordinate,
-    link: usize,
-    path: String,
-}
-
-/// Lowers a spec. The spec should have passed validation; whatever still cannot be lowered is
-/// an error naming the field.
-pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
-    let mut cx = Cx {
-        graph: Graph::new(),
-        names: HashMap::new(),
-    };
+/// Lowers a validated spec; whatever still cannot be lowered (a formula) is an error naming
+/// the field.
+pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
+    let spec = resolved.spec;
+    let mut cx = Scope::default();
     let g_const = cx.graph.constant(spec.units.gravity_constant());
-    cx.names.insert("g".into(), g_const);
+    cx.define("g", g_const);
     let t = cx.graph.var(0);
-    cx.names.insert("t".into(), t);
+    cx.define("t", t);
 
-    // Coordinates first: the free ones are states, so they fix the layout.
-    let mut pending: Vec<PendingCoord> = Vec::new();
+    // The links: one per joint rotation (one for a fixed joint), the body on the last.
     let mut links: Vec<Link> = Vec::new();
+    let mut coord_link: Vec<usize> = Vec::with_capacity(resolved.coordinates.len());
     let mut body_link: HashMap<&str, usize> = HashMap::new();
+    let mut last_link: Vec<usize> = Vec::with_capacity(spec.bodies.len());
     for (bi, body) in spec.bodies.iter().enumerate() {
-        let steps: Vec<(&Axis, &Coordinate)> = match &body.joint.kind {
-            JointKind::Revolute { axis, coordinate } => vec![(axis, coordinate)],
-            JointKind::Universal { axes, coordinates } => {
-                axes.iter().zip(coordinates.iter()).collect()
-            }
-            JointKind::Gimbal { axes, coordinates } => {
-                axes.iter().zip(coordinates.iter()).collect()
-            }
-            JointKind::Fixed => vec![],
-        };
-        let parent = match body.parent.as_str() {
-            "base" => None,
-            p => Some(*body_link.get(p).ok_or_else(|| {
-                CodegenError::field(
-                    format!("bodies[{bi}].parent"),
-                    format!("unknown parent body `{p}`"),
-                )
-            })?),
-        };
+        let parent = resolved.parents[bi].map(|p| last_link[p]);
         let zero = cx.graph.zero();
+        let steps: Vec<(usize, [f64; 3])> = resolved
+            .coordinates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.info.body == bi)
+            .map(|(i, c)| (i, c.axis))
+            .collect();
         if steps.is_empty() {
             links.push(Link {
                 parent,
@@ -306,71 +102,38 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
                 spec_body: bi,
             });
         }
-        for (k, (axis, coord)) in steps.into_iter().enumerate() {
-            let path = format!("bodies[{bi}].joint");
-            let axis =
-                unit_axis(axis).map_err(|m| CodegenError::field(format!("{path}.axis"), m))?;
+        for (k, (coordinate, axis)) in steps.into_iter().enumerate() {
             let link = links.len();
-            let parent = if k == 0 { parent } else { Some(link - 1) };
-            pending.push(PendingCoord {
-                name: coord_name(coord).to_string(),
-                spec: coord,
-                link,
-                path,
-            });
+            coord_link.push(link);
             links.push(Link {
-                parent,
+                parent: if k == 0 { parent } else { Some(link - 1) },
                 offset: [zero; 3],
                 axis,
-                coord: Some(pending.len() - 1),
+                coord: Some(coordinate),
                 body: None,
                 spec_body: bi,
             });
         }
+        last_link.push(links.len() - 1);
         body_link.insert(&body.name, links.len() - 1);
     }
 
-    let free: Vec<usize> = (0..pending.len())
-        .filter(|&i| is_free(pending[i].spec))
-        .collect();
-    let nf = free.len();
-    let states = StatePlan::new(spec, &pending, &free, &body_link)?;
-    let inputs: Vec<Signal> = spec
-        .inputs
+    let nf = resolved.free.len();
+    let layout = layout(resolved);
+    let speeds: Vec<SpeedInfo> = resolved
+        .speeds
         .iter()
-        .map(|i| Signal {
-            name: i.name.clone(),
-            unit: i.unit.clone(),
-            doc: i.doc.clone(),
-        })
-        .collect();
-    let numeric: Vec<&gimbalgen_spec::Parameter> = spec
-        .parameters
-        .iter()
-        .filter(|p| matches!(p.value, Scalar::Number(_)))
-        .collect();
-    let params: Vec<ParamInfo> = numeric
-        .iter()
-        .map(|p| ParamInfo {
-            name: p.name.clone(),
-            unit: p.unit.clone(),
-            doc: p.doc.clone(),
-            default: match p.value {
-                Scalar::Number(v) => v,
-                Scalar::Formula(_) => 0.0,
+        .map(|s| SpeedInfo {
+            name: s.name.clone(),
+            def: match s.kind {
+                SpeedKind::RateOf(k) => SpeedDef::RateOf(k),
+                SpeedKind::BodyRate { body, axis } => SpeedDef::BodyRate {
+                    link: last_link[body],
+                    axis,
+                },
             },
         })
         .collect();
-    let layout = Layout {
-        states: states.signals.clone(),
-        inputs,
-        params,
-        initial: states.initial.clone(),
-        n_speeds: nf,
-        coordinate_states: states.coordinate.clone(),
-        speed_states: states.speed.clone(),
-        aux_states: states.aux.clone(),
-    };
     // Placeholder variables for the free coordinates' rates, past the layout: the derivation
     // replaces them by the rates the generalized speeds give.
     let qd_vars: Vec<u32> = (0..nf).map(|k| (layout.n_vars() + k) as u32).collect();
@@ -386,84 +149,86 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
             }
             Scalar::Formula(_) => cx.scalar(&p.value, &format!("parameters[{pi}].value"))?,
         };
-        cx.names.insert(p.name.clone(), id);
+        cx.define(p.name.clone(), id);
     }
     for (i, input) in spec.inputs.iter().enumerate() {
         let v = cx.graph.var(layout.input_var(i));
-        cx.names.insert(input.name.clone(), v);
+        cx.define(input.name.clone(), v);
     }
 
     // Free coordinates are states; the others get their formulas.
-    let mut coords: Vec<Coord> = Vec::with_capacity(pending.len());
-    for (i, pc) in pending.iter().enumerate() {
+    let mut coords: Vec<Coord> = Vec::with_capacity(resolved.coordinates.len());
+    for (i, c) in resolved.coordinates.iter().enumerate() {
         let zero = cx.graph.zero();
-        let coord = match free.iter().position(|&f| f == i) {
-            Some(index) => Coord {
-                name: pc.name.clone(),
-                motion: Motion::Free { index },
-                q: cx.graph.var(layout.state_var(states.coordinate[index])),
-                qd: cx.graph.var(qd_vars[index]),
-                qdd: zero,
-                link: pc.link,
-            },
-            None => Coord {
-                name: pc.name.clone(),
-                motion: Motion::Locked,
-                q: zero,
-                qd: zero,
-                qdd: zero,
-                link: pc.link,
-            },
+        let (motion, q, qd) = match resolved.free.iter().position(|&f| f == i) {
+            Some(index) => (
+                Motion::Free { index },
+                cx.graph
+                    .var(layout.state_var(layout.coordinate_states[index])),
+                cx.graph.var(qd_vars[index]),
+            ),
+            None => (Motion::Locked, zero, zero),
         };
-        coords.push(coord);
+        let name = c.info.name.to_string();
+        let link = coord_link[i];
+        coords.push(Coord {
+            name,
+            motion,
+            q,
+            qd,
+            qdd: zero,
+            link,
+        });
     }
     for c in coords
         .iter()
         .filter(|c| matches!(c.motion, Motion::Free { .. }))
     {
-        cx.names.insert(c.name.clone(), c.q);
-        cx.names.insert(format!("{}_dot", c.name), c.qd);
+        cx.define(c.name.clone(), c.q);
+        cx.define(format!("{}_dot", c.name), c.qd);
     }
-    for (k, speed) in states.speeds.iter().enumerate() {
-        let v = cx.graph.var(layout.state_var(states.speed[k]));
-        cx.names.insert(speed.name.clone(), v);
+    for (k, speed) in speeds.iter().enumerate() {
+        let v = cx.graph.var(layout.state_var(layout.speed_states[k]));
+        cx.define(speed.name.clone(), v);
     }
-    let aux_vars: Vec<Id> = (0..states.aux.len())
-        .map(|k| cx.graph.var(layout.state_var(states.aux[k])))
+    let aux_vars: Vec<Id> = layout
+        .aux_states
+        .iter()
+        .map(|&s| cx.graph.var(layout.state_var(s)))
         .collect();
-    for (k, name) in states.aux_names.iter().enumerate() {
-        cx.names.insert(name.clone(), aux_vars[k]);
+    for (a, &v) in resolved.auxiliary.iter().zip(&aux_vars) {
+        cx.define(a.name, v);
     }
-    for (i, pc) in pending.iter().enumerate() {
-        let Coordinate::Detailed(d) = pc.spec else {
-            continue;
-        };
-        let path = format!("{}.coordinate `{}`", pc.path, pc.name);
-        if let Some(p) = &d.prescribed {
-            coords[i].motion = Motion::Prescribed;
-            coords[i].q = cx.scalar(&p.position, &format!("{path}.prescribed.position"))?;
-            coords[i].qd = cx.scalar(&p.rate, &format!("{path}.prescribed.rate"))?;
-            coords[i].qdd =
-                cx.scalar(&p.acceleration, &format!("{path}.prescribed.acceleration"))?;
-        } else if let Some(angle) = &d.locked {
-            coords[i].q = cx.scalar(angle, &format!("{path}.locked"))?;
+    for (i, c) in resolved.coordinates.iter().enumerate() {
+        let info = &c.info;
+        let path = format!("bodies[{}].joint.coordinate `{}`", info.body, info.name);
+        match info.motion {
+            gimbalgen_spec::Motion::Free => continue,
+            gimbalgen_spec::Motion::Prescribed(p) => {
+                coords[i].motion = Motion::Prescribed;
+                coords[i].q = cx.scalar(&p.position, &format!("{path}.prescribed.position"))?;
+                coords[i].qd = cx.scalar(&p.rate, &format!("{path}.prescribed.rate"))?;
+                coords[i].qdd =
+                    cx.scalar(&p.acceleration, &format!("{path}.prescribed.acceleration"))?;
+            }
+            gimbalgen_spec::Motion::Locked(angle) => {
+                coords[i].q = cx.scalar(angle, &format!("{path}.locked"))?;
+            }
         }
-        if !matches!(coords[i].motion, Motion::Free { .. }) {
-            cx.names.insert(pc.name.clone(), coords[i].q);
-            cx.names.insert(format!("{}_dot", pc.name), coords[i].qd);
-        }
+        cx.define(info.name, coords[i].q);
+        cx.define(info.rate_name(), coords[i].qd);
     }
 
     // Offsets and mass properties.
     for (bi, body) in spec.bodies.iter().enumerate() {
         let first = links.iter().position(|l| l.spec_body == bi).unwrap_or(0);
-        let last = body_link[body.name.as_str()];
+        let last = last_link[bi];
         links[first].offset = cx.vec3(&body.joint.offset, &format!("bodies[{bi}].joint.offset"))?;
         let path = format!("bodies[{bi}]");
         let mass = cx.scalar(&body.mass, &format!("{path}.mass"))?;
         let com = cx.vec3(&body.com, &format!("{path}.com"))?;
         let i = &body.inertia;
-        let f = |cx: &mut Cx, s: &Scalar, n: &str| cx.scalar(s, &format!("{path}.inertia.{n}"));
+        let f = |cx: &mut Scope, s: &Scalar, n: &str| cx.scalar(s, &format!("{path}.inertia.{n}"));
         let (xx, yy, zz) = (
             f(&mut cx, &i.xx, "xx")?,
             f(&mut cx, &i.yy, "yy")?,
@@ -497,162 +262,37 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
         base_accel: [z; 3],
         gravity,
     };
-    let base_lin = base_origin_acceleration(&mut cx, spec, &tree, &body_link)?;
-    tree.base_accel = v_sub(&mut cx.graph, base_lin, gravity);
+    let acceleration = match &spec.base.acceleration {
+        Some(v) => cx.vec3(v, "base.acceleration")?,
+        None => [z; 3],
+    };
+    let frame = resolved.base_frame.map(|b| last_link[b]);
+    let velocity = match (&spec.base.velocity, frame) {
+        (Some(v), Some(_)) => Some(cx.vec3(v, "base.velocity")?),
+        _ => None,
+    };
+    base::prescribe(&mut cx.graph, &mut tree, frame, acceleration, velocity);
 
-    let mut spring_energy = z;
-    let mut aux: Vec<(usize, Id)> = Vec::new();
-    let mut nonsmooth: Vec<String> = Vec::new();
+    let mut loads = LowerCx {
+        scope: cx,
+        tree,
+        body_link: &body_link,
+        aux_states: &layout.aux_states,
+        spring_energy: z,
+        aux: Vec::new(),
+        nonsmooth: Vec::new(),
+    };
     for (fi, force) in spec.forces.iter().enumerate() {
-        let path = format!("forces[{fi}]");
-        match force {
-            Force::Spring {
-                coordinate,
-                stiffness,
-                rest,
-            } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let k = cx.scalar(stiffness, &format!("{path}.stiffness"))?;
-                let r = cx.scalar(rest, &format!("{path}.rest"))?;
-                let e = forces::spring::apply(&mut cx.graph, &mut tree, c, k, r);
-                spring_energy = cx.graph.add(spring_energy, e);
-            }
-            Force::Damper {
-                coordinate,
-                coefficient,
-            } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let k = cx.scalar(coefficient, &format!("{path}.coefficient"))?;
-                forces::damper::apply(&mut cx.graph, &mut tree, c, k);
-            }
-            Force::Actuator { coordinate, torque } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let v = cx.scalar(torque, &format!("{path}.torque"))?;
-                forces::joint_torque::apply(&mut cx.graph, &mut tree, c, v);
-            }
-            Force::Dahl {
-                coordinate,
-                stiffness,
-                breakaway,
-                exponent,
-                form,
-                state,
-                ..
-            } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let sigma = cx.scalar(stiffness, &format!("{path}.stiffness"))?;
-                match form {
-                    DahlForm::Linear => {
-                        let zero = cx.graph.zero();
-                        let e = forces::spring::apply(&mut cx.graph, &mut tree, c, sigma, zero);
-                        spring_energy = cx.graph.add(spring_energy, e);
-                    }
-                    DahlForm::Nonlinear => {
-                        nonsmooth.push(format!(
-                            "Dahl friction on `{coordinate}` ({path}): sgn(q̇) at q̇ = 0"
-                        ));
-                        let tc = cx.scalar(breakaway, &format!("{path}.breakaway"))?;
-                        let n = cx.scalar(exponent, &format!("{path}.exponent"))?;
-                        let k = aux.len();
-                        let torque = cx.names[state.as_str()];
-                        let rate =
-                            forces::dahl::apply(&mut cx.graph, &mut tree, c, torque, sigma, tc, n);
-                        aux.push((states.aux[k], rate));
-                    }
-                }
-            }
-            Force::Coulomb {
-                coordinate,
-                torque,
-                smoothing,
-            } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let k = cx.scalar(torque, &format!("{path}.torque"))?;
-                let eps = match smoothing {
-                    Some(e) => Some(cx.scalar(e, &format!("{path}.smoothing"))?),
-                    None => {
-                        nonsmooth.push(format!(
-                            "Coulomb friction on `{coordinate}` ({path}): sgn(q̇) at q̇ = 0"
-                        ));
-                        None
-                    }
-                };
-                forces::coulomb::apply(&mut cx.graph, &mut tree, c, k, eps);
-            }
-            Force::WireDrive {
-                wheels,
-                segments,
-                damping,
-                pretension,
-            } => {
-                let mut ws = Vec::with_capacity(wheels.len());
-                for (k, w) in wheels.iter().enumerate() {
-                    let wp = format!("{path}.wheels[{k}]");
-                    ws.push(forces::wire_drive::Wheel {
-                        coord: cx.coord(&tree, &w.coordinate, &wp)?,
-                        radius: cx.scalar(&w.radius, &format!("{wp}.radius"))?,
-                        sense: w.sense,
-                    });
-                }
-                let mut ks = Vec::with_capacity(segments.len());
-                for (k, s) in segments.iter().enumerate() {
-                    ks.push(cx.scalar(s, &format!("{path}.segments[{k}]"))?);
-                }
-                if ks.len() != ws.len() || ws.len() < 2 {
-                    return Err(CodegenError::field(
-                        format!("{path}.segments"),
-                        "give one segment stiffness per wheel (at least two)",
-                    ));
-                }
-                let mut cs = Vec::with_capacity(damping.len());
-                for (k, c) in damping.iter().enumerate() {
-                    cs.push(cx.scalar(c, &format!("{path}.damping[{k}]"))?);
-                }
-                if !cs.is_empty() && cs.len() != ks.len() {
-                    return Err(CodegenError::field(
-                        format!("{path}.damping"),
-                        "give one damping value per segment, or none",
-                    ));
-                }
-                let f0 = cx.scalar(pretension, &format!("{path}.pretension"))?;
-                let segments = forces::wire_drive::Segments {
-                    stiffness: &ks,
-                    damping: &cs,
-                    pretension: f0,
-                };
-                let e = forces::wire_drive::apply(&mut cx.graph, &mut tree, &ws, &segments);
-                spring_energy = cx.graph.add(spring_energy, e);
-            }
-            Force::GeneralizedForce { coordinate, value } => {
-                let c = cx.coord(&tree, coordinate, &path)?;
-                let v = cx.scalar(value, &format!("{path}.value"))?;
-                forces::joint_torque::apply(&mut cx.graph, &mut tree, c, v);
-            }
-            Force::BodyTorque {
-                body,
-                torque,
-                frame,
-                reaction,
-            } => {
-                let on = *body_link.get(body.as_str()).ok_or_else(|| {
-                    CodegenError::field(format!("{path}.body"), format!("unknown body `{body}`"))
-                })?;
-                let react = match reaction.as_deref() {
-                    None => None,
-                    Some("base") => Some(None),
-                    Some(r) => Some(Some(*body_link.get(r).ok_or_else(|| {
-                        CodegenError::field(
-                            format!("{path}.reaction"),
-                            format!("unknown body `{r}`"),
-                        )
-                    })?)),
-                };
-                let v = cx.vec3(torque, &format!("{path}.torque"))?;
-                let in_base = *frame == TorqueFrame::Base;
-                forces::body_torque::apply(&mut cx.graph, &mut tree, on, v, in_base, react);
-            }
-        }
+        forces::lower(&mut loads, &format!("forces[{fi}]"), force)?;
     }
+    let LowerCx {
+        scope: mut cx,
+        tree,
+        spring_energy,
+        aux,
+        nonsmooth,
+        ..
+    } = loads;
 
     let mut outputs = Vec::with_capacity(spec.outputs.len());
     for (oi, o) in spec.outputs.iter().enumerate() {
@@ -660,197 +300,89 @@ pub fn lower(spec: &Spec) -> Result<Lowered, CodegenError> {
     }
     Ok(Lowered {
         graph: cx.graph,
+        coordinate_state: layout.coordinate_states.clone(),
+        speed_state: layout.speed_states.clone(),
         layout,
         tree,
         outputs,
         spring_energy,
-        speeds: states.speeds,
-        coordinate_state: states.coordinate,
-        speed_state: states.speed,
+        speeds,
         aux,
         qd_vars,
         nonsmooth,
     })
 }
 
-fn coord_name(c: &Coordinate) -> &str {
-    match c {
-        Coordinate::Free(n) => n,
-        Coordinate::Detailed(d) => &d.name,
-    }
-}
-
-fn is_free(c: &Coordinate) -> bool {
-    match c {
-        Coordinate::Free(_) => true,
-        Coordinate::Detailed(d) => d.prescribed.is_none() && d.locked.is_none(),
-    }
-}
-
-/// The unit vector of an axis.
-pub fn unit_axis(a: &Axis) -> Result<[f64; 3], String> {
-    let v = match a {
-        Axis::Named(n) => {
-            let (sign, name) = match n.strip_prefix('-') {
-                Some(rest) => (-1.0, rest),
-                None => (1.0, n.strip_prefix('+').unwrap_or(n)),
-            };
-            match name {
-                "x" => [sign, 0.0, 0.0],
-                "y" => [0.0, sign, 0.0],
-                "z" => [0.0, 0.0, sign],
-                _ => {
-                    return Err(format!(
-                        "unknown axis `{n}`; use x, y, z, -x, -y, -z or a vector [ax, ay, az]"
-                    ));
-                }
+/// The variable layout of `resolved`: its states in the state order with names, units and
+/// docs, its inputs and numeric parameters, the default initial state, and where each free
+/// coordinate, speed and auxiliary state sits.
+fn layout(resolved: &Resolved) -> Layout {
+    let spec = resolved.spec;
+    let (mut states, mut initial) = (Vec::new(), Vec::new());
+    for &state in &resolved.states {
+        let (signal, x0) = match state {
+            StateRef::Coordinate(k) => {
+                let c = &resolved.coordinates[resolved.free[k]].info;
+                (signal(c.name, "rad", "joint angle"), c.initial)
             }
-        }
-        Axis::Vector(v) => *v,
-    };
-    let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    if norm.is_nan() || norm <= 1e-12 || !norm.is_finite() {
-        return Err(format!(
-            "zero-length axis {v:?}; give a direction such as \"z\" or [0, 0, 1]"
-        ));
-    }
-    if (norm - 1.0).abs() < 1e-15 {
-        Ok(v)
-    } else {
-        Ok(v.map(|x| x / norm))
-    }
-}
-
-/// Formula lowering context: the names in scope so far.
-struct Cx {
-    graph: Graph,
-    names: HashMap<String, Id>,
-}
-
-impl Cx {
-    fn scalar(&mut self, s: &Scalar, path: &str) -> Result<Id, CodegenError> {
-        match s {
-            Scalar::Number(v) => Ok(self.graph.constant(*v)),
-            Scalar::Formula(text) => {
-                let ast = parse_formula(text)
-                    .map_err(|e| CodegenError::field(path.to_string(), e.to_string()))?;
-                self.ast(&ast)
-                    .map_err(|m| CodegenError::field(path.to_string(), m))
+            StateRef::Speed(k) => {
+                let s = &resolved.speeds[k];
+                let (unit, doc) = match s.declared {
+                    Some(d) => (d.unit.as_str(), d.doc.as_str()),
+                    None => ("rad/s", "joint rate"),
+                };
+                let unit = if unit.is_empty() { "rad/s" } else { unit };
+                let doc = if doc.is_empty() {
+                    "generalized speed"
+                } else {
+                    doc
+                };
+                (signal(&s.name, unit, doc), 0.0)
             }
-        }
+            StateRef::Auxiliary(k) => {
+                let a = &resolved.auxiliary[k];
+                (signal(a.name, "", "Dahl friction torque"), a.initial)
+            }
+        };
+        states.push(signal);
+        initial.push(x0);
     }
-
-    fn vec3(&mut self, v: &[Scalar; 3], path: &str) -> Result<V3, CodegenError> {
-        Ok([
-            self.scalar(&v[0], &format!("{path}[0]"))?,
-            self.scalar(&v[1], &format!("{path}[1]"))?,
-            self.scalar(&v[2], &format!("{path}[2]"))?,
-        ])
-    }
-
-    fn coord(&self, tree: &Tree, name: &str, path: &str) -> Result<usize, CodegenError> {
-        tree.coords
+    let nf = resolved.free.len();
+    let position = |r: StateRef| resolved.position(r);
+    Layout {
+        states,
+        inputs: spec
+            .inputs
             .iter()
-            .position(|c| c.name == name)
-            .ok_or_else(|| {
-                CodegenError::field(
-                    format!("{path}.coordinate"),
-                    format!("unknown coordinate `{name}`"),
-                )
+            .map(|i| signal(&i.name, &i.unit, &i.doc))
+            .collect(),
+        params: spec
+            .parameters
+            .iter()
+            .filter_map(|p| match p.value {
+                Scalar::Number(default) => Some(ParamInfo {
+                    name: p.name.clone(),
+                    unit: p.unit.clone(),
+                    doc: p.doc.clone(),
+                    default,
+                }),
+                Scalar::Formula(_) => None,
             })
-    }
-
-    fn ast(&mut self, ast: &Ast) -> Result<Id, String> {
-        let g = &mut self.graph;
-        Ok(match ast {
-            Ast::Num(v) => g.constant(*v),
-            Ast::Name(n) => *self
-                .names
-                .get(n)
-                .ok_or_else(|| format!("`{n}` is not defined here"))?,
-            Ast::Neg(a) => {
-                let a = self.ast(a)?;
-                self.graph.neg(a)
-            }
-            Ast::Binary(op, a, b) => {
-                let (a, b) = (self.ast(a)?, self.ast(b)?);
-                let g = &mut self.graph;
-                match op {
-                    BinOp::Add => g.add(a, b),
-                    BinOp::Sub => g.sub(a, b),
-                    BinOp::Mul => g.mul(a, b),
-                    BinOp::Div => g.div(a, b),
-                    BinOp::Pow => g.pow(a, b),
-                }
-            }
-            Ast::Call(f, args) => {
-                let args = args
-                    .iter()
-                    .map(|a| self.ast(a))
-                    .collect::<Result<Vec<_>, _>>()?;
-                if args.len() != f.arity() {
-                    return Err(format!(
-                        "{} takes {} argument(s), got {}",
-                        f.name(),
-                        f.arity(),
-                        args.len()
-                    ));
-                }
-                let g = &mut self.graph;
-                let un = |g: &mut Graph, u: Unary| g.unary(u, args[0]);
-                match f {
-                    Func::Sin => un(g, Unary::Sin),
-                    Func::Cos => un(g, Unary::Cos),
-                    Func::Tan => un(g, Unary::Tan),
-                    Func::Asin => un(g, Unary::Asin),
-                    Func::Acos => un(g, Unary::Acos),
-                    Func::Atan => un(g, Unary::Atan),
-                    Func::Sqrt => un(g, Unary::Sqrt),
-                    Func::Exp => un(g, Unary::Exp),
-                    Func::Ln => un(g, Unary::Ln),
-                    Func::Abs => un(g, Unary::Abs),
-                    Func::Sign => un(g, Unary::Sign),
-                    Func::Atan2 => g.binary(Binary::Atan2, args[0], args[1]),
-                    Func::Min => g.binary(Binary::Min, args[0], args[1]),
-                    Func::Max => g.binary(Binary::Max, args[0], args[1]),
-                }
-            }
-        })
+            .collect(),
+        initial,
+        n_speeds: nf,
+        coordinate_states: (0..nf).map(|k| position(StateRef::Coordinate(k))).collect(),
+        speed_states: (0..nf).map(|k| position(StateRef::Speed(k))).collect(),
+        aux_states: (0..resolved.auxiliary.len())
+            .map(|k| position(StateRef::Auxiliary(k)))
+            .collect(),
     }
 }
 
-/// The base origin's acceleration in base axes from `spec.base`: `acceleration` as given, or,
-/// in the axes of a prescribed `frame` body `F`, `R_F a_F` with `a_F = V̇ + ω_F × V` when a
-/// `velocity` `V` is given (the transport term of components in turning axes).
-fn base_origin_acceleration(
-    cx: &mut Cx,
-    spec: &Spec,
-    tree: &Tree,
-    body_link: &HashMap<&str, usize>,
-) -> Result<V3, CodegenError> {
-    let base = &spec.base;
-    let z = cx.graph.zero();
-    let mut a = match &base.acceleration {
-        Some(v) => cx.vec3(v, "base.acceleration")?,
-        None => [z; 3],
-    };
-    let frame = match base.frame.as_deref() {
-        None | Some("base") => return Ok(a),
-        Some(name) => *body_link.get(name).ok_or_else(|| {
-            CodegenError::field("base.frame".to_string(), format!("unknown body `{name}`"))
-        })?,
-    };
-    let kin = tree.kinematics(&mut cx.graph);
-    if let Some(v) = &base.velocity {
-        let v = cx.vec3(v, "base.velocity")?;
-        let transport = v_cross(&mut cx.graph, kin.vel[frame].ang, v);
-        a = v_add(&mut cx.graph, a, transport);
+fn signal(name: &str, unit: &str, doc: &str) -> Signal {
+    Signal {
+        name: name.to_string(),
+        unit: unit.to_string(),
+        doc: doc.to_string(),
     }
-    // Link axes to base axes: each joint's `E` maps parent components to the link's.
-    let mut link = Some(frame);
-    while let Some(i) = link {
-        a = mt_vec(&mut cx.graph, &kin.xform[i].e, a);
-        link = tree.links[i].parent;
-    }
-    Ok(a)
 }

@@ -1,121 +1,18 @@
-//! The derived model: variable layout, names and units, and the expressions of every generated
-//! function (right-hand side, mass matrix, forcing, outputs, energy) in one shared graph.
+//! The derived model: variable layout, names and units, the expressions of every generated
+//! function (right-hand side, mass matrix, forcing, outputs, energy, Jacobians, descriptor
+//! form) in one shared graph, and the bodies' kinematics the equations report shows.
+
+use std::collections::HashMap;
 
 use gimbalgen_spec::Spec;
 
 use crate::error::CodegenError;
-use crate::expr::{Entry, Graph, Id, OpCount};
-use std::collections::HashMap;
-
-use crate::expr::Tape;
+use crate::expr::{Entry, Graph, Id, OpCount, Tape};
+pub use crate::layout::{Layout, ParamInfo, Signal, VarKind};
 use crate::lower::{Lowered, SpeedDef, lower};
-use crate::mechanics::spatial::{v_const, v_dot};
+use crate::mechanics::spatial::{V3, v_add, v_const, v_cross, v_dot};
 use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
-
-/// A named signal (state, input or output) with its unit.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Signal {
-    /// Name.
-    pub name: String,
-    /// Unit, free text.
-    pub unit: String,
-    /// What it is.
-    pub doc: String,
-}
-
-/// A numeric parameter (a field of the generated `Params`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParamInfo {
-    /// Name.
-    pub name: String,
-    /// Unit, free text.
-    pub unit: String,
-    /// What it is.
-    pub doc: String,
-    /// Default value from the spec.
-    pub default: f64,
-}
-
-/// Variable layout: variable 0 is `t`, then the states, the inputs, the numeric parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Layout {
-    /// States: free coordinates, then their rates.
-    pub states: Vec<Signal>,
-    /// Inputs.
-    pub inputs: Vec<Signal>,
-    /// Numeric parameters.
-    pub params: Vec<ParamInfo>,
-    /// Default initial state.
-    pub initial: Vec<f64>,
-    /// Number of generalized speeds (free coordinates).
-    pub n_speeds: usize,
-    /// The state index of each free coordinate, in free-coordinate (mass-matrix) order.
-    pub coordinate_states: Vec<usize>,
-    /// The state index of each generalized speed.
-    pub speed_states: Vec<usize>,
-    /// The state index of each auxiliary state (Dahl friction torques).
-    pub aux_states: Vec<usize>,
-}
-
-impl Layout {
-    /// Total number of variables.
-    pub fn n_vars(&self) -> usize {
-        1 + self.states.len() + self.inputs.len() + self.params.len()
-    }
-
-    /// Variable of state `i`.
-    pub fn state_var(&self, i: usize) -> u32 {
-        (1 + i) as u32
-    }
-
-    /// Variable of input `i`.
-    pub fn input_var(&self, i: usize) -> u32 {
-        (1 + self.states.len() + i) as u32
-    }
-
-    /// Variable of numeric parameter `i`.
-    pub fn param_var(&self, i: usize) -> u32 {
-        (1 + self.states.len() + self.inputs.len() + i) as u32
-    }
-
-    /// What variable `v` is.
-    pub fn classify(&self, v: u32) -> VarKind {
-        let v = v as usize;
-        let (ns, ni) = (self.states.len(), self.inputs.len());
-        if v == 0 {
-            VarKind::Time
-        } else if v <= ns {
-            VarKind::State(v - 1)
-        } else if v <= ns + ni {
-            VarKind::Input(v - 1 - ns)
-        } else {
-            VarKind::Param(v - 1 - ns - ni)
-        }
-    }
-
-    /// Packs `(t, x, u, p)` into a variable vector.
-    pub fn pack(&self, t: f64, x: &[f64], u: &[f64], p: &[f64], vars: &mut Vec<f64>) {
-        vars.clear();
-        vars.push(t);
-        vars.extend_from_slice(x);
-        vars.extend_from_slice(u);
-        vars.extend_from_slice(p);
-    }
-}
-
-/// The kind of a variable.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum VarKind {
-    /// Time `t`.
-    Time,
-    /// State number.
-    State(usize),
-    /// Input number.
-    Input(usize),
-    /// Numeric parameter number.
-    Param(usize),
-}
 
 /// A model with its equations derived.
 #[derive(Debug, Clone)]
@@ -160,12 +57,27 @@ pub struct DerivedModel {
     /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`): the linearization
     /// takes their derivative as zero, valid away from the switching surface `q̇ = 0`.
     pub nonsmooth: Vec<String>,
+    /// Each body's velocities, in the coordinates and the placeholder variables of their rates
+    /// (variable `layout.n_vars() + k` is the rate of free coordinate `k`).
+    pub kinematics: Vec<BodyKinematics>,
+}
+
+/// A body's velocities relative to the base frame, in its axes.
+#[derive(Debug, Clone)]
+pub struct BodyKinematics {
+    /// The body's name.
+    pub body: String,
+    /// Its angular velocity.
+    pub angular_velocity: V3,
+    /// The velocity of its centre of mass, when it has mass.
+    pub com_velocity: Option<V3>,
 }
 
 impl DerivedModel {
-    /// Derives the equations of motion of a (validated) spec.
+    /// Validates a spec and derives its equations of motion.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
-        let mut lowered = lower(spec)?;
+        let resolved = gimbalgen_spec::validate(spec, "")?;
+        let mut lowered = lower(&resolved)?;
         let mut graph = std::mem::take(&mut lowered.graph);
         let tree = &lowered.tree;
         let layout = &lowered.layout;
@@ -277,6 +189,26 @@ impl DerivedModel {
                 doc: o.doc.clone(),
             })
             .collect();
+        // Last, so that the expressions above keep their place in the graph.
+        let mut kinematics = Vec::with_capacity(spec.bodies.len());
+        for (bi, body) in spec.bodies.iter().enumerate() {
+            let Some(link) = tree.links.iter().rposition(|l| l.spec_body == bi) else {
+                continue;
+            };
+            let vel = kin.vel[link];
+            let mut com_velocity = None;
+            if let Some(mp) = tree.links[link].body.as_ref()
+                && !graph.is_const(mp.mass, 0.0)
+            {
+                let turn = v_cross(&mut graph, vel.ang, mp.com);
+                com_velocity = Some(v_add(&mut graph, vel.lin, turn));
+            }
+            kinematics.push(BodyKinematics {
+                body: body.name.clone(),
+                angular_velocity: vel.ang,
+                com_velocity,
+            });
+        }
         Ok(DerivedModel {
             name: spec.name.clone(),
             doc: spec.doc.clone(),
@@ -297,6 +229,7 @@ impl DerivedModel {
             desc_k,
             desc_c,
             nonsmooth: lowered.nonsmooth.clone(),
+            kinematics,
         })
     }
 

@@ -17,7 +17,7 @@
 //!                 "joint": {"type": "revolute", "axis": "y", "coordinate": "theta"}}]
 //! }"#, "pendulum.json").unwrap();
 //! let model = DerivedModel::derive(&spec).unwrap();
-//! let report = EquationsReport::new(&spec, &model, &OperatingPoint::zero(&model)).unwrap();
+//! let report = EquationsReport::new(&model, &OperatingPoint::zero(&model)).unwrap();
 //! let text = emit::markdown::render(&report);
 //! // The linearized pendulum: d/dt theta_dot = -(g / l) theta.
 //! assert!(text.contains("A[theta_dot, theta] = -9.80665 / l"), "{text}");
@@ -25,40 +25,20 @@
 
 use std::collections::HashMap;
 
-use gimbalgen_spec::Spec;
-
 use crate::error::CodegenError;
-use crate::expr::{Entry, Graph, Id, Node};
-use crate::lower::lower;
-use crate::mechanics::spatial::{v_add, v_cross};
-use crate::mechanics::tree::Motion;
+use crate::expr::{Graph, Id, Node};
 use crate::model::{DerivedModel, ParamInfo, Signal, VarKind};
+
+mod kinematics;
+mod linearized;
+
+pub use kinematics::BodyQuantity;
+use kinematics::kinematics;
+pub use linearized::OperatingPoint;
+use linearized::linearized;
 
 /// Inline nesting beyond this depth is named, so that each formula stays short enough to read.
 const MAX_INLINE_DEPTH: usize = 6;
-
-/// Where the linearized section evaluates the Jacobians: time, state and input values. The
-/// parameters stay symbols.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OperatingPoint {
-    /// Time.
-    pub t: f64,
-    /// State, in the model's state order.
-    pub x: Vec<f64>,
-    /// Input, in the model's input order.
-    pub u: Vec<f64>,
-}
-
-impl OperatingPoint {
-    /// `t = 0`, every state and input 0: where the small-angle equations hold.
-    pub fn zero(model: &DerivedModel) -> OperatingPoint {
-        OperatingPoint {
-            t: 0.0,
-            x: vec![0.0; model.layout.states.len()],
-            u: vec![0.0; model.layout.inputs.len()],
-        }
-    }
-}
 
 /// What a variable of the graph stands for in print.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -68,15 +48,6 @@ pub struct Symbol {
     /// True when the symbol is the time derivative of the coordinate `name` (written
     /// `name_dot` in the spec's formulas).
     pub rate: bool,
-}
-
-/// A body quantity the kinematics section gives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BodyQuantity {
-    /// Angular velocity, in the body's axes.
-    AngularVelocity,
-    /// Velocity of the centre of mass, in the body's axes.
-    ComVelocity,
 }
 
 /// The left-hand side of an equation.
@@ -280,13 +251,8 @@ impl Operands<'_> {
 }
 
 impl EquationsReport {
-    /// Lays out the equations of `model` (derived from `spec`), with the linearized matrices at
-    /// `op`.
-    pub fn new(
-        spec: &Spec,
-        model: &DerivedModel,
-        op: &OperatingPoint,
-    ) -> Result<EquationsReport, CodegenError> {
+    /// Lays out the equations of `model`, with the linearized matrices at `op`.
+    pub fn new(model: &DerivedModel, op: &OperatingPoint) -> Result<EquationsReport, CodegenError> {
         let l = &model.layout;
         let (ns, ni) = (l.states.len(), l.inputs.len());
         if op.x.len() != ns || op.u.len() != ni {
@@ -322,7 +288,7 @@ impl EquationsReport {
             rate: true,
         }));
 
-        let mut sections = vec![kinematics(spec, &mut graph)?];
+        let mut sections = vec![kinematics(model, &mut graph)];
         let names = |list: &[Signal]| list.iter().map(|s| s.name.clone()).collect::<Vec<_>>();
         let (state_names, input_names) = (names(&l.states), names(&l.inputs));
         let output_names = names(&model.outputs);
@@ -395,66 +361,12 @@ impl EquationsReport {
             ));
         }
 
-        // The linearization at the operating point, symbolic in the parameters.
-        let mut at: HashMap<u32, Id> = HashMap::new();
-        at.insert(0, graph.constant(op.t));
-        for (i, &v) in op.x.iter().enumerate() {
-            at.insert(l.state_var(i), graph.constant(v));
-        }
-        for (i, &v) in op.u.iter().enumerate() {
-            at.insert(l.input_var(i), graph.constant(v));
-        }
-        let place = describe_point(op, &state_names, &input_names);
-        let linear = |graph: &mut Graph, sets: &[Jacobian<'_>]| {
-            let mut eqs = Vec::new();
-            for &(matrix, entries, rows, cols) in sets {
-                let ids: Vec<Id> = entries.iter().map(|e| e.2).collect();
-                let values = graph.substitute(&ids, &at);
-                for (&(i, j, _), v) in entries.iter().zip(values) {
-                    if !graph.is_const(v, 0.0) {
-                        eqs.push((entry(matrix, rows[i].clone(), cols[j].clone()), v));
-                    }
-                }
-            }
-            eqs
-        };
-        let ab = linear(
+        sections.extend(linearized(
             &mut graph,
-            &[
-                ("A", &model.jac_a, &state_names, &state_names),
-                ("B", &model.jac_b, &state_names, &input_names),
-            ],
-        );
-        let mut text = format!(
-            "The small-motion equations d/dt dx = A dx + B du about {place}, with A = df/dx and \
-             B = df/du as formulas of the parameters: A[r, c] is the derivative of d/dt r with \
-             respect to c. Entries not listed are zero."
-        );
-        if !model.nonsmooth.is_empty() {
-            text += &format!(
-                " The derivatives of the non-smooth terms ({}) are taken as zero, which holds away \
-                 from their switching surface.",
-                model.nonsmooth.join(", ")
-            );
-        }
-        sections.push(section(&mut graph, "Linearized state equations", text, ab));
-        if !model.outputs.is_empty() {
-            let cd = linear(
-                &mut graph,
-                &[
-                    ("C", &model.jac_c, &output_names, &state_names),
-                    ("D", &model.jac_d, &output_names, &input_names),
-                ],
-            );
-            sections.push(section(
-                &mut graph,
-                "Linearized outputs",
-                "dy = C dx + D du about the same point, with C = dh/dx and D = dh/du. Entries \
-                 not listed are zero."
-                    .into(),
-                cd,
-            ));
-        }
+            model,
+            op,
+            [&state_names, &input_names, &output_names],
+        ));
 
         let temp_prefix = temp_prefix(&symbols, &output_names);
         Ok(EquationsReport {
@@ -523,9 +435,6 @@ impl EquationsReport {
     }
 }
 
-/// A Jacobian to print: its name, its nonzero entries, its row and column names.
-type Jacobian<'a> = (&'a str, &'a [Entry], &'a [String], &'a [String]);
-
 /// An entry of a named matrix.
 fn entry(matrix: &str, row: String, col: String) -> Lhs {
     Lhs::Entry {
@@ -533,29 +442,6 @@ fn entry(matrix: &str, row: String, col: String) -> Lhs {
         row,
         col,
     }
-}
-
-/// The operating point in words: `t = 0, every state 0, every input 0`, listing nonzero values.
-fn describe_point(op: &OperatingPoint, states: &[String], inputs: &[String]) -> String {
-    let list = |what: &str, names: &[String], values: &[f64]| {
-        let set: Vec<String> = names
-            .iter()
-            .zip(values)
-            .filter(|(_, v)| **v != 0.0)
-            .map(|(n, v)| format!("{n} = {v}"))
-            .collect();
-        match (set.is_empty(), names.is_empty()) {
-            (_, true) => format!("no {what}s"),
-            (true, false) => format!("every {what} 0"),
-            (false, false) => format!("{} (other {what}s 0)", set.join(", ")),
-        }
-    };
-    format!(
-        "the operating point t = {}, {}, {}",
-        op.t,
-        list("state", states, &op.x),
-        list("input", inputs, &op.u)
-    )
 }
 
 /// The prefix of temporaries: `w`, with underscores added until no model name is `prefix<k>`.
@@ -721,87 +607,6 @@ fn factors(graph: &Graph, id: Id, exp: i32, coef: &mut f64, out: &mut Vec<(Id, i
             true
         }
     }
-}
-
-/// The kinematics section: each body's angular velocity and, when it has mass, its centre of
-/// mass velocity, both in the body's axes and relative to the base frame, in the coordinates
-/// and their rates. The derived model does not keep these, so the spec is lowered again and its
-/// outward pass copied into `graph`.
-fn kinematics(spec: &Spec, graph: &mut Graph) -> Result<Section, CodegenError> {
-    let mut lowered = lower(spec)?;
-    let tree = &lowered.tree;
-    let kin = tree.kinematics(&mut lowered.graph);
-    let src = &mut lowered.graph;
-    let mut eqs: Vec<(Lhs, Id)> = Vec::new();
-    for (bi, body) in spec.bodies.iter().enumerate() {
-        let Some(link) = tree.links.iter().rposition(|l| l.spec_body == bi) else {
-            continue;
-        };
-        let vel = kin.vel[link];
-        let mut quantities = vec![(BodyQuantity::AngularVelocity, vel.ang)];
-        if let Some(mp) = tree.links[link]
-            .body
-            .as_ref()
-            .filter(|mp| !src.is_const(mp.mass, 0.0))
-        {
-            let turn = v_cross(src, vel.ang, mp.com);
-            quantities.push((BodyQuantity::ComVelocity, v_add(src, vel.lin, turn)));
-        }
-        for (quantity, v) in quantities {
-            let ids = import(graph, src, &v);
-            for (axis, id) in ids.into_iter().enumerate() {
-                let lhs = Lhs::Body {
-                    quantity,
-                    body: body.name.clone(),
-                    axis,
-                };
-                eqs.push((lhs, id));
-            }
-        }
-    }
-    let rates: Vec<&str> = tree
-        .coords
-        .iter()
-        .filter(|c| matches!(c.motion, Motion::Free { .. }))
-        .map(|c| c.name.as_str())
-        .collect();
-    let text = if rates.is_empty() {
-        "Each body's angular velocity omega and centre-of-mass velocity v (for bodies with mass), \
-         in the body's axes and relative to the base frame."
-            .to_string()
-    } else {
-        format!(
-            "Each body's angular velocity omega and centre-of-mass velocity v (for bodies with \
-             mass), in the body's axes and relative to the base frame, in the coordinates and \
-             their rates ({}_dot is the rate of {}).",
-            rates[0], rates[0]
-        )
-    };
-    Ok(section(graph, "Kinematics", text, eqs))
-}
-
-/// Copies the expressions `roots` of `src` into `dst` (variables keep their numbers).
-fn import(dst: &mut Graph, src: &Graph, roots: &[Id]) -> Vec<Id> {
-    let mut map: HashMap<Id, Id> = HashMap::new();
-    for id in src.reachable(roots) {
-        let new = {
-            let r = |x: Id| map[&x];
-            match src.node(id) {
-                Node::Const(bits) => dst.constant(f64::from_bits(bits)),
-                Node::Var(v) => dst.var(v),
-                Node::Add(a, b) => dst.add(r(a), r(b)),
-                Node::Sub(a, b) => dst.sub(r(a), r(b)),
-                Node::Mul(a, b) => dst.mul(r(a), r(b)),
-                Node::Div(a, b) => dst.div(r(a), r(b)),
-                Node::Neg(a) => dst.neg(r(a)),
-                Node::Powi(a, n) => dst.powi(r(a), n),
-                Node::Unary(f, a) => dst.unary(f, r(a)),
-                Node::Binary(f, a, b) => dst.binary(f, r(a), r(b)),
-            }
-        };
-        map.insert(id, new);
-    }
-    roots.iter().map(|r| map[r]).collect()
 }
 
 /// A number as text: integers without a fraction, others in Rust's shortest round-trip form

@@ -18,19 +18,18 @@ use gimbalgen_codegen::{DerivedModel, Evaluator};
 
 const G: f64 = 9.80665;
 
-fn load(name: &str) -> (gimbalgen_spec::Spec, DerivedModel) {
+fn load(name: &str) -> DerivedModel {
     let path = format!(
         "{}/../model-spec/models/{name}.json",
         env!("CARGO_MANIFEST_DIR")
     );
     let spec = gimbalgen_spec::load(Path::new(&path)).expect("shipped spec loads");
-    let model = DerivedModel::derive(&spec).expect("shipped spec derives");
-    (spec, model)
+    DerivedModel::derive(&spec).expect("shipped spec derives")
 }
 
 fn report_at_zero(name: &str) -> (DerivedModel, String) {
-    let (spec, model) = load(name);
-    let report = EquationsReport::new(&spec, &model, &OperatingPoint::zero(&model)).unwrap();
+    let model = load(name);
+    let report = EquationsReport::new(&model, &OperatingPoint::zero(&model)).unwrap();
     (model, markdown::render(&report))
 }
 
@@ -124,8 +123,8 @@ fn names(list: &[gimbalgen_codegen::model::Signal]) -> Vec<String> {
 
 #[test]
 fn balloon_markdown_linearization_evaluates_to_the_evaluators_a_b_c_d() {
-    let (spec, model) = load("balloon_pointing");
-    let report = EquationsReport::new(&spec, &model, &OperatingPoint::zero(&model)).unwrap();
+    let model = load("balloon_pointing");
+    let report = EquationsReport::new(&model, &OperatingPoint::zero(&model)).unwrap();
     let doc = markdown::render(&report);
     let (states, inputs) = (names(&model.layout.states), names(&model.layout.inputs));
     let outputs = names(&model.outputs);
@@ -304,8 +303,8 @@ fn double_pendulum_kinematics_is_the_planar_closed_form() {
 
 #[test]
 fn latex_report_is_balanced_and_has_the_markdown_equations() {
-    let (spec, model) = load("balloon_pointing");
-    let report = EquationsReport::new(&spec, &model, &OperatingPoint::zero(&model)).unwrap();
+    let model = load("balloon_pointing");
+    let report = EquationsReport::new(&model, &OperatingPoint::zero(&model)).unwrap();
     let tex = latex::render(&report);
     let md = markdown::render(&report);
     assert!(tex.starts_with("\\documentclass{article}"));
@@ -345,13 +344,13 @@ fn latex_report_is_balanced_and_has_the_markdown_equations() {
 
 #[test]
 fn an_operating_point_of_the_wrong_size_is_an_error() {
-    let (spec, model) = load("simple_pendulum");
+    let model = load("simple_pendulum");
     let op = OperatingPoint {
         t: 0.0,
         x: vec![0.0],
         u: vec![],
     };
-    let e = EquationsReport::new(&spec, &model, &op).unwrap_err();
+    let e = EquationsReport::new(&model, &op).unwrap_err();
     assert!(
         e.to_string().contains("expected 2 states and 1 inputs"),
         "{e}"

@@ -48,7 +48,7 @@ pub enum ReportFormat {
 /// Runs `equations`.
 pub fn run(args: &EquationsArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (spec, model) = derive(&args.spec)?;
+    let (_, model) = derive(&args.spec)?;
     let mut op = OperatingPoint::zero(&model);
     op.t = args.t;
     let layout = &model.layout;
@@ -61,7 +61,7 @@ pub fn run(args: &EquationsArgs, out: &mut dyn Write) -> Result<(), CliError> {
         model: &model.name,
     }
     .apply(&state_names, &mut op.x, &input_names, &mut op.u)?;
-    let report = EquationsReport::new(&spec, &model, &op)?;
+    let report = EquationsReport::new(&model, &op)?;
     let text = match args.format {
         ReportFormat::Markdown => markdown::render(&report),
         ReportFormat::Latex => latex::render(&report),

@@ -1,5 +1,9 @@
 //! Torsional spring on a joint coordinate: `-k (q - rest)`, energy `½ k (q - rest)²`.
 
+use gimbalgen_spec::Scalar;
+
+use super::LowerCx;
+use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
 use crate::mechanics::tree::{Motion, Tree};
 
@@ -17,4 +21,20 @@ pub fn apply(g: &mut Graph, tree: &mut Tree, c: usize, k: Id, rest: Id) -> Id {
     let ks2 = g.mul(k, s2);
     let half = g.constant(0.5);
     g.mul(half, ks2)
+}
+
+/// Lowers a spring on `coordinate` (at `path`).
+pub fn lower(
+    cx: &mut LowerCx,
+    path: &str,
+    coordinate: &str,
+    stiffness: &Scalar,
+    rest: &Scalar,
+) -> Result<(), CodegenError> {
+    let c = cx.coord(coordinate, path)?;
+    let k = cx.scalar(stiffness, &format!("{path}.stiffness"))?;
+    let r = cx.scalar(rest, &format!("{path}.rest"))?;
+    let e = apply(&mut cx.scope.graph, &mut cx.tree, c, k, r);
+    cx.store(e);
+    Ok(())
 }

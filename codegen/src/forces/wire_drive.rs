@@ -5,6 +5,10 @@
 //! optional); the generalized forces are the virtual work `Q_i = -Σ_k T_k ∂e_k/∂q_i` of the
 //! tensions `T_k`. Around the closed loop the pretension `F0` cancels.
 
+use gimbalgen_spec::Scalar;
+
+use super::LowerCx;
+use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
 use crate::mechanics::tree::{Motion, Tree};
 
@@ -68,4 +72,42 @@ pub fn apply(g: &mut Graph, tree: &mut Tree, wheels: &[Wheel], segments: &Segmen
         energy = g.add(energy, term);
     }
     energy
+}
+
+/// Lowers a wire drive (at `path`) over `wheels` with its `segments`' stiffness, `damping` (one
+/// per segment, or none) and `pretension`; validation has matched the counts.
+pub fn lower(
+    cx: &mut LowerCx,
+    path: &str,
+    wheels: &[gimbalgen_spec::Wheel],
+    segments: &[Scalar],
+    damping: &[Scalar],
+    pretension: &Scalar,
+) -> Result<(), CodegenError> {
+    let mut ws = Vec::with_capacity(wheels.len());
+    for (k, w) in wheels.iter().enumerate() {
+        let wp = format!("{path}.wheels[{k}]");
+        ws.push(Wheel {
+            coord: cx.coord(&w.coordinate, &wp)?,
+            radius: cx.scalar(&w.radius, &format!("{wp}.radius"))?,
+            sense: w.sense,
+        });
+    }
+    let mut ks = Vec::with_capacity(segments.len());
+    for (k, s) in segments.iter().enumerate() {
+        ks.push(cx.scalar(s, &format!("{path}.segments[{k}]"))?);
+    }
+    let mut cs = Vec::with_capacity(damping.len());
+    for (k, c) in damping.iter().enumerate() {
+        cs.push(cx.scalar(c, &format!("{path}.damping[{k}]"))?);
+    }
+    let f0 = cx.scalar(pretension, &format!("{path}.pretension"))?;
+    let segments = Segments {
+        stiffness: &ks,
+        damping: &cs,
+        pretension: f0,
+    };
+    let e = apply(&mut cx.scope.graph, &mut cx.tree, &ws, &segments);
+    cx.store(e);
+    Ok(())
 }
