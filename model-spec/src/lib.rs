@@ -2,7 +2,8 @@
 //! universal and gimbal joints, free, prescribed and locked coordinates, force elements
 //! including Dahl friction with its own state, gravity, base acceleration, user-chosen
 //! generalized speeds such as body rates, the state order, outputs), the parser for its
-//! formulas, validation with messages that name the place and say what to do, and its JSON
+//! formulas, validation with messages that name the place and say what to do, the
+//! [`Resolved`] view validation returns (what the code generator consumes), and its JSON
 //! Schema.
 //!
 //! The format is documented in `model-spec/README.md`; the shipped models are in

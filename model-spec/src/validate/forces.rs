@@ -5,30 +5,30 @@ use super::formulas::Scope;
 use super::{Checker, short};
 use crate::names::{Motion, NameRef};
 use crate::suggest::did_you_mean;
-use crate::types::{DahlForm, Force, Scalar};
+use crate::types::{DahlForm, Force, Scalar, Wheel};
 
 impl Checker<'_> {
-    /// `forces[i]`: what each acts on, and its formulas.
+    /// `forces[i]`: what each acts on, and its formulas; one arm per element.
     pub(super) fn forces(&mut self) {
         let spec = self.spec;
         for (i, force) in spec.forces.iter().enumerate() {
-            let path = |field: &str| format!("forces[{i}].{field}");
-            let (kind, coordinate, formulas): (&str, &str, Vec<(&str, &Scalar)>) = match force {
+            match force {
                 Force::Spring {
                     coordinate,
                     stiffness,
                     rest,
-                } => (
+                } => self.on_coordinate(
+                    i,
                     "a spring",
                     coordinate,
-                    vec![("stiffness", stiffness), ("rest", rest)],
+                    &[("stiffness", stiffness), ("rest", rest)],
                 ),
                 Force::Damper {
                     coordinate,
                     coefficient,
-                } => ("a damper", coordinate, vec![("coefficient", coefficient)]),
+                } => self.on_coordinate(i, "a damper", coordinate, &[("coefficient", coefficient)]),
                 Force::Actuator { coordinate, torque } => {
-                    ("an actuator", coordinate, vec![("torque", torque)])
+                    self.on_coordinate(i, "an actuator", coordinate, &[("torque", torque)])
                 }
                 Force::Dahl {
                     coordinate,
@@ -39,93 +39,29 @@ impl Checker<'_> {
                     initial,
                     ..
                 } => {
-                    self.force_coordinate(&path("coordinate"), "Dahl friction", coordinate);
+                    let path = format!("forces[{i}].coordinate");
+                    self.force_coordinate(&path, "Dahl friction", coordinate);
                     self.dahl(i, [stiffness, breakaway, exponent], *form, *initial);
-                    continue;
                 }
                 Force::Coulomb {
                     coordinate,
                     torque,
                     smoothing,
                 } => {
-                    let mut f = vec![("torque", torque)];
+                    let mut formulas = vec![("torque", torque)];
                     if let Some(e) = smoothing {
-                        f.push(("smoothing", e));
+                        formulas.push(("smoothing", e));
                     }
-                    ("Coulomb friction", coordinate, f)
+                    self.on_coordinate(i, "Coulomb friction", coordinate, &formulas);
                 }
                 Force::WireDrive {
                     wheels,
                     segments,
                     damping,
                     pretension,
-                } => {
-                    if wheels.len() < 2 {
-                        self.report(path("wheels"), "a wire drive needs at least two wheels");
-                    }
-                    if segments.len() != wheels.len() {
-                        self.report(
-                            path("segments"),
-                            format!(
-                                "{} segments for {} wheels; give one stiffness per segment, \
-                                 segments[k] running from wheel k to wheel k + 1 (the last back to the first)",
-                                segments.len(),
-                                wheels.len()
-                            ),
-                        );
-                    }
-                    for (k, w) in wheels.iter().enumerate() {
-                        let wp = path(&format!("wheels[{k}]"));
-                        self.force_coordinate(
-                            &format!("{wp}.coordinate"),
-                            "a wire-drive wheel",
-                            &w.coordinate,
-                        );
-                        let radius = self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
-                        if radius.is_some_and(|r| r <= 0.0) {
-                            self.report(
-                                format!("{wp}.radius"),
-                                "a wheel radius must be positive; give the radius at the wire",
-                            );
-                        }
-                        if w.sense != 1.0 && w.sense != -1.0 {
-                            self.report(
-                                format!("{wp}.sense"),
-                                format!("sense {} must be 1 or -1", w.sense),
-                            );
-                        }
-                    }
-                    for (k, s) in segments.iter().enumerate() {
-                        let sp = path(&format!("segments[{k}]"));
-                        if self.value(s, &sp, Scope::State).is_some_and(|v| v < 0.0) {
-                            self.report(sp, "a segment stiffness (EA/S) cannot be negative");
-                        }
-                    }
-                    if !damping.is_empty() && damping.len() != segments.len() {
-                        self.report(
-                            path("damping"),
-                            format!(
-                                "{} damping values for {} segments; give one per segment, or \
-                                 none",
-                                damping.len(),
-                                segments.len()
-                            ),
-                        );
-                    }
-                    for (k, c) in damping.iter().enumerate() {
-                        let cp = path(&format!("damping[{k}]"));
-                        if self.value(c, &cp, Scope::State).is_some_and(|v| v < 0.0) {
-                            self.report(
-                                cp,
-                                "a segment damping cannot be negative (it would feed energy in)",
-                            );
-                        }
-                    }
-                    self.value(pretension, &path("pretension"), Scope::State);
-                    continue;
-                }
+                } => self.wire_drive(i, wheels, segments, damping, pretension),
                 Force::GeneralizedForce { coordinate, value } => {
-                    ("a generalized force", coordinate, vec![("value", value)])
+                    self.on_coordinate(i, "a generalized force", coordinate, &[("value", value)])
                 }
                 Force::BodyTorque {
                     body,
@@ -135,16 +71,103 @@ impl Checker<'_> {
                 } => {
                     self.torque_bodies(i, body, reaction.as_deref());
                     for (k, component) in torque.iter().enumerate() {
-                        self.value(component, &path(&format!("torque[{k}]")), Scope::State);
+                        let path = format!("forces[{i}].torque[{k}]");
+                        self.value(component, &path, Scope::State);
                     }
-                    continue;
                 }
-            };
-            self.force_coordinate(&path("coordinate"), kind, coordinate);
-            for (field, value) in formulas {
-                self.value(value, &path(field), Scope::State);
             }
         }
+    }
+
+    /// `forces[i]`, `kind` on `coordinate` (a spring, damper, ...): the coordinate, then the
+    /// element's formulas (field name, value).
+    fn on_coordinate(
+        &mut self,
+        i: usize,
+        kind: &str,
+        coordinate: &str,
+        formulas: &[(&str, &Scalar)],
+    ) {
+        self.force_coordinate(&format!("forces[{i}].coordinate"), kind, coordinate);
+        for (field, value) in formulas {
+            self.value(value, &format!("forces[{i}].{field}"), Scope::State);
+        }
+    }
+
+    /// `forces[i]`, a wire drive: at least two wheels, each on a free coordinate with a
+    /// positive radius and a sense of ±1, one nonnegative stiffness per segment (one segment
+    /// per wheel), no damping or one nonnegative value per segment, and the pretension.
+    fn wire_drive(
+        &mut self,
+        i: usize,
+        wheels: &[Wheel],
+        segments: &[Scalar],
+        damping: &[Scalar],
+        pretension: &Scalar,
+    ) {
+        let path = |field: &str| format!("forces[{i}].{field}");
+        if wheels.len() < 2 {
+            self.report(path("wheels"), "a wire drive needs at least two wheels");
+        }
+        if segments.len() != wheels.len() {
+            self.report(
+                path("segments"),
+                format!(
+                    "{} segments for {} wheels; give one stiffness per segment, \
+                     segments[k] running from wheel k to wheel k + 1 (the last back to the first)",
+                    segments.len(),
+                    wheels.len()
+                ),
+            );
+        }
+        for (k, w) in wheels.iter().enumerate() {
+            let wp = path(&format!("wheels[{k}]"));
+            self.force_coordinate(
+                &format!("{wp}.coordinate"),
+                "a wire-drive wheel",
+                &w.coordinate,
+            );
+            let radius = self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
+            if radius.is_some_and(|r| r <= 0.0) {
+                self.report(
+                    format!("{wp}.radius"),
+                    "a wheel radius must be positive; give the radius at the wire",
+                );
+            }
+            if w.sense != 1.0 && w.sense != -1.0 {
+                self.report(
+                    format!("{wp}.sense"),
+                    format!("sense {} must be 1 or -1", w.sense),
+                );
+            }
+        }
+        for (k, s) in segments.iter().enumerate() {
+            let sp = path(&format!("segments[{k}]"));
+            if self.value(s, &sp, Scope::State).is_some_and(|v| v < 0.0) {
+                self.report(sp, "a segment stiffness (EA/S) cannot be negative");
+            }
+        }
+        if !damping.is_empty() && damping.len() != segments.len() {
+            self.report(
+                path("damping"),
+                format!(
+                    "{} damping values for {} segments; give one per segment, or \
+                     none",
+                    damping.len(),
+                    segments.len()
+                ),
+            );
+        }
+        for (k, c) in damping.iter().enumerate() {
+            let cp = path(&format!("damping[{k}]"));
+            if self.value(c, &cp, Scope::State).is_some_and(|v| v < 0.0) {
+                self.report(
+                    cp,
+                    "a segment damping cannot be negative (it would feed energy in)",
+                );
+            }
+        }
+        self.value(pretension, &path("pretension"), Scope::State);
     }
 
     /// `forces[i]`, a Dahl friction: its formulas, and at the default parameter values a
