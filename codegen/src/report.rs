@@ -3,7 +3,10 @@
 //! linearized matrices at an operating point as formulas of the parameters — in sections of
 //! equations over one expression graph, with the subexpressions each section uses more than
 //! once named. The printers in [`crate::emit::markdown`] and [`crate::emit::latex`] write it
-//! out; [`Notation`] and [`EquationsReport::render_section`] are what they share.
+//! out; [`Notation`] and [`EquationsReport::render_section`] are what they share. Everything
+//! comes from the [`DerivedModel`] (its kinematics too): the spec is not lowered again. The
+//! kinematics section is built in `report/kinematics.rs`, the linearized ones in
+//! `report/linearized.rs`.
 //!
 //! ```
 //! use gimbalgen_codegen::report::{EquationsReport, OperatingPoint};
