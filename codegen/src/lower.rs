@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 
-use gimbalgen_spec::{Resolved, Scalar, SpeedKind, StateRef};
+use gimbalgen_spec::{Resolved, Scalar, Spec, SpeedKind, StateRef};
 
 use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
@@ -32,10 +32,6 @@ pub struct Lowered {
     pub spring_energy: Id,
     /// The generalized speeds, in speed order.
     pub speeds: Vec<SpeedInfo>,
-    /// State index of each free coordinate, speed and auxiliary state.
-    pub coordinate_state: Vec<usize>,
-    /// State index of each speed.
-    pub speed_state: Vec<usize>,
     /// State index and rate expression of each auxiliary state.
     pub aux: Vec<(usize, Id)>,
     /// The placeholder variables standing for the free coordinates' rates.
@@ -78,45 +74,18 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
     cx.define("t", t);
 
     // The links: one per joint rotation (one for a fixed joint), the body on the last.
-    let mut links: Vec<Link> = Vec::new();
-    let mut coord_link: Vec<usize> = Vec::with_capacity(resolved.coordinates.len());
-    let mut body_link: HashMap<&str, usize> = HashMap::new();
-    let mut last_link: Vec<usize> = Vec::with_capacity(spec.bodies.len());
-    for (bi, body) in spec.bodies.iter().enumerate() {
-        let parent = resolved.parents[bi].map(|p| last_link[p]);
-        let zero = cx.graph.zero();
-        let steps: Vec<(usize, [f64; 3])> = resolved
-            .coordinates
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.info.body == bi)
-            .map(|(i, c)| (i, c.axis))
-            .collect();
-        if steps.is_empty() {
-            links.push(Link {
-                parent,
-                offset: [zero; 3],
-                axis: [0.0; 3],
-                coord: None,
-                body: None,
-                spec_body: bi,
-            });
-        }
-        for (k, (coordinate, axis)) in steps.into_iter().enumerate() {
-            let link = links.len();
-            coord_link.push(link);
-            links.push(Link {
-                parent: if k == 0 { parent } else { Some(link - 1) },
-                offset: [zero; 3],
-                axis,
-                coord: Some(coordinate),
-                body: None,
-                spec_body: bi,
-            });
-        }
-        last_link.push(links.len() - 1);
-        body_link.insert(&body.name, links.len() - 1);
-    }
+    let zero = cx.graph.zero();
+    let Links {
+        mut links,
+        coord_link,
+        last_link,
+    } = links(resolved, zero);
+    let body_link: HashMap<&str, usize> = spec
+        .bodies
+        .iter()
+        .zip(&last_link)
+        .map(|(b, &l)| (b.name.as_str(), l))
+        .collect();
 
     let nf = resolved.free.len();
     let layout = layout(resolved);
@@ -219,29 +188,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         cx.define(info.rate_name(), coords[i].qd);
     }
 
-    // Offsets and mass properties.
-    for (bi, body) in spec.bodies.iter().enumerate() {
-        let first = links.iter().position(|l| l.spec_body == bi).unwrap_or(0);
-        let last = last_link[bi];
-        links[first].offset = cx.vec3(&body.joint.offset, &format!("bodies[{bi}].joint.offset"))?;
-        let path = format!("bodies[{bi}]");
-        let mass = cx.scalar(&body.mass, &format!("{path}.mass"))?;
-        let com = cx.vec3(&body.com, &format!("{path}.com"))?;
-        let i = &body.inertia;
-        let f = |cx: &mut Scope, s: &Scalar, n: &str| cx.scalar(s, &format!("{path}.inertia.{n}"));
-        let (xx, yy, zz) = (
-            f(&mut cx, &i.xx, "xx")?,
-            f(&mut cx, &i.yy, "yy")?,
-            f(&mut cx, &i.zz, "zz")?,
-        );
-        let (xy, xz, yz) = (
-            f(&mut cx, &i.xy, "xy")?,
-            f(&mut cx, &i.xz, "xz")?,
-            f(&mut cx, &i.yz, "yz")?,
-        );
-        let inertia: M3 = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
-        links[last].body = Some(MassProps { mass, com, inertia });
-    }
+    mass_properties(&mut cx, spec, &mut links, &last_link)?;
 
     let z = cx.graph.zero();
     let gravity = match &spec.gravity {
@@ -300,8 +247,6 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
     }
     Ok(Lowered {
         graph: cx.graph,
-        coordinate_state: layout.coordinate_states.clone(),
-        speed_state: layout.speed_states.clone(),
         layout,
         tree,
         outputs,
@@ -311,6 +256,94 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         qd_vars,
         nonsmooth,
     })
+}
+
+/// The tree's links, before their offsets and bodies are lowered.
+struct Links {
+    /// Links in tree order.
+    links: Vec<Link>,
+    /// The link each coordinate turns.
+    coord_link: Vec<usize>,
+    /// The link carrying each body (the last of its joint).
+    last_link: Vec<usize>,
+}
+
+/// One link per joint rotation of each body (one for a fixed joint), offsets still `zero`.
+fn links(resolved: &Resolved, zero: Id) -> Links {
+    let mut links: Vec<Link> = Vec::new();
+    let mut coord_link: Vec<usize> = Vec::with_capacity(resolved.coordinates.len());
+    let mut last_link: Vec<usize> = Vec::with_capacity(resolved.spec.bodies.len());
+    for bi in 0..resolved.spec.bodies.len() {
+        let parent = resolved.parents[bi].map(|p| last_link[p]);
+        let steps: Vec<(usize, [f64; 3])> = resolved
+            .coordinates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.info.body == bi)
+            .map(|(i, c)| (i, c.axis))
+            .collect();
+        if steps.is_empty() {
+            links.push(Link {
+                parent,
+                offset: [zero; 3],
+                axis: [0.0; 3],
+                coord: None,
+                body: None,
+                spec_body: bi,
+            });
+        }
+        for (k, (coordinate, axis)) in steps.into_iter().enumerate() {
+            let link = links.len();
+            coord_link.push(link);
+            links.push(Link {
+                parent: if k == 0 { parent } else { Some(link - 1) },
+                offset: [zero; 3],
+                axis,
+                coord: Some(coordinate),
+                body: None,
+                spec_body: bi,
+            });
+        }
+        last_link.push(links.len() - 1);
+    }
+    Links {
+        links,
+        coord_link,
+        last_link,
+    }
+}
+
+/// Lowers each body's joint offset (onto the first link of its joint) and mass properties
+/// (onto the last).
+fn mass_properties(
+    cx: &mut Scope,
+    spec: &Spec,
+    links: &mut [Link],
+    last_link: &[usize],
+) -> Result<(), CodegenError> {
+    for (bi, body) in spec.bodies.iter().enumerate() {
+        let first = links.iter().position(|l| l.spec_body == bi).unwrap_or(0);
+        let last = last_link[bi];
+        links[first].offset = cx.vec3(&body.joint.offset, &format!("bodies[{bi}].joint.offset"))?;
+        let path = format!("bodies[{bi}]");
+        let mass = cx.scalar(&body.mass, &format!("{path}.mass"))?;
+        let com = cx.vec3(&body.com, &format!("{path}.com"))?;
+        let i = &body.inertia;
+        let f = |cx: &mut Scope, s: &Scalar, n: &str| cx.scalar(s, &format!("{path}.inertia.{n}"));
+        let (xx, yy, zz) = (
+            f(cx, &i.xx, "xx")?,
+            f(cx, &i.yy, "yy")?,
+            f(cx, &i.zz, "zz")?,
+        );
+        let (xy, xz, yz) = (
+            f(cx, &i.xy, "xy")?,
+            f(cx, &i.xz, "xz")?,
+            f(cx, &i.yz, "yz")?,
+        );
+        let inertia: M3 = [[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]];
+        links[last].body = Some(MassProps { mass, com, inertia });
+    }
+    Ok(())
 }
 
 /// The variable layout of `resolved`: its states in the state order with names, units and

@@ -101,8 +101,8 @@ impl DerivedModel {
                 }
             }
         }
-        let speed_vars: Vec<Id> = lowered
-            .speed_state
+        let speed_vars: Vec<Id> = layout
+            .speed_states
             .iter()
             .map(|&i| graph.var(layout.state_var(i)))
             .collect();
@@ -144,8 +144,8 @@ impl DerivedModel {
         let zero = graph.zero();
         let mut rhs = vec![zero; layout.states.len()];
         for k in 0..nf {
-            rhs[lowered.coordinate_state[k]] = rates[k];
-            rhs[lowered.speed_state[k]] = speed_rate[k];
+            rhs[lowered.layout.coordinate_states[k]] = rates[k];
+            rhs[lowered.layout.speed_states[k]] = speed_rate[k];
         }
         for (k, &(i, _)) in lowered.aux.iter().enumerate() {
             rhs[i] = aux_rate[k];
@@ -166,8 +166,8 @@ impl DerivedModel {
         let jac_b = graph.jacobian(&rhs, &input_vars);
         let jac_c = graph.jacobian(&output_exprs, &state_vars);
         let jac_d = graph.jacobian(&output_exprs, &input_vars);
-        let speed_var_ids: Vec<u32> = lowered
-            .speed_state
+        let speed_var_ids: Vec<u32> = layout
+            .speed_states
             .iter()
             .map(|&i| layout.state_var(i))
             .collect();
@@ -381,7 +381,7 @@ fn descriptor(
     for a in 0..nf {
         for b in 0..nf {
             let pairs: Vec<(Id, Id)> = (0..nf).map(|k| (w[k][a], mw[k][b])).collect();
-            md[lowered.speed_state[a]][lowered.speed_state[b]] = graph.dot(&pairs);
+            md[lowered.layout.speed_states[a]][lowered.layout.speed_states[b]] = graph.dot(&pairs);
         }
     }
     let dense = |e: &[Entry], cols: usize, zero: Id| {
