@@ -2,7 +2,8 @@
 //! universal and gimbal joints, free, prescribed and locked coordinates, force elements
 //! including Dahl friction with its own state, gravity, base acceleration, user-chosen
 //! generalized speeds such as body rates, the state order, outputs), the parser for its
-//! formulas, validation with messages that name the place and say what to do, and its JSON
+//! formulas, validation with messages that name the place and say what to do, the
+//! [`Resolved`] view validation returns (what the code generator consumes), and its JSON
 //! Schema.
 //!
 //! The format is documented in `model-spec/README.md`; the shipped models are in
@@ -50,6 +51,7 @@ mod eval;
 mod formula;
 mod load;
 mod names;
+mod resolved;
 mod schema;
 mod suggest;
 pub mod types;
@@ -62,6 +64,9 @@ pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
 pub use load::{from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};
+pub use resolved::{
+    AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
+};
 pub use schema::json_schema;
 pub use types::*;
 pub use validate::{parameter_values, validate};
