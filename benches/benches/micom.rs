@@ -12,6 +12,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use gimbalgen_benches::sample::Rng;
 use gimbalgen_models::micom_base_motion as scenario;
 use gimbalgen_models::micom_mirror as mm;
+use gimbalgen_runtime::Method;
 
 /// The tolerances of both integrators: engineering accuracy (1e-4 relative, 1e-7 absolute).
 const RTOL: f64 = 1e-4;
@@ -30,8 +31,9 @@ fn functions(c: &mut Criterion) {
 fn scenario_one_second(c: &mut Criterion) {
     let model = mm::System::default();
     let plant = scenario::closed_loop(&model).expect("the scenario's gain has the model's shape");
-    let (_, dp) = scenario::integrate_dopri5(&plant, 1.0, RTOL, ATOL).expect("DP5 runs");
-    let (_, rb) = scenario::integrate_rodas(&plant, 1.0, RTOL, ATOL).expect("RODAS runs");
+    let (dopri5, rodas) = (Method::dopri5(RTOL, ATOL), Method::rosenbrock(RTOL, ATOL));
+    let (_, dp) = scenario::integrate(&plant, dopri5, 1.0).expect("DP5 runs");
+    let (_, rb) = scenario::integrate(&plant, rodas, 1.0).expect("RODAS runs");
     eprintln!(
         "micom_base_motion, 1 s at rtol {RTOL:e}, atol {ATOL:e}:\n  \
          dopri5: {} steps ({} rejected), {} rhs evaluations\n  \
@@ -47,10 +49,10 @@ fn scenario_one_second(c: &mut Criterion) {
     );
     let mut group = c.benchmark_group("micom_base_motion_1s");
     group.bench_function("rodas", |bench| {
-        bench.iter(|| black_box(scenario::integrate_rodas(&plant, 1.0, RTOL, ATOL).unwrap()))
+        bench.iter(|| black_box(scenario::integrate(&plant, rodas, 1.0).unwrap()))
     });
     group.bench_function("dopri5", |bench| {
-        bench.iter(|| black_box(scenario::integrate_dopri5(&plant, 1.0, RTOL, ATOL).unwrap()))
+        bench.iter(|| black_box(scenario::integrate(&plant, dopri5, 1.0).unwrap()))
     });
     group.finish();
 }

@@ -30,8 +30,7 @@ use std::sync::OnceLock;
 
 use gimbalgen_runtime::control::StateFeedback;
 use gimbalgen_runtime::{
-    Dopri5, Dopri5Options, Dopri5Stats, Method, Model, Rosenbrock, RosenbrockOptions,
-    RosenbrockStats, SimError, SimOptions, Trajectory, simulate, zero_input,
+    Method, Model, SimError, SimOptions, StepStats, Trajectory, simulate, zero_input,
 };
 
 use crate::micom_mirror as mm;
@@ -100,37 +99,19 @@ pub fn run(
     Ok(traj)
 }
 
-/// Integrates the scenario from rest to `t_end` with adaptive Dormand–Prince at `(rtol, atol)`,
-/// step by step (no sampling): the final state and the step counts.
-pub fn integrate_dopri5(
+/// Integrates the scenario from rest to `t_end` with `method`, step by step (no sampling): the
+/// final state and the step counts. RODAS uses the loop's exact Jacobian.
+pub fn integrate(
     plant: &StateFeedback<'_, mm::System>,
+    method: Method,
     t_end: f64,
-    rtol: f64,
-    atol: f64,
-) -> Result<(Vec<f64>, Dopri5Stats), SimError> {
-    let opts = Dopri5Options::new(rtol, atol).with_t_end(t_end);
+) -> Result<(Vec<f64>, StepStats), SimError> {
     let x0 = plant.model().initial_state();
-    let mut dp = Dopri5::new(plant, 0.0, &x0, &zero_input, &opts)?;
-    while !dp.is_finished() {
-        dp.step()?;
+    let mut stepper = method.stepper(plant, 0.0, &x0, &zero_input, t_end, None)?;
+    while !stepper.is_finished() {
+        stepper.step()?;
     }
-    Ok((dp.x().to_vec(), dp.stats()))
-}
-
-/// The same with the stiff RODAS method and the loop's exact Jacobian.
-pub fn integrate_rodas(
-    plant: &StateFeedback<'_, mm::System>,
-    t_end: f64,
-    rtol: f64,
-    atol: f64,
-) -> Result<(Vec<f64>, RosenbrockStats), SimError> {
-    let opts = RosenbrockOptions::new(rtol, atol).with_t_end(t_end);
-    let x0 = plant.model().initial_state();
-    let mut rb = Rosenbrock::new(plant, 0.0, &x0, &zero_input, &opts)?;
-    while !rb.is_finished() {
-        rb.step()?;
-    }
-    Ok((rb.x().to_vec(), rb.stats()))
+    Ok((stepper.x().to_vec(), stepper.stats()))
 }
 
 /// Index of a state by name (the names used here are the model's).

@@ -93,8 +93,8 @@ fn stiff_method_takes_fewer_steps_than_dormand_prince_and_both_agree() {
     // different kinds reach the same state.
     let model = mm::System::default();
     let plant = scenario::closed_loop(&model).unwrap();
-    let (x_dp, dp) = scenario::integrate_dopri5(&plant, 1.0, 1e-6, 1e-9).unwrap();
-    let (x_rb, rb) = scenario::integrate_rodas(&plant, 1.0, 1e-6, 1e-9).unwrap();
+    let (x_dp, dp) = scenario::integrate(&plant, Method::dopri5(1e-6, 1e-9), 1.0).unwrap();
+    let (x_rb, rb) = scenario::integrate(&plant, Method::rosenbrock(1e-6, 1e-9), 1.0).unwrap();
     assert!(rb.accepted * 5 < dp.accepted, "RODAS {rb:?} vs DP5 {dp:?}");
     for (i, (a, b)) in x_dp.iter().zip(&x_rb).enumerate() {
         let scale = if mm::STATE_NAMES[i].ends_with("_dot") {

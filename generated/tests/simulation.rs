@@ -1,7 +1,9 @@
 //! Simulated motion of the generated models against closed forms and conservation laws.
 
 use gimbalgen_models::{gimbal_chain, pivot_accel_pendulum as pivot, simple_pendulum as pendulum};
-use gimbalgen_runtime::{Dopri5, Dopri5Options, Method, Model, SimOptions, simulate, zero_input};
+use gimbalgen_runtime::{
+    Dopri5, Dopri5Options, Method, Model, SimOptions, Stepper, simulate, zero_input,
+};
 
 /// The complete elliptic integral of the first kind K(k), by the arithmetic-geometric mean.
 fn elliptic_k(k: f64) -> f64 {

@@ -5,7 +5,8 @@
 //! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], adaptive Dormand–Prince 5(4)
 //!   [`Dopri5`] with Hairer's error control and order-4 dense output, and for stiff models the
 //!   Rosenbrock method RODAS ([`Rosenbrock`], order 4(3), L-stable) with the model's exact
-//!   Jacobian and order-3 dense output. All are steppers a caller can drive one step at a time.
+//!   Jacobian and order-3 dense output. All are [`Stepper`]s a caller can drive one step at a
+//!   time.
 //! * [`simulate()`]: a whole run from an initial state and an input function `u(t, x)` (which may
 //!   be a feedback law) into a [`Trajectory`], sampled every step or on a uniform time grid. A
 //!   state, derivative or input that stops being finite stops the run with
@@ -87,8 +88,8 @@ pub mod trajectory;
 pub use control::{Controller, Measurement};
 pub use error::{OutputError, SimError, StiffFailure};
 pub use integrate::{
-    Dopri5, Dopri5Options, Dopri5Stats, InputFn, JacobianSource, Rk4, Rosenbrock,
-    RosenbrockOptions, RosenbrockStats, zero_input,
+    Dopri5, Dopri5Options, InputFn, JacobianSource, Rk4, Rosenbrock, RosenbrockOptions, StepStats,
+    Stepper, zero_input,
 };
 pub use linear_plant::LinearPlant;
 pub use model::Model;

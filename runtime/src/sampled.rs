@@ -18,8 +18,7 @@
 use crate::control::{Controller, Measurement};
 use crate::error::{SimError, invalid_option};
 use crate::integrate::{
-    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
-    check_start_time, check_state_length,
+    Dopri5Options, InputFn, RosenbrockOptions, check_inputs, check_start_time, check_state_length,
 };
 use crate::model::Model;
 use crate::simulate::Method;
@@ -205,7 +204,8 @@ pub fn simulate_sampled<M: Model + ?Sized>(
     })
 }
 
-/// Integrates one interval between samples, carrying Dormand–Prince's step size across.
+/// Integrates one interval between samples, carrying the adaptive methods' step size across
+/// (RK4 keeps its own).
 struct IntervalStepper {
     method: Method,
     next_step: Option<f64>,
@@ -230,72 +230,22 @@ impl IntervalStepper {
         x: &[f64],
         input: &InputFn<'_>,
     ) -> Result<Vec<f64>, SimError> {
-        match self.method {
-            Method::Rk4 { step } => {
-                let mut rk4 = Rk4::new(plant, a, x, input)?;
-                let m = ((b - a) / step - 1e-9).ceil().max(1.0) as usize;
-                for i in 1..m {
-                    rk4.step_to(a + (b - a) * (i as f64 / m as f64))?;
-                }
-                rk4.step_to(b)?;
-                self.evaluations += rk4.rhs_evaluations();
-                Ok(rk4.x().to_vec())
-            }
-            Method::Dopri5 {
-                rtol,
-                atol,
-                max_step,
-            } => {
-                let mut dopts = Dopri5Options::new(rtol, atol)
-                    .with_max_step(max_step)
-                    .with_t_end(b);
-                if let Some(h) = self.next_step {
-                    dopts = dopts.with_initial_step(h.min(b - a));
-                }
-                let mut dp = Dopri5::new(plant, a, x, input, &dopts)?;
-                while !dp.is_finished() {
-                    let proposed = dp.next_step_size();
-                    dp.step()?;
-                    let (start, end) = dp.last_step();
-                    // A last step shortened to land on `b` says little about the next interval:
-                    // carry the step it was shortened from.
-                    let shortened = dp.is_finished() && end - start < proposed;
-                    self.next_step = Some(if shortened {
-                        proposed
-                    } else {
-                        dp.next_step_size()
-                    });
-                }
-                self.evaluations += dp.stats().rhs_evaluations;
-                Ok(dp.x().to_vec())
-            }
-            Method::Rosenbrock {
-                rtol,
-                atol,
-                max_step,
-            } => {
-                let mut ropts = RosenbrockOptions::new(rtol, atol)
-                    .with_max_step(max_step)
-                    .with_t_end(b);
-                if let Some(h) = self.next_step {
-                    ropts = ropts.with_initial_step(h.min(b - a));
-                }
-                let mut rb = Rosenbrock::new(plant, a, x, input, &ropts)?;
-                while !rb.is_finished() {
-                    let proposed = rb.next_step_size();
-                    rb.step()?;
-                    let (start, end) = rb.last_step();
-                    // As for Dormand–Prince: carry the step a shortened last step came from.
-                    let shortened = rb.is_finished() && end - start < proposed;
-                    self.next_step = Some(if shortened {
-                        proposed
-                    } else {
-                        rb.next_step_size()
-                    });
-                }
-                self.evaluations += rb.stats().rhs_evaluations;
-                Ok(rb.x().to_vec())
-            }
+        let initial_step = self.next_step.map(|h| h.min(b - a));
+        let mut stepper = self.method.stepper(plant, a, x, input, b, initial_step)?;
+        while !stepper.is_finished() {
+            let proposed = stepper.next_step_size();
+            stepper.step()?;
+            let (start, end) = stepper.last_step();
+            // A last step shortened to land on `b` says little about the next interval: carry
+            // the step it was shortened from.
+            let shortened = stepper.is_finished() && end - start < proposed;
+            self.next_step = Some(if shortened {
+                proposed
+            } else {
+                stepper.next_step_size()
+            });
         }
+        self.evaluations += stepper.stats().rhs_evaluations;
+        Ok(stepper.x().to_vec())
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{SimError, invalid_option};
 use crate::integrate::{
-    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, check_inputs,
+    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, Stepper, check_inputs,
     check_start_time, check_state_length,
 };
 use crate::model::Model;
@@ -68,6 +68,63 @@ impl Method {
             max_step: f64::INFINITY,
         }
     }
+
+    /// This method's stepper for `model` at `(t0, x0)`, driven by `input`, that stops at
+    /// `t_stop`. The adaptive methods try `initial_step` first when it is given (and choose
+    /// their first step otherwise); RK4 takes its fixed step.
+    ///
+    /// Fails as the stepper's constructor does.
+    pub fn stepper<'a, M: Model + ?Sized>(
+        &self,
+        model: &'a M,
+        t0: f64,
+        x0: &[f64],
+        input: &'a InputFn<'a>,
+        t_stop: f64,
+        initial_step: Option<f64>,
+    ) -> Result<Box<dyn Stepper + 'a>, SimError> {
+        Ok(match *self {
+            Self::Rk4 { step } => {
+                let mut rk4 = Rk4::new(model, t0, x0, input, step)?;
+                rk4.set_stop_time(t_stop)?;
+                Box::new(rk4)
+            }
+            Self::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let opts = Dopri5Options {
+                    initial_step,
+                    ..dopri5_options(rtol, atol, max_step, t_stop)
+                };
+                Box::new(Dopri5::new(model, t0, x0, input, &opts)?)
+            }
+            Self::Rosenbrock {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let opts = RosenbrockOptions {
+                    initial_step,
+                    ..rosenbrock_options(rtol, atol, max_step, t_stop)
+                };
+                Box::new(Rosenbrock::new(model, t0, x0, input, &opts)?)
+            }
+        })
+    }
+}
+
+fn dopri5_options(rtol: f64, atol: f64, max_step: f64, t_end: f64) -> Dopri5Options {
+    Dopri5Options::new(rtol, atol)
+        .with_max_step(max_step)
+        .with_t_end(t_end)
+}
+
+fn rosenbrock_options(rtol: f64, atol: f64, max_step: f64, t_end: f64) -> RosenbrockOptions {
+    RosenbrockOptions::new(rtol, atol)
+        .with_max_step(max_step)
+        .with_t_end(t_end)
 }
 
 impl Default for Method {
@@ -180,25 +237,13 @@ impl SimOptions {
                 rtol,
                 atol,
                 max_step,
-            } => self.dopri5_options(rtol, atol, max_step).validate(),
+            } => dopri5_options(rtol, atol, max_step, self.t_end).validate(),
             Method::Rosenbrock {
                 rtol,
                 atol,
                 max_step,
-            } => self.rosenbrock_options(rtol, atol, max_step).validate(),
+            } => rosenbrock_options(rtol, atol, max_step, self.t_end).validate(),
         }
-    }
-
-    fn dopri5_options(&self, rtol: f64, atol: f64, max_step: f64) -> Dopri5Options {
-        Dopri5Options::new(rtol, atol)
-            .with_max_step(max_step)
-            .with_t_end(self.t_end)
-    }
-
-    fn rosenbrock_options(&self, rtol: f64, atol: f64, max_step: f64) -> RosenbrockOptions {
-        RosenbrockOptions::new(rtol, atol)
-            .with_max_step(max_step)
-            .with_t_end(self.t_end)
     }
 }
 
@@ -216,111 +261,40 @@ pub fn simulate<M: Model + ?Sized>(
 ) -> Result<Trajectory, SimError> {
     opts.validate()?;
     check_state_length(model, x0)?;
+    let mut stepper = opts
+        .method
+        .stepper(model, opts.t0, x0, input, opts.t_end, None)?;
     let mut rec = Recorder::new(model, input);
-    match opts.method {
-        Method::Rk4 { step } => {
-            let mut rk4 = Rk4::new(model, opts.t0, x0, input)?;
-            rec.record(opts.t0, x0)?;
-            let grid = SampleGrid::new(opts.t0, opts.output_interval.unwrap_or(step), opts.t_end);
-            for j in 1..grid.len() {
-                let (a, b) = (grid.time(j - 1), grid.time(j));
-                // Equal steps of at most `step` (up to rounding) from a to b.
-                let m = ((b - a) / step - 1e-9).ceil().max(1.0) as usize;
-                for i in 1..m {
-                    rk4.step_to(a + (b - a) * (i as f64 / m as f64))?;
-                }
-                rk4.step_to(b)?;
-                rec.record(b, rk4.x())?;
-            }
+    rec.record(opts.t0, x0)?;
+    // RK4 lands on every sample (every step when there is no interval), with as many equal
+    // steps as needed before it; the adaptive methods sample their dense output.
+    let fixed_step = match opts.method {
+        Method::Rk4 { step } => Some(step),
+        _ => None,
+    };
+    let Some(dt) = opts.output_interval.or(fixed_step) else {
+        while !stepper.is_finished() {
+            stepper.step()?;
+            rec.record(stepper.t(), stepper.x())?;
         }
-        Method::Dopri5 {
-            rtol,
-            atol,
-            max_step,
-        } => {
-            let dopts = opts.dopri5_options(rtol, atol, max_step);
-            let mut dp = Dopri5::new(model, opts.t0, x0, input, &dopts)?;
-            rec.record(opts.t0, x0)?;
-            sample_adaptive(&mut dp, &mut rec, opts)?;
+        return Ok(rec.trajectory);
+    };
+    let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
+    let mut x = vec![0.0; x0.len()];
+    let mut j = 1;
+    while j < grid.len() {
+        if fixed_step.is_some() {
+            stepper.set_stop_time(grid.time(j))?;
         }
-        Method::Rosenbrock {
-            rtol,
-            atol,
-            max_step,
-        } => {
-            let ropts = opts.rosenbrock_options(rtol, atol, max_step);
-            let mut rb = Rosenbrock::new(model, opts.t0, x0, input, &ropts)?;
-            rec.record(opts.t0, x0)?;
-            sample_adaptive(&mut rb, &mut rec, opts)?;
+        stepper.step()?;
+        while j < grid.len() && grid.time(j) <= stepper.t() {
+            let t = grid.time(j);
+            stepper.interpolate(t, &mut x)?;
+            rec.record(t, &x)?;
+            j += 1;
         }
     }
     Ok(rec.trajectory)
-}
-
-/// What sampling needs of an adaptive stepper with dense output.
-trait Adaptive {
-    fn step(&mut self) -> Result<(), SimError>;
-    fn t(&self) -> f64;
-    fn x(&self) -> &[f64];
-    fn is_finished(&self) -> bool;
-    fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError>;
-}
-
-/// Implements [`Adaptive`] by the stepper's own methods of the same names.
-macro_rules! adaptive {
-    ($stepper:ident) => {
-        impl<M: Model + ?Sized> Adaptive for $stepper<'_, M> {
-            fn step(&mut self) -> Result<(), SimError> {
-                $stepper::step(self)
-            }
-            fn t(&self) -> f64 {
-                $stepper::t(self)
-            }
-            fn x(&self) -> &[f64] {
-                $stepper::x(self)
-            }
-            fn is_finished(&self) -> bool {
-                $stepper::is_finished(self)
-            }
-            fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
-                $stepper::interpolate(self, t, out)
-            }
-        }
-    };
-}
-adaptive!(Dopri5);
-adaptive!(Rosenbrock);
-
-/// Steps `stepper` to `opts.t_end`, recording every step, or the output grid through the
-/// dense output.
-fn sample_adaptive<M: Model + ?Sized>(
-    stepper: &mut impl Adaptive,
-    rec: &mut Recorder<'_, M>,
-    opts: &SimOptions,
-) -> Result<(), SimError> {
-    match opts.output_interval {
-        None => {
-            while !stepper.is_finished() {
-                stepper.step()?;
-                rec.record(stepper.t(), stepper.x())?;
-            }
-        }
-        Some(dt) => {
-            let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
-            let mut x = vec![0.0; stepper.x().len()];
-            let mut j = 1;
-            while j < grid.len() {
-                stepper.step()?;
-                while j < grid.len() && grid.time(j) <= stepper.t() {
-                    let t = grid.time(j);
-                    stepper.interpolate(t, &mut x)?;
-                    rec.record(t, &x)?;
-                    j += 1;
-                }
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Builds the trajectory: evaluates the input and the outputs at each sample.

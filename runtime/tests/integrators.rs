@@ -4,12 +4,12 @@
 mod common;
 
 use common::{Decay, Oscillator, Riccati};
-use gimbalgen_runtime::{Dopri5, Dopri5Options, Rk4, SimError, zero_input};
+use gimbalgen_runtime::{Dopri5, Dopri5Options, Rk4, SimError, Stepper, zero_input};
 
 /// RK4 error at t = 10 of the unit oscillator from (1, 0) with step `h`.
 fn rk4_error(h: f64) -> f64 {
     let model = Oscillator { omega: 1.0 };
-    let mut rk4 = Rk4::new(&model, 0.0, &[1.0, 0.0], &zero_input).unwrap();
+    let mut rk4 = Rk4::new(&model, 0.0, &[1.0, 0.0], &zero_input, h).unwrap();
     let steps = (10.0 / h).round() as usize;
     for k in 1..=steps {
         rk4.step_to(k as f64 * h).unwrap();
@@ -33,18 +33,18 @@ fn rk4_global_error_shrinks_sixteenfold_when_the_step_halves() {
 #[test]
 fn rk4_counts_four_evaluations_per_step() {
     let model = Decay { rate: 1.0 };
-    let mut rk4 = Rk4::new(&model, 0.0, &[1.0], &zero_input).unwrap();
+    let mut rk4 = Rk4::new(&model, 0.0, &[1.0], &zero_input, 0.1).unwrap();
     for k in 1..=7 {
         rk4.step_to(0.1 * k as f64).unwrap();
     }
-    assert_eq!(rk4.steps(), 7);
-    assert_eq!(rk4.rhs_evaluations(), 28);
+    assert_eq!(rk4.stats().accepted, 7);
+    assert_eq!(rk4.stats().rhs_evaluations, 28);
 }
 
 #[test]
 fn rk4_rejects_a_step_that_does_not_move_forward() {
     let model = Decay { rate: 1.0 };
-    let mut rk4 = Rk4::new(&model, 1.0, &[1.0], &zero_input).unwrap();
+    let mut rk4 = Rk4::new(&model, 1.0, &[1.0], &zero_input, 0.1).unwrap();
     for t_next in [1.0, 0.5, f64::NAN, f64::INFINITY] {
         let err = rk4.step_to(t_next).unwrap_err();
         assert!(

@@ -5,7 +5,7 @@
 
 use gimbalgen_runtime::{
     Dopri5, Dopri5Options, InputFn, JacobianSource, Method, Model, Rosenbrock, RosenbrockOptions,
-    SimError, SimOptions, StiffFailure, simulate, zero_input,
+    SimError, SimOptions, Stepper, StiffFailure, simulate, zero_input,
 };
 
 /// The parts of [`Model`] every test model shares: no inputs, no outputs, no energy.

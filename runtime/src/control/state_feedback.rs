@@ -49,8 +49,8 @@ pub fn no_feedforward(_t: f64, u0: &mut [f64]) {
 ///
 /// ```
 /// use gimbalgen_runtime::control::{StateFeedback, no_feedforward};
-/// use gimbalgen_runtime::{Method, Model, Rosenbrock, RosenbrockOptions, SimOptions, simulate,
-///                         zero_input};
+/// use gimbalgen_runtime::{Method, Model, Rosenbrock, RosenbrockOptions, SimOptions, Stepper,
+///                         simulate, zero_input};
 ///
 /// /// `ẋ = v`, `v̇ = u`.
 /// struct DoubleIntegrator;
@@ -304,7 +304,8 @@ impl<M: Model + ?Sized> Model for StateFeedback<'_, M> {
 mod tests {
     use super::*;
     use crate::{
-        JacobianSource, Method, Rosenbrock, RosenbrockOptions, SimOptions, simulate, zero_input,
+        JacobianSource, Method, Rosenbrock, RosenbrockOptions, SimOptions, Stepper, simulate,
+        zero_input,
     };
 
     /// A nonlinear model with 3 states and 2 inputs that enter through state-dependent

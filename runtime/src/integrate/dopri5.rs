@@ -6,6 +6,7 @@
 //! 2nd ed., Springer 1993, §II.4–II.6, and the DOPRI5 code that accompanies it.
 
 use super::adaptive::{StepControl, Suggested, check_span};
+use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
 use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
 use crate::error::{SimError, invalid_option};
 use crate::model::Model;
@@ -153,24 +154,15 @@ impl Dopri5Options {
     }
 }
 
-/// Counters of a [`Dopri5`] run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Dopri5Stats {
-    /// Accepted steps.
-    pub accepted: usize,
-    /// Rejected step attempts (error too large, or a non-finite trial stage).
-    pub rejected: usize,
-    /// Right-hand-side evaluations, including the initial step selection.
-    pub rhs_evaluations: usize,
-}
-
 /// An adaptive Dormand–Prince 5(4) stepper with dense output.
 ///
-/// [`step`](Self::step) takes one accepted step; [`interpolate`](Self::interpolate) evaluates
-/// the order-4 continuous extension anywhere in that step. All buffers are allocated in
-/// [`Dopri5::new`]; stepping allocates nothing.
+/// A [`Stepper`]: [`step`](Stepper::step) takes one accepted step, never past the stop time
+/// (`opts.t_end`, until [moved](Stepper::set_stop_time));
+/// [`interpolate`](Stepper::interpolate) evaluates the order-4 continuous extension anywhere in
+/// that step. All buffers are allocated in [`Dopri5::new`]; stepping allocates nothing.
 ///
-/// A trial step whose stages or new state are not finite is rejected and retried with a step
+/// A step fails when the step budget is used up, when the step becomes too small to advance
+/// time, or on a non-finite value: a trial step whose stages or new state are not finite is rejected and retried with a step
 /// ten times shorter, since a too-long trial step can leave the model's domain; only when the
 /// step can no longer shrink does the run stop with [`SimError::NonFinite`].
 pub struct Dopri5<'a, M: Model + ?Sized> {
@@ -184,13 +176,12 @@ pub struct Dopri5<'a, M: Model + ?Sized> {
     k: [Vec<f64>; 7],
     stage: Vec<f64>,
     x_new: Vec<f64>,
-    /// Start and length of the last accepted step, and its dense-output coefficients.
+    /// Start of the last accepted step, and its dense-output coefficients.
     t_old: f64,
-    h_old: f64,
     rcont: [Vec<f64>; 5],
     fac_old: f64,
     last_rejected: bool,
-    stats: Dopri5Stats,
+    stats: StepStats,
 }
 
 /// What one step attempt found.
@@ -229,11 +220,10 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
             stage: zeros(),
             x_new: zeros(),
             t_old: t0,
-            h_old: 0.0,
             rcont: std::array::from_fn(|_| zeros()),
             fac_old: 1e-4,
             last_rejected: false,
-            stats: Dopri5Stats::default(),
+            stats: StepStats::default(),
         };
         stepper.system.eval(t0, &stepper.x, &mut stepper.k[0])?;
         stepper.h = match opts.initial_step {
@@ -243,129 +233,6 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
         };
         stepper.stats.rhs_evaluations = stepper.system.evaluations();
         Ok(stepper)
-    }
-
-    /// Current time: the end of the last accepted step.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-
-    /// Current state.
-    pub fn x(&self) -> &[f64] {
-        &self.x
-    }
-
-    /// The step the next [`step`](Self::step) tries first.
-    pub fn next_step_size(&self) -> f64 {
-        self.h
-    }
-
-    /// The last accepted step as `(start, end)`; `(t0, t0)` before the first.
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.t)
-    }
-
-    /// Whether the current time is the end time.
-    pub fn is_finished(&self) -> bool {
-        self.t >= self.opts.t_end
-    }
-
-    /// Step and evaluation counters.
-    pub fn stats(&self) -> Dopri5Stats {
-        self.stats
-    }
-
-    /// Takes one accepted step, retrying shorter steps after rejections; never steps past
-    /// `opts.t_end`, and lands on it exactly.
-    ///
-    /// Fails when already at the end time, when the step budget is used up, when the step
-    /// becomes too small to advance time, or (see the type's docs) on a non-finite value.
-    pub fn step(&mut self) -> Result<(), SimError> {
-        let t_end = self.opts.t_end;
-        if self.is_finished() {
-            return Err(SimError::Finished { t_end });
-        }
-        loop {
-            if self.stats.accepted + self.stats.rejected >= self.opts.max_steps {
-                return Err(SimError::TooManySteps {
-                    max_steps: self.opts.max_steps,
-                    time: self.t,
-                });
-            }
-            let mut h = self.h.min(self.opts.max_step);
-            let last = self.t + 1.01 * h >= t_end;
-            if last {
-                h = t_end - self.t;
-            }
-            if cannot_advance(self.t, h) {
-                return Err(SimError::StepSizeTooSmall {
-                    time: self.t,
-                    step: h,
-                });
-            }
-            let t_new = if last { t_end } else { self.t + h };
-            let attempt = self.attempt(h, t_new);
-            self.stats.rhs_evaluations = self.system.evaluations();
-            let err = match attempt {
-                Attempt::Error(err) => err,
-                Attempt::NonFinite(e) if cannot_advance(self.t, 0.1 * h) => return Err(e),
-                Attempt::NonFinite(_) => {
-                    self.reject(0.1 * h);
-                    continue;
-                }
-            };
-            let o = &self.opts;
-            let expo1 = 0.2 - 0.75 * o.beta;
-            let fac11 = err.powf(expo1);
-            if err <= 1.0 {
-                // PI control (Hairer's LUND stabilization), bounded by the step-ratio limits.
-                let fac = (fac11 / self.fac_old.powf(o.beta) / o.safety)
-                    .clamp(1.0 / o.max_factor, 1.0 / o.min_factor);
-                let mut h_next = h / fac;
-                if self.last_rejected {
-                    h_next = h_next.min(h);
-                }
-                self.fac_old = err.max(1e-4);
-                self.accept(h, t_new);
-                self.h = h_next;
-                return Ok(());
-            }
-            let shrink = (fac11 / o.safety).min(1.0 / o.min_factor);
-            self.reject(h / shrink);
-        }
-    }
-
-    /// Writes the dense-output state at `t` within the last accepted step into `out`.
-    ///
-    /// Fails if `out` is not one entry per state, or `t` is outside the last step. Before the
-    /// first step only `t0` itself can be asked for.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
-        if out.len() != self.x.len() {
-            return Err(SimError::BufferLength {
-                what: "out",
-                expected: self.x.len(),
-                got: out.len(),
-            });
-        }
-        if t == self.t {
-            out.copy_from_slice(&self.x);
-            return Ok(());
-        }
-        let slack = 1e-9 * self.h_old;
-        if self.h_old == 0.0 || !(t >= self.t_old - slack && t <= self.t + slack) {
-            return Err(SimError::OutsideLastStep {
-                time: t,
-                step_start: self.t_old,
-                step_end: self.t,
-            });
-        }
-        let theta = (t - self.t_old) / self.h_old;
-        let theta1 = 1.0 - theta;
-        let [r1, r2, r3, r4, r5] = &self.rcont;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
-        }
-        Ok(())
     }
 
     /// Computes the stages of a step of length `h` ending at `t_new`, leaving the new state in
@@ -446,7 +313,6 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
         std::mem::swap(&mut self.x, &mut self.x_new);
         self.k.swap(0, 6);
         self.t_old = self.t;
-        self.h_old = t_new - self.t;
         self.t = t_new;
         self.last_rejected = false;
         self.stats.accepted += 1;
@@ -496,6 +362,111 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
             (0.01 / der12).powf(1.0 / 5.0)
         };
         Ok((100.0 * h).min(h1).min(h_max))
+    }
+}
+
+impl<M: Model + ?Sized> Stepper for Dopri5<'_, M> {
+    fn step(&mut self) -> Result<(), SimError> {
+        let t_end = self.opts.t_end;
+        if self.is_finished() {
+            return Err(SimError::Finished { t_end });
+        }
+        loop {
+            if self.stats.accepted + self.stats.rejected >= self.opts.max_steps {
+                return Err(SimError::TooManySteps {
+                    max_steps: self.opts.max_steps,
+                    time: self.t,
+                });
+            }
+            let mut h = self.h.min(self.opts.max_step);
+            let last = self.t + 1.01 * h >= t_end;
+            if last {
+                h = t_end - self.t;
+            }
+            if cannot_advance(self.t, h) {
+                return Err(SimError::StepSizeTooSmall {
+                    time: self.t,
+                    step: h,
+                });
+            }
+            let t_new = if last { t_end } else { self.t + h };
+            let attempt = self.attempt(h, t_new);
+            self.stats.rhs_evaluations = self.system.evaluations();
+            let err = match attempt {
+                Attempt::Error(err) => err,
+                Attempt::NonFinite(e) if cannot_advance(self.t, 0.1 * h) => return Err(e),
+                Attempt::NonFinite(_) => {
+                    self.reject(0.1 * h);
+                    continue;
+                }
+            };
+            let o = &self.opts;
+            let expo1 = 0.2 - 0.75 * o.beta;
+            let fac11 = err.powf(expo1);
+            if err <= 1.0 {
+                // PI control (Hairer's LUND stabilization), bounded by the step-ratio limits.
+                let fac = (fac11 / self.fac_old.powf(o.beta) / o.safety)
+                    .clamp(1.0 / o.max_factor, 1.0 / o.min_factor);
+                let mut h_next = h / fac;
+                if self.last_rejected {
+                    h_next = h_next.min(h);
+                }
+                self.fac_old = err.max(1e-4);
+                self.accept(h, t_new);
+                self.h = h_next;
+                return Ok(());
+            }
+            let shrink = (fac11 / o.safety).min(1.0 / o.min_factor);
+            self.reject(h / shrink);
+        }
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
+        let Some(theta) = step_fraction(t, self.last_step(), out, self.x.len())? else {
+            out.copy_from_slice(&self.x);
+            return Ok(());
+        };
+        let theta1 = 1.0 - theta;
+        let [r1, r2, r3, r4, r5] = &self.rcont;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
+        }
+        Ok(())
+    }
+
+    fn next_step_size(&self) -> f64 {
+        self.h
+    }
+
+    fn last_step(&self) -> (f64, f64) {
+        (self.t_old, self.t)
+    }
+
+    fn stop_time(&self) -> f64 {
+        self.opts.t_end
+    }
+
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SimError> {
+        check_stop_time(self.t, t_stop)?;
+        self.opts.t_end = t_stop;
+        if self.h == 0.0 && t_stop > self.t {
+            // started at its stop time without a first step: choose one now
+            self.h = self.initial_step()?;
+            self.stats.rhs_evaluations = self.system.evaluations();
+        }
+        Ok(())
+    }
+
+    fn stats(&self) -> StepStats {
+        self.stats
     }
 }
 

@@ -1,6 +1,7 @@
 //! The integrators: fixed-step classical RK4 ([`Rk4`]), adaptive Dormand–Prince 5(4) with
 //! dense output ([`Dopri5`]), and for stiff models the linearly implicit Rosenbrock method
-//! RODAS ([`Rosenbrock`]), all stepping a [`Model`](crate::Model) closed by an input function.
+//! RODAS ([`Rosenbrock`]), all stepping a [`Model`](crate::Model) closed by an input function,
+//! and all driven through one trait, [`Stepper`].
 
 mod adaptive;
 pub mod dopri5;
@@ -8,11 +9,13 @@ mod jacobian;
 mod lu;
 pub mod rk4;
 pub mod rosenbrock;
+mod stepper;
 mod system;
 
-pub use dopri5::{Dopri5, Dopri5Options, Dopri5Stats};
+pub use dopri5::{Dopri5, Dopri5Options};
 pub use jacobian::JacobianSource;
 pub use rk4::Rk4;
-pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockStats};
+pub use rosenbrock::{Rosenbrock, RosenbrockOptions};
+pub use stepper::{StepStats, Stepper};
 pub use system::{InputFn, zero_input};
 pub(crate) use system::{check_inputs, check_start_time, check_state_length};

@@ -38,6 +38,7 @@
 use super::adaptive::{StepControl, Suggested, check_span};
 use super::jacobian::{Derivatives, JacobianSource, NonFiniteEntry};
 use super::lu::Lu;
+use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
 use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
 use crate::error::{SimError, StiffFailure};
 use crate::model::Model;
@@ -233,33 +234,20 @@ impl RosenbrockOptions {
     }
 }
 
-/// Counters of a [`Rosenbrock`] run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct RosenbrockStats {
-    /// Accepted steps.
-    pub accepted: usize,
-    /// Failed step attempts: error too large, a non-finite trial stage, or a singular
-    /// iteration matrix.
-    pub rejected: usize,
-    /// Right-hand-side evaluations, including those of finite-difference Jacobians, `∂f/∂t`
-    /// and the initial step selection.
-    pub rhs_evaluations: usize,
-    /// Evaluations of `∂f/∂x` (exact or by differences), one per accepted point.
-    pub jacobian_evaluations: usize,
-    /// LU factorizations of the iteration matrix, one per step size tried.
-    pub factorizations: usize,
-}
-
 /// A RODAS stepper with dense output, for stiff models.
 ///
-/// [`step`](Self::step) takes one accepted step; [`interpolate`](Self::interpolate) evaluates
-/// the order-3 continuous extension anywhere in that step. All buffers are allocated in
-/// [`Rosenbrock::new`]; stepping allocates nothing (an error's message does).
+/// A [`Stepper`]: [`step`](Stepper::step) takes one accepted step, never past the stop time
+/// (`opts.t_end`, until [moved](Stepper::set_stop_time));
+/// [`interpolate`](Stepper::interpolate) evaluates the order-3 continuous extension anywhere in
+/// that step. All buffers are allocated in [`Rosenbrock::new`]; stepping allocates nothing (an
+/// error's message does).
 ///
 /// A trial step whose stages or new state are not finite is rejected and retried with a step
 /// ten times shorter; only when the step can no longer shrink does the run stop with
-/// [`SimError::NonFinite`]. A singular iteration matrix halves the step; five in a row stop
-/// the run. Every other failure is [`SimError::StiffStepFailed`], naming the time and the state.
+/// [`SimError::NonFinite`]. A singular iteration matrix halves the step. Every other failure is
+/// [`SimError::StiffStepFailed`], naming the time and the state: the step budget used up, the
+/// step too small to advance time, the iteration matrix singular for five step sizes in a
+/// row, or a non-finite Jacobian entry.
 pub struct Rosenbrock<'a, M: Model + ?Sized> {
     system: ClosedLoop<'a, M>,
     opts: RosenbrockOptions,
@@ -279,16 +267,15 @@ pub struct Rosenbrock<'a, M: Model + ?Sized> {
     stage: Vec<f64>,
     f_stage: Vec<f64>,
     x_new: Vec<f64>,
-    /// The last accepted step: its start, length, start state and dense-output terms.
+    /// The last accepted step: its start, start state and dense-output terms.
     t_old: f64,
-    h_old: f64,
     x_old: Vec<f64>,
     dense: [Vec<f64>; 2],
     /// Gustafsson's controller: the last accepted step and its error.
     h_acc: f64,
     err_acc: f64,
     last_rejected: bool,
-    stats: RosenbrockStats,
+    stats: StepStats,
 }
 
 /// What one step attempt found.
@@ -335,13 +322,12 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
             f_stage: zeros(),
             x_new: zeros(),
             t_old: t0,
-            h_old: 0.0,
             x_old: x0.to_vec(),
             dense: std::array::from_fn(|_| zeros()),
             h_acc: 0.0,
             err_acc: 0.01,
             last_rejected: false,
-            stats: RosenbrockStats::default(),
+            stats: StepStats::default(),
         };
         stepper.system.eval(t0, &stepper.x, &mut stepper.f0)?;
         stepper.f0_current = true;
@@ -354,150 +340,10 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
         Ok(stepper)
     }
 
-    /// Current time: the end of the last accepted step.
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-
-    /// Current state.
-    pub fn x(&self) -> &[f64] {
-        &self.x
-    }
-
-    /// The step the next [`step`](Self::step) tries first.
-    pub fn next_step_size(&self) -> f64 {
-        self.h
-    }
-
-    /// The last accepted step as `(start, end)`; `(t0, t0)` before the first.
-    pub fn last_step(&self) -> (f64, f64) {
-        (self.t_old, self.t)
-    }
-
-    /// Whether the current time is the end time.
-    pub fn is_finished(&self) -> bool {
-        self.t >= self.opts.t_end
-    }
-
-    /// Step and evaluation counters.
-    pub fn stats(&self) -> RosenbrockStats {
-        self.stats
-    }
-
     /// Whether the last `∂f/∂x` evaluated was the model's exact Jacobian (`false` before the
     /// first step, and when it came from finite differences).
     pub fn jacobian_is_exact(&self) -> bool {
         self.derivatives.evaluations() > 0 && self.derivatives.is_exact()
-    }
-
-    /// Takes one accepted step, retrying shorter steps after failed attempts; never steps past
-    /// `opts.t_end`, and lands on it exactly.
-    ///
-    /// Fails when already at the end time ([`SimError::Finished`]), on a non-finite value that
-    /// a shorter step does not cure ([`SimError::NonFinite`]), and otherwise with
-    /// [`SimError::StiffStepFailed`]: the step budget used up, the step too small to advance
-    /// time, the iteration matrix singular for five step sizes in a row, or a non-finite
-    /// Jacobian entry.
-    pub fn step(&mut self) -> Result<(), SimError> {
-        let t_end = self.opts.t_end;
-        if self.is_finished() {
-            return Err(SimError::Finished { t_end });
-        }
-        self.prepare()?;
-        let mut singular = 0;
-        loop {
-            if self.stats.accepted + self.stats.rejected >= self.opts.max_steps {
-                let max_steps = self.opts.max_steps;
-                return Err(self.failure(self.h, StiffFailure::TooManySteps { max_steps }));
-            }
-            let mut h = self.h.min(self.opts.max_step);
-            let last = self.t + 1.01 * h >= t_end;
-            if last {
-                h = t_end - self.t;
-            }
-            if cannot_advance(self.t, h) {
-                return Err(self.failure(h, StiffFailure::StepSizeTooSmall));
-            }
-            let t_new = if last { t_end } else { self.t + h };
-            let attempt = self.attempt(h);
-            self.stats.rhs_evaluations = self.system.evaluations();
-            let err = match attempt {
-                Attempt::Error(err) => err,
-                Attempt::Singular(column) => {
-                    singular += 1;
-                    if singular >= MAX_SINGULAR {
-                        let column = self.system.model().state_name(column).to_string();
-                        let reason = StiffFailure::SingularMatrix {
-                            column,
-                            attempts: singular,
-                        };
-                        return Err(self.failure(h, reason));
-                    }
-                    self.reject(0.5 * h);
-                    continue;
-                }
-                Attempt::NonFinite(e) if cannot_advance(self.t, 0.1 * h) => return Err(e),
-                Attempt::NonFinite(_) => {
-                    self.reject(0.1 * h);
-                    continue;
-                }
-            };
-            let o = &self.opts;
-            let (fac_min, fac_max) = (1.0 / o.max_factor, 1.0 / o.min_factor);
-            // The divisor of the step: err^(1/4) for an error of order 4 (in h) estimated.
-            let mut fac = (err.powf(0.25) / o.safety).clamp(fac_min, fac_max);
-            if err > 1.0 {
-                self.reject(h / fac);
-                continue;
-            }
-            if self.stats.accepted > 0 {
-                // Gustafsson's predictive controller, as in rodas.f.
-                let fac_gus = (self.h_acc / h) * (err * err / self.err_acc).powf(0.25) / o.safety;
-                fac = fac.max(fac_gus.clamp(fac_min, fac_max));
-            }
-            self.h_acc = h;
-            self.err_acc = err.max(0.01);
-            let mut h_next = h / fac;
-            if self.last_rejected {
-                h_next = h_next.min(h);
-            }
-            self.accept(t_new);
-            self.h = h_next;
-            return Ok(());
-        }
-    }
-
-    /// Writes the dense-output state at `t` within the last accepted step into `out`.
-    ///
-    /// Fails if `out` is not one entry per state, or `t` is outside the last step. Before the
-    /// first step only `t0` itself can be asked for.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
-        if out.len() != self.x.len() {
-            return Err(SimError::BufferLength {
-                what: "out",
-                expected: self.x.len(),
-                got: out.len(),
-            });
-        }
-        if t == self.t {
-            out.copy_from_slice(&self.x);
-            return Ok(());
-        }
-        let slack = 1e-9 * self.h_old;
-        if self.h_old == 0.0 || !(t >= self.t_old - slack && t <= self.t + slack) {
-            return Err(SimError::OutsideLastStep {
-                time: t,
-                step_start: self.t_old,
-                step_end: self.t,
-            });
-        }
-        let s = (t - self.t_old) / self.h_old;
-        let s1 = 1.0 - s;
-        let [d1, d2] = &self.dense;
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = s1 * self.x_old[i] + s * (self.x[i] + s1 * (d1[i] + s * d2[i]));
-        }
-        Ok(())
     }
 
     /// Makes `f`, `∂f/∂x` and `∂f/∂t` current at `(t, x)`.
@@ -602,7 +448,6 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
         std::mem::swap(&mut self.x_old, &mut self.x);
         std::mem::swap(&mut self.x, &mut self.x_new);
         self.t_old = self.t;
-        self.h_old = t_new - self.t;
         self.t = t_new;
         self.f0_current = false;
         self.derivatives_current = false;
@@ -689,6 +534,125 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
             (0.01 / der12).powf(1.0 / 4.0)
         };
         Ok((100.0 * h).min(h1).min(h_max))
+    }
+}
+
+impl<M: Model + ?Sized> Stepper for Rosenbrock<'_, M> {
+    fn step(&mut self) -> Result<(), SimError> {
+        let t_end = self.opts.t_end;
+        if self.is_finished() {
+            return Err(SimError::Finished { t_end });
+        }
+        self.prepare()?;
+        let mut singular = 0;
+        loop {
+            if self.stats.accepted + self.stats.rejected >= self.opts.max_steps {
+                let max_steps = self.opts.max_steps;
+                return Err(self.failure(self.h, StiffFailure::TooManySteps { max_steps }));
+            }
+            let mut h = self.h.min(self.opts.max_step);
+            let last = self.t + 1.01 * h >= t_end;
+            if last {
+                h = t_end - self.t;
+            }
+            if cannot_advance(self.t, h) {
+                return Err(self.failure(h, StiffFailure::StepSizeTooSmall));
+            }
+            let t_new = if last { t_end } else { self.t + h };
+            let attempt = self.attempt(h);
+            self.stats.rhs_evaluations = self.system.evaluations();
+            let err = match attempt {
+                Attempt::Error(err) => err,
+                Attempt::Singular(column) => {
+                    singular += 1;
+                    if singular >= MAX_SINGULAR {
+                        let column = self.system.model().state_name(column).to_string();
+                        let reason = StiffFailure::SingularMatrix {
+                            column,
+                            attempts: singular,
+                        };
+                        return Err(self.failure(h, reason));
+                    }
+                    self.reject(0.5 * h);
+                    continue;
+                }
+                Attempt::NonFinite(e) if cannot_advance(self.t, 0.1 * h) => return Err(e),
+                Attempt::NonFinite(_) => {
+                    self.reject(0.1 * h);
+                    continue;
+                }
+            };
+            let o = &self.opts;
+            let (fac_min, fac_max) = (1.0 / o.max_factor, 1.0 / o.min_factor);
+            // The divisor of the step: err^(1/4) for an error of order 4 (in h) estimated.
+            let mut fac = (err.powf(0.25) / o.safety).clamp(fac_min, fac_max);
+            if err > 1.0 {
+                self.reject(h / fac);
+                continue;
+            }
+            if self.stats.accepted > 0 {
+                // Gustafsson's predictive controller, as in rodas.f.
+                let fac_gus = (self.h_acc / h) * (err * err / self.err_acc).powf(0.25) / o.safety;
+                fac = fac.max(fac_gus.clamp(fac_min, fac_max));
+            }
+            self.h_acc = h;
+            self.err_acc = err.max(0.01);
+            let mut h_next = h / fac;
+            if self.last_rejected {
+                h_next = h_next.min(h);
+            }
+            self.accept(t_new);
+            self.h = h_next;
+            return Ok(());
+        }
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    fn interpolate(&self, t: f64, out: &mut [f64]) -> Result<(), SimError> {
+        let Some(s) = step_fraction(t, self.last_step(), out, self.x.len())? else {
+            out.copy_from_slice(&self.x);
+            return Ok(());
+        };
+        let s1 = 1.0 - s;
+        let [d1, d2] = &self.dense;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = s1 * self.x_old[i] + s * (self.x[i] + s1 * (d1[i] + s * d2[i]));
+        }
+        Ok(())
+    }
+
+    fn next_step_size(&self) -> f64 {
+        self.h
+    }
+
+    fn last_step(&self) -> (f64, f64) {
+        (self.t_old, self.t)
+    }
+
+    fn stop_time(&self) -> f64 {
+        self.opts.t_end
+    }
+
+    fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SimError> {
+        check_stop_time(self.t, t_stop)?;
+        self.opts.t_end = t_stop;
+        if self.h == 0.0 && t_stop > self.t {
+            // started at its stop time without a first step: choose one now
+            self.h = self.initial_step()?;
+            self.stats.rhs_evaluations = self.system.evaluations();
+        }
+        Ok(())
+    }
+
+    fn stats(&self) -> StepStats {
+        self.stats
     }
 }
 
