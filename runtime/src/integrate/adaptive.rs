@@ -1,10 +1,11 @@
 //! What the adaptive integrators, [`Dopri5`](super::Dopri5) and
-//! [`Rosenbrock`](super::Rosenbrock), share in their options: the ranges of the tolerances,
-//! step bounds and step-size controller settings, and the check of a start time against the
-//! end time.
+//! [`Rosenbrock`](super::Rosenbrock), share: the ranges of their options' tolerances, step
+//! bounds and step-size controller settings, the check of a start time against the end time,
+//! the choice of a first step and the test of a step too small to advance time.
 
-use super::system::check_start_time;
+use super::system::{ClosedLoop, check_start_time};
 use crate::error::{SimError, invalid_option};
+use crate::model::Model;
 
 /// The settings every adaptive integrator's options have (see
 /// [`Dopri5Options`](super::Dopri5Options) for their meaning).
@@ -102,4 +103,57 @@ pub(super) fn check_span(t0: f64, t_end: f64) -> Result<(), SimError> {
         );
     }
     Ok(())
+}
+
+/// Whether a step of length `h` is too small to advance time at `t` (Hairer's test).
+pub(super) fn cannot_advance(t: f64, h: f64) -> bool {
+    0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE
+}
+
+/// The tolerances and the largest step a first step is chosen for.
+pub(super) struct FirstStep {
+    pub(super) rtol: f64,
+    pub(super) atol: f64,
+    pub(super) h_max: f64,
+    /// The method's order.
+    pub(super) order: f64,
+}
+
+/// Hairer's `hinit`: a first step from `(t, x)` with `f0 = f(t, x)`, from the sizes of `x`,
+/// `f0` and an estimate of the second derivative along an explicit Euler step (whose state
+/// and derivative go into the scratch buffers `x1`, `f1`).
+pub(super) fn initial_step<M: Model + ?Sized>(
+    system: &mut ClosedLoop<'_, M>,
+    (t, x, f0): (f64, &[f64], &[f64]),
+    (x1, f1): (&mut [f64], &mut [f64]),
+    first: FirstStep,
+) -> Result<f64, SimError> {
+    let scale = |x: f64| first.atol + first.rtol * x.abs();
+    let dnf: f64 = f0.iter().zip(x).map(|(f, x)| (f / scale(*x)).powi(2)).sum();
+    let dny: f64 = x.iter().map(|x| (x / scale(*x)).powi(2)).sum();
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(first.h_max);
+    for ((x1, x), f) in x1.iter_mut().zip(x).zip(f0) {
+        *x1 = x + h * f;
+    }
+    system.eval(t + h, x1, f1)?;
+    let der2: f64 = f1
+        .iter()
+        .zip(f0)
+        .zip(x)
+        .map(|((f1, f0), x)| ((f1 - f0) / scale(*x)).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / first.order)
+    };
+    Ok((100.0 * h).min(h1).min(first.h_max))
 }

@@ -5,7 +5,9 @@
 //! Reference: E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
 //! 2nd ed., Springer 1993, §II.4–II.6, and the DOPRI5 code that accompanies it.
 
-use super::adaptive::{StepControl, Suggested, check_span};
+use super::adaptive::{
+    FirstStep, StepControl, Suggested, cannot_advance, check_span, initial_step,
+};
 use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
 use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
 use crate::error::{SimError, invalid_option};
@@ -324,44 +326,17 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
         self.stats.rejected += 1;
     }
 
-    /// Hairer's `hinit`: a first step from the sizes of `x0`, `f(t0, x0)` and an estimate of
-    /// the second derivative, for a method of order 5.
+    /// Hairer's `hinit` for a method of order 5.
     fn initial_step(&mut self) -> Result<f64, SimError> {
-        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
-        let f0 = &self.k[0];
-        let scale = |x: f64| atol + rtol * x.abs();
-        let dnf: f64 = f0
-            .iter()
-            .zip(&self.x)
-            .map(|(f, x)| (f / scale(*x)).powi(2))
-            .sum();
-        let dny: f64 = self.x.iter().map(|x| (x / scale(*x)).powi(2)).sum();
-        let h_max = self.opts.max_step.min(self.opts.t_end - self.t);
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
+        let [f0, f1, ..] = &mut self.k;
+        let first = FirstStep {
+            rtol: self.opts.rtol,
+            atol: self.opts.atol,
+            h_max: self.opts.max_step.min(self.opts.t_end - self.t),
+            order: 5.0,
         };
-        h = h.min(h_max);
-        // An explicit Euler step, and the change of f along it.
-        combine(&mut self.stage, &self.x, h, &[(1.0, &self.k[0])]);
-        let t1 = self.t + h;
-        self.system.eval(t1, &self.stage, &mut self.k[1])?;
-        let der2: f64 = self.k[1]
-            .iter()
-            .zip(&self.k[0])
-            .zip(&self.x)
-            .map(|((f1, f0), x)| ((f1 - f0) / scale(*x)).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 5.0)
-        };
-        Ok((100.0 * h).min(h1).min(h_max))
+        let point = (self.t, &self.x[..], &f0[..]);
+        initial_step(&mut self.system, point, (&mut self.stage, f1), first)
     }
 }
 
@@ -468,11 +443,6 @@ impl<M: Model + ?Sized> Stepper for Dopri5<'_, M> {
     fn stats(&self) -> StepStats {
         self.stats
     }
-}
-
-/// Whether a step of length `h` is too small to advance time at `t` (Hairer's test).
-fn cannot_advance(t: f64, h: f64) -> bool {
-    0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE
 }
 
 /// `out = x + h · Σ aⱼ·kⱼ`.

@@ -35,7 +35,9 @@
 //! with Gustafsson's predictive correction, the singular-matrix handling and the dense output
 //! are those of Hairer's Fortran code `rodas.f` that accompanies the book.
 
-use super::adaptive::{StepControl, Suggested, check_span};
+use super::adaptive::{
+    FirstStep, StepControl, Suggested, cannot_advance, check_span, initial_step,
+};
 use super::jacobian::{Derivatives, JacobianSource, NonFiniteEntry};
 use super::lu::Lu;
 use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
@@ -493,47 +495,17 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
         self.failure(self.h, reason)
     }
 
-    /// Hairer's `hinit` for a method of order 4: a first step from the sizes of `x0`,
-    /// `f(t0, x0)` and an estimate of the second derivative.
+    /// Hairer's `hinit` for a method of order 4.
     fn initial_step(&mut self) -> Result<f64, SimError> {
-        let (rtol, atol) = (self.opts.rtol, self.opts.atol);
-        let scale = |x: f64| atol + rtol * x.abs();
-        let dnf: f64 = self
-            .f0
-            .iter()
-            .zip(&self.x)
-            .map(|(f, x)| (f / scale(*x)).powi(2))
-            .sum();
-        let dny: f64 = self.x.iter().map(|x| (x / scale(*x)).powi(2)).sum();
-        let h_max = self.opts.max_step.min(self.opts.t_end - self.t);
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
+        let first = FirstStep {
+            rtol: self.opts.rtol,
+            atol: self.opts.atol,
+            h_max: self.opts.max_step.min(self.opts.t_end - self.t),
+            order: 4.0,
         };
-        h = h.min(h_max);
-        // An explicit Euler step, and the change of f along it.
-        for ((s, x), f) in self.stage.iter_mut().zip(&self.x).zip(&self.f0) {
-            *s = x + h * f;
-        }
-        self.system
-            .eval(self.t + h, &self.stage, &mut self.f_stage)?;
-        let der2: f64 = self
-            .f_stage
-            .iter()
-            .zip(&self.f0)
-            .zip(&self.x)
-            .map(|((f1, f0), x)| ((f1 - f0) / scale(*x)).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 4.0)
-        };
-        Ok((100.0 * h).min(h1).min(h_max))
+        let point = (self.t, &self.x[..], &self.f0[..]);
+        let scratch = (&mut self.stage[..], &mut self.f_stage[..]);
+        initial_step(&mut self.system, point, scratch, first)
     }
 }
 
@@ -654,10 +626,4 @@ impl<M: Model + ?Sized> Stepper for Rosenbrock<'_, M> {
     fn stats(&self) -> StepStats {
         self.stats
     }
-}
-
-/// Whether a step of length `h` is too small to advance time at `t` (Hairer's test, as in
-/// Dopri5).
-fn cannot_advance(t: f64, h: f64) -> bool {
-    0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE
 }
