@@ -9,9 +9,9 @@ use crate::model::Model;
 /// A classical RK4 stepper with a fixed step.
 ///
 /// [`step`](Stepper::step) takes the step given to [`Rk4::new`], shortened so that equal steps
-/// of at most that length land on the stop time (none until
-/// [`set_stop_time`](Stepper::set_stop_time)); [`step_to`](Rk4::step_to) lets the caller
-/// choose a step's end time. Its global error is O(h⁴): halving the step divides it by 16.
+/// of at most that length, from where the stop time was set (or the last
+/// [`step_to`](Rk4::step_to), which lets the caller choose a step's end time), land on the
+/// stop time (none until [`set_stop_time`](Stepper::set_stop_time)). Its global error is O(h⁴): halving the step divides it by 16.
 ///
 /// Dense output is the method's free continuous extension (Hairer, Nørsett, Wanner, *Solving
 /// Ordinary Differential Equations I*, §II.6): the cubic Hermite interpolant through the step's
@@ -25,6 +25,9 @@ pub struct Rk4<'a, M: Model + ?Sized> {
     x: Vec<f64>,
     step: f64,
     t_stop: f64,
+    /// Where the equal steps to the stop time start, and how many of them are taken.
+    from: f64,
+    taken: usize,
     /// Start of the last step; `t` when there is none (before the first, after a failure).
     t_old: f64,
     k1: Vec<f64>,
@@ -65,6 +68,8 @@ impl<'a, M: Model + ?Sized> Rk4<'a, M> {
             x: x0.to_vec(),
             step,
             t_stop: f64::INFINITY,
+            from: t0,
+            taken: 0,
             t_old: t0,
             k1: vec![0.0; n],
             k2: vec![0.0; n],
@@ -81,6 +86,14 @@ impl<'a, M: Model + ?Sized> Rk4<'a, M> {
     /// time, or if an input, a derivative or the new state is not finite; the stepper then
     /// stays where it was, with no last step to interpolate in.
     pub fn step_to(&mut self, t_next: f64) -> Result<(), SimError> {
+        self.take(t_next)?;
+        self.from = t_next;
+        self.taken = 0;
+        Ok(())
+    }
+
+    /// A step to `t_next`, as [`step_to`](Self::step_to) describes.
+    fn take(&mut self, t_next: f64) -> Result<(), SimError> {
         let t = self.t;
         if !(t_next.is_finite() && t_next > t && t_next <= self.t_stop) {
             return Err(SimError::InvalidOption {
@@ -132,17 +145,20 @@ impl<M: Model + ?Sized> Stepper for Rk4<'_, M> {
         if self.is_finished() {
             return Err(SimError::Finished { t_end: self.t_stop });
         }
-        // Equal steps of at most `step` (up to rounding) to the stop time.
-        let remaining = self.t_stop - self.t;
-        let n = (remaining / self.step - 1e-9).ceil().max(1.0);
-        let t_next = if n == 1.0 {
+        // Equal steps of at most `step` (up to rounding) from `from` to the stop time.
+        let span = self.t_stop - self.from;
+        let n = (span / self.step - 1e-9).ceil().max(1.0);
+        let i = (self.taken + 1) as f64;
+        let t_next = if i >= n {
             self.t_stop
-        } else if remaining.is_finite() {
-            self.t + remaining / n
+        } else if span.is_finite() {
+            self.from + span * (i / n)
         } else {
             self.t + self.step
         };
-        self.step_to(t_next)
+        self.take(t_next)?;
+        self.taken += 1;
+        Ok(())
     }
 
     fn t(&self) -> f64 {
@@ -186,7 +202,9 @@ impl<M: Model + ?Sized> Stepper for Rk4<'_, M> {
 
     fn set_stop_time(&mut self, t_stop: f64) -> Result<(), SimError> {
         check_stop_time(self.t, t_stop)?;
-        self.t_stop = t_stop;
+        if t_stop != self.t_stop {
+            (self.t_stop, self.from, self.taken) = (t_stop, self.t, 0);
+        }
         Ok(())
     }
 
