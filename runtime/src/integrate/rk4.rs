@@ -96,15 +96,15 @@ impl<'a, M: Model + ?Sized> Rk4<'a, M> {
     fn take(&mut self, t_next: f64) -> Result<(), SimError> {
         let t = self.t;
         if !(t_next.is_finite() && t_next > t && t_next <= self.t_stop) {
-            return Err(SimError::InvalidOption {
-                option: "t_next",
-                value: t_next.to_string(),
-                reason: format!(
+            return invalid_option(
+                "t_next",
+                t_next,
+                format!(
                     "the step must end at a finite time after t = {t} s, not after the stop \
                      time {} s",
                     self.t_stop
                 ),
-            });
+            );
         }
         let stepped = self.advance(t_next);
         if stepped.is_err() {
