@@ -164,9 +164,10 @@ impl Dopri5Options {
 /// that step. All buffers are allocated in [`Dopri5::new`]; stepping allocates nothing.
 ///
 /// A step fails when the step budget is used up, when the step becomes too small to advance
-/// time, or on a non-finite value: a trial step whose stages or new state are not finite is rejected and retried with a step
-/// ten times shorter, since a too-long trial step can leave the model's domain; only when the
-/// step can no longer shrink does the run stop with [`SimError::NonFinite`].
+/// time, or on a non-finite value: a trial step whose stages or new state are not finite is
+/// rejected and retried with a step ten times shorter, since a too-long trial step can leave
+/// the model's domain; only when the step can no longer shrink does the run stop with
+/// [`SimError::NonFinite`].
 pub struct Dopri5<'a, M: Model + ?Sized> {
     system: ClosedLoop<'a, M>,
     opts: Dopri5Options,

@@ -11,7 +11,8 @@ use crate::model::Model;
 /// [`step`](Stepper::step) takes the step given to [`Rk4::new`], shortened so that equal steps
 /// of at most that length, from where the stop time was set (or the last
 /// [`step_to`](Rk4::step_to), which lets the caller choose a step's end time), land on the
-/// stop time (none until [`set_stop_time`](Stepper::set_stop_time)). Its global error is O(h⁴): halving the step divides it by 16.
+/// stop time (none until [`set_stop_time`](Stepper::set_stop_time)). Its global error is
+/// O(h⁴): halving the step divides it by 16.
 ///
 /// Dense output is the method's free continuous extension (Hairer, Nørsett, Wanner, *Solving
 /// Ordinary Differential Equations I*, §II.6): the cubic Hermite interpolant through the step's
