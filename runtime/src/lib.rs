@@ -5,7 +5,8 @@
 //! * Integrators ([`integrate`]): fixed-step classical [`Rk4`], adaptive Dormand–Prince 5(4)
 //!   [`Dopri5`] with Hairer's error control and order-4 dense output, and for stiff models the
 //!   Rosenbrock method RODAS ([`Rosenbrock`], order 4(3), L-stable) with the model's exact
-//!   Jacobian and order-3 dense output. All are steppers a caller can drive one step at a time.
+//!   Jacobian and order-3 dense output. All are [`Stepper`]s a caller can drive one step at
+//!   a time.
 //! * [`simulate()`] ([`simulate`](mod@simulate)): a whole run from an initial state and an input
 //!   function `u(t, x)` (which may be a feedback law) into a [`Trajectory`] ([`trajectory`]),
 //!   sampled every step or on a uniform time grid. A state, derivative or input that stops
@@ -76,8 +77,8 @@ pub mod trajectory;
 pub use adapters::{Feedforward, LinearPlant, LinearPlantError, StateFeedback, no_feedforward};
 pub use error::{SimError, StiffFailure, invalid_option};
 pub use integrate::{
-    Dopri5, Dopri5Options, Dopri5Stats, InputFn, JacobianSource, Rk4, Rosenbrock,
-    RosenbrockOptions, RosenbrockStats, zero_input,
+    Dopri5, Dopri5Options, InputFn, JacobianSource, Rk4, Rosenbrock, RosenbrockOptions, StepStats,
+    Stepper, zero_input,
 };
 pub use model::{Model, ModelFamily, ParamCount};
 pub use simulate::{Method, SimOptions, simulate};

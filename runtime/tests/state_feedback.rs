@@ -4,7 +4,7 @@
 
 use gimbalgen_runtime::{
     JacobianSource, Method, Model, Rosenbrock, RosenbrockOptions, SimError, SimOptions,
-    StateFeedback, no_feedforward, simulate, zero_input,
+    StateFeedback, Stepper, no_feedforward, simulate, zero_input,
 };
 use gimbalgen_test_support::models::DoubleIntegrator;
 

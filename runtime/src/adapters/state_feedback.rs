@@ -49,8 +49,8 @@ pub fn no_feedforward(_t: f64, u0: &mut [f64]) {
 ///
 /// ```
 /// use gimbalgen_runtime::{StateFeedback, no_feedforward};
-/// use gimbalgen_runtime::{Method, Model, Rosenbrock, RosenbrockOptions, SimOptions, simulate,
-///                         zero_input};
+/// use gimbalgen_runtime::{Method, Model, Rosenbrock, RosenbrockOptions, SimOptions, Stepper,
+///                         simulate, zero_input};
 ///
 /// /// `ẋ = v`, `v̇ = u`.
 /// struct DoubleIntegrator;
