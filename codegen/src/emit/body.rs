@@ -1,77 +1,105 @@
-//! Function bodies from expressions: shared subexpressions become `let` temporaries, single-use
-//! ones are written inline, and the roots are assigned to their destinations.
+//! Rust syntax for scheduled terms ([`crate::expr::schedule`]): the [`Notation`] the Rust
+//! printer writes function bodies in, float literals, temporaries' names, and the pass that
+//! leaves integer literals unsuffixed (`x[0]`, not `x[0usize]`).
 
-use proc_macro2::{Literal, TokenStream};
+use proc_macro2::{Group, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
-use crate::expr::{Binary, Graph, Id, Node, Unary};
+use super::print::{Notation, Prec, Rendered};
+use crate::expr::{Binary, Term, Unary};
 
-/// Inline nesting beyond this depth is bound to a temporary, to keep lines readable.
-const MAX_INLINE_DEPTH: usize = 6;
-
-/// Precedence classes for parenthesizing inline operands.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-enum Prec {
-    Sum,
-    Product,
-    Unary,
-    Atom,
+/// Rust tokens of scheduled terms: `var` writes a variable, `temp` a temporary.
+pub struct RustSyntax<'a> {
+    /// A variable's tokens (its binding's name, or `t`).
+    pub var: &'a dyn Fn(u32) -> TokenStream,
+    /// Temporary `k`'s tokens (`v3`, or `w[3]` in a split function).
+    pub temp: &'a dyn Fn(usize) -> TokenStream,
 }
 
-/// The computation of a set of roots: shared subexpressions as temporaries in evaluation order,
-/// and one (possibly inline) expression per root.
-pub struct Body {
-    /// Temporary `k`'s expression, in order; later ones refer to earlier ones.
-    pub temps: Vec<TokenStream>,
-    /// The value of each root.
-    pub values: Vec<TokenStream>,
-}
+impl Notation for RustSyntax<'_> {
+    type Text = TokenStream;
 
-/// Lowers `roots` to a [`Body`]: `var` renders a variable, `temp` a reference to temporary `k`.
-pub fn body(
-    graph: &Graph,
-    roots: &[Id],
-    var: &dyn Fn(u32) -> TokenStream,
-    temp: &dyn Fn(usize) -> TokenStream,
-) -> Body {
-    let order = graph.reachable(roots);
-    let mut uses = vec![0usize; graph.len()];
-    for &id in &order {
-        for o in Graph::operands(graph.node(id)) {
-            uses[o.index()] += 1;
+    fn temp(&self, k: usize) -> TokenStream {
+        (self.temp)(k)
+    }
+
+    fn node(&self, term: &Term, o: &[Rendered<TokenStream>]) -> Rendered<TokenStream> {
+        // An operand at least as tight as `min`, else parenthesized.
+        let at = |i: usize, min: Prec| {
+            let t = &o[i].text;
+            if o[i].prec >= min {
+                t.clone()
+            } else {
+                quote! { (#t) }
+            }
+        };
+        let r = Rendered::new;
+        match *term {
+            Term::Num(v) => r(float(v), if v < 0.0 { Prec::Unary } else { Prec::Atom }),
+            Term::Var(v) => r((self.var)(v), Prec::Atom),
+            Term::Temp(k) => r((self.temp)(k), Prec::Atom),
+            Term::Add(..) | Term::Sub(..) => {
+                let a = at(0, Prec::Sum);
+                // The right operand binds tighter, so the code rounds exactly as the graph.
+                let b = at(1, Prec::Product);
+                let t = if matches!(term, Term::Add(..)) {
+                    quote! { #a + #b }
+                } else {
+                    quote! { #a - #b }
+                };
+                r(t, Prec::Sum)
+            }
+            Term::Mul(..) | Term::Div(..) => {
+                let (a, b) = (at(0, Prec::Product), at(1, Prec::Unary));
+                let t = if matches!(term, Term::Mul(..)) {
+                    quote! { #a * #b }
+                } else {
+                    quote! { #a / #b }
+                };
+                r(t, Prec::Product)
+            }
+            Term::Neg(_) => {
+                let a = at(0, Prec::Unary);
+                r(quote! { -#a }, Prec::Unary)
+            }
+            Term::Powi(_, n) => {
+                let a = at(0, Prec::Atom);
+                let n = Literal::i32_unsuffixed(n);
+                r(quote! { #a.powi(#n) }, Prec::Atom)
+            }
+            Term::Unary(f, _) => {
+                let t = if f == Unary::Sign {
+                    // sign(0) = 0, unlike f64::signum: a helper the file emits when it is used
+                    let a = &o[0].text;
+                    quote! { sign(#a) }
+                } else {
+                    let a = at(0, Prec::Atom);
+                    let m = format_ident!("{}", f.name());
+                    quote! { #a.#m() }
+                };
+                r(t, Prec::Atom)
+            }
+            Term::Binary(f, ..) => {
+                let (a, b) = (at(0, Prec::Atom), &o[1].text);
+                let m = match f {
+                    Binary::Atan2 => format_ident!("atan2"),
+                    Binary::Min => format_ident!("min"),
+                    Binary::Max => format_ident!("max"),
+                };
+                r(quote! { #a.#m(#b) }, Prec::Atom)
+            }
         }
     }
-    for r in roots {
-        uses[r.index()] += 1;
-    }
-    let mut rendered: Vec<Option<(TokenStream, Prec, usize)>> = vec![None; graph.len()];
-    let mut temps = Vec::new();
-    for &id in &order {
-        let node = graph.node(id);
-        let (tokens, prec, depth) = render(node, var, &rendered);
-        let leaf = matches!(node, Node::Const(_) | Node::Var(_));
-        if !leaf && (uses[id.index()] > 1 || depth > MAX_INLINE_DEPTH) {
-            rendered[id.index()] = Some((temp(temps.len()), Prec::Atom, 0));
-            temps.push(tokens);
-        } else {
-            rendered[id.index()] = Some((tokens, prec, depth));
-        }
-    }
-    let values = roots
-        .iter()
-        .map(|r| {
-            rendered[r.index()]
-                .as_ref()
-                .map(|x| x.0.clone())
-                .unwrap_or_default()
-        })
-        .collect();
-    Body { temps, values }
 }
 
 /// A `let`-bound temporary's name.
 pub fn temp_ident(k: usize) -> proc_macro2::Ident {
     format_ident!("v{}", k)
+}
+
+/// An unsuffixed integer literal (`3`, not `3usize`).
+pub fn int(n: usize) -> Literal {
+    Literal::usize_unsuffixed(n)
 }
 
 /// A float literal (non-finite values as `f64` constants).
@@ -93,78 +121,41 @@ pub fn float(v: f64) -> TokenStream {
     }
 }
 
-fn render(
-    node: Node,
-    var: &dyn Fn(u32) -> TokenStream,
-    done: &[Option<(TokenStream, Prec, usize)>],
-) -> (TokenStream, Prec, usize) {
-    let get = |id: Id| done[id.index()].clone().expect("operands come first");
-    // An operand at least as tight as `min`, else parenthesized.
-    let wrap = |id: Id, min: Prec| {
-        let (t, p, d) = get(id);
-        if p >= min {
-            (t, d)
-        } else {
-            (quote! { (#t) }, d)
-        }
-    };
-    match node {
-        Node::Const(bits) => {
-            let v = f64::from_bits(bits);
-            (float(v), if v < 0.0 { Prec::Unary } else { Prec::Atom }, 0)
-        }
-        Node::Var(v) => (var(v), Prec::Atom, 0),
-        Node::Add(a, b) | Node::Sub(a, b) => {
-            let (ta, da) = wrap(a, Prec::Sum);
-            // The right operand binds tighter, so the emitted code rounds exactly as the graph.
-            let (tb, db) = wrap(b, Prec::Product);
-            let t = if matches!(node, Node::Add(..)) {
-                quote! { #ta + #tb }
-            } else {
-                quote! { #ta - #tb }
-            };
-            (t, Prec::Sum, 1 + da.max(db))
-        }
-        Node::Mul(a, b) | Node::Div(a, b) => {
-            let (ta, da) = wrap(a, Prec::Product);
-            let (tb, db) = wrap(b, Prec::Unary);
-            let t = if matches!(node, Node::Mul(..)) {
-                quote! { #ta * #tb }
-            } else {
-                quote! { #ta / #tb }
-            };
-            (t, Prec::Product, 1 + da.max(db))
-        }
-        Node::Neg(a) => {
-            let (ta, da) = wrap(a, Prec::Unary);
-            (quote! { -#ta }, Prec::Unary, 1 + da)
-        }
-        Node::Powi(a, n) => {
-            let (ta, da) = wrap(a, Prec::Atom);
-            let n = Literal::i32_unsuffixed(n);
-            (quote! { #ta.powi(#n) }, Prec::Atom, 1 + da)
-        }
-        Node::Unary(f, a) => {
-            let (ta, da) = wrap(a, Prec::Atom);
-            let t = if f == Unary::Sign {
-                // sign(0) = 0, unlike f64::signum: a helper the file emits when it is used
-                let (tb, _, _) = get(a);
-                quote! { sign(#tb) }
-            } else {
-                let m = format_ident!("{}", f.name());
-                quote! { #ta.#m() }
-            };
-            (t, Prec::Atom, 1 + da)
-        }
-        Node::Binary(f, a, b) => {
-            let (ta, da) = wrap(a, Prec::Atom);
-            let (tb, _, db) = get(b);
-            let m = match f {
-                Binary::Atan2 => format_ident!("atan2"),
-                Binary::Min => format_ident!("min"),
-                Binary::Max => format_ident!("max"),
-            };
-            (quote! { #ta.#m(#tb) }, Prec::Atom, 1 + da.max(db))
-        }
+/// `tokens` with every `usize`-suffixed integer literal written without its suffix, where the
+/// type is inferred anyway (indices, lengths, typed constants): what `quote` writes for a
+/// `usize` value.
+pub fn unsuffixed(tokens: TokenStream) -> TokenStream {
+    tokens
+        .into_iter()
+        .map(|tree| match tree {
+            TokenTree::Group(g) => {
+                let mut new = Group::new(g.delimiter(), unsuffixed(g.stream()));
+                new.set_span(g.span());
+                TokenTree::Group(new)
+            }
+            TokenTree::Literal(l) => {
+                let text = l.to_string();
+                match text
+                    .strip_suffix("usize")
+                    .and_then(|d| d.parse::<usize>().ok())
+                {
+                    Some(n) => TokenTree::Literal(int(n)),
+                    None => TokenTree::Literal(l),
+                }
+            }
+            other => other,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn usize_literals_lose_their_suffix() {
+        let (i, n) = (3usize, 12usize);
+        let t = unsuffixed(quote! { x[#i] = [0.0; #n]; f(#i, "7usize") });
+        assert_eq!(t.to_string(), "x [3] = [0.0 ; 12] ; f (3 , \"7usize\")");
     }
 }

@@ -4,12 +4,12 @@
 //! `theta_C2_dot` is `\dot{\theta}_{C2}`, `LC` is `\mathrm{LC}`; entries of the linearized
 //! matrices are written as the partial derivatives they are.
 
-use crate::expr::{Binary, Id, Node, Unary};
+use super::number::{number, short_reciprocal};
+use super::print::{Notation, Prec, Rendered};
+use super::section::render_section;
+use crate::expr::{Binary, Term, Unary};
 use crate::model::Signal;
-use crate::report::{
-    BodyQuantity, EquationsReport, Lhs, Notation, Operands, Prec, Rendered, number,
-    short_reciprocal,
-};
+use crate::report::{BodyQuantity, EquationsReport, Lhs};
 
 /// The report as a LaTeX document.
 pub fn render(report: &EquationsReport) -> String {
@@ -49,6 +49,7 @@ pub fn render(report: &EquationsReport) -> String {
     }
     let notation = Math {
         bar: report.temp_prefix != "w",
+        report,
     };
     for section in &report.sections {
         out += &format!(
@@ -60,7 +61,7 @@ pub fn render(report: &EquationsReport) -> String {
             out += "None.\n\n";
             continue;
         }
-        let (temps, values) = report.render_section(section, &notation);
+        let (temps, values) = render_section(report, section, &notation);
         out += "\\begin{align*}\n";
         let mut lines: Vec<String> = temps
             .iter()
@@ -205,111 +206,101 @@ fn math_number(v: f64) -> String {
 
 /// `k x` for a positive `k` (a fraction `x / d` when `k` is the reciprocal of a shorter number
 /// `d`), with its precedence.
-fn scale(k: f64, x: Id, c: &Operands<'_>) -> (String, Prec) {
+fn scale(k: f64, x: &Rendered) -> (String, Prec) {
     match short_reciprocal(k) {
         Some(d) => (
-            format!("\\frac{{{}}}{{{}}}", c.get(x).text, math_number(d)),
+            format!("\\frac{{{}}}{{{}}}", x.text, math_number(d)),
             Prec::Power,
         ),
         None => (
             format!(
                 "{} \\, {}",
                 math_number(k),
-                c.at(x, Prec::Power, "\\left(", "\\right)")
+                x.at(Prec::Power, "\\left(", "\\right)")
             ),
             Prec::Product,
         ),
     }
 }
 
-/// The magnitude of an operand that is a negative number or a product with a negative
-/// factor, as a term after `+` or `-`.
-fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
-    match c.node(id) {
-        Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(math_number(-f64::from_bits(bits))),
-        Node::Mul(a, b) => match c.scaled(a, b) {
-            Some((k, x)) if k < 0.0 => Some(scale(-k, x, c).0),
-            _ => None,
-        },
-        _ => None,
-    }
-}
-
 /// Math notation; temporaries are `w_k`, or `\bar{w}_k` when a model name is of that form.
-struct Math {
+struct Math<'a> {
     bar: bool,
+    report: &'a EquationsReport,
 }
 
-impl Notation for Math {
+impl Notation for Math<'_> {
+    type Text = String;
+
     fn temp(&self, k: usize) -> String {
         let w = if self.bar { "\\bar{w}" } else { "w" };
         format!("{w}_{{{}}}", k + 1)
     }
 
-    fn node(&self, node: Node, c: &Operands<'_>) -> Rendered {
-        let at = |id, min| c.at(id, min, "\\left(", "\\right)");
+    fn node(&self, term: &Term, o: &[Rendered]) -> Rendered {
+        let at = |i: usize, min| o[i].at(min, "\\left(", "\\right)");
         let r = Rendered::new;
-        let call = |f: &str, a| r(format!("{f}\\left({}\\right)", c.get(a).text), Prec::Atom);
-        match node {
-            Node::Const(bits) => {
-                let v = f64::from_bits(bits);
-                r(
-                    math_number(v),
-                    if v < 0.0 { Prec::Unary } else { Prec::Atom },
-                )
-            }
-            Node::Var(v) => {
-                let s = c.symbol(v);
+        let call = |f: &str| r(format!("{f}\\left({}\\right)", o[0].text), Prec::Atom);
+        match *term {
+            Term::Num(v) => r(
+                math_number(v),
+                if v < 0.0 { Prec::Unary } else { Prec::Atom },
+            ),
+            Term::Var(v) => {
+                let s = self.report.symbol(v);
                 r(symbol(&s.name, s.rate), Prec::Atom)
             }
-            Node::Add(a, b) | Node::Sub(a, b) => c.sum(
-                matches!(node, Node::Add(..)),
-                (a, b),
-                ("\\left(", "\\right)"),
-                |id| negative_term(c, id),
+            Term::Temp(k) => r(self.temp(k), Prec::Atom),
+            Term::Add(..) => r(
+                format!("{} + {}", at(0, Prec::Sum), at(1, Prec::Product)),
+                Prec::Sum,
             ),
-            Node::Mul(a, b) => match c.scaled(a, b) {
+            Term::Sub(..) => r(
+                format!("{} - {}", at(0, Prec::Sum), at(1, Prec::Product)),
+                Prec::Sum,
+            ),
+            Term::Mul(..) => match term.scaled() {
                 Some((k, x)) if k < 0.0 => {
-                    let (t, _) = scale(-k, x, c);
+                    let (t, _) = scale(-k, &o[x]);
                     r(format!("-{t}"), Prec::Unary)
                 }
                 Some((k, x)) => {
-                    let (t, p) = scale(k, x, c);
+                    let (t, p) = scale(k, &o[x]);
                     r(t, p)
                 }
                 None => r(
-                    format!("{} \\, {}", at(a, Prec::Product), at(b, Prec::Power)),
+                    format!("{} \\, {}", at(0, Prec::Product), at(1, Prec::Power)),
                     Prec::Product,
                 ),
             },
-            Node::Div(a, b) => r(
-                format!("\\frac{{{}}}{{{}}}", c.get(a).text, c.get(b).text),
+            Term::Div(..) => r(
+                format!("\\frac{{{}}}{{{}}}", o[0].text, o[1].text),
                 Prec::Power,
             ),
-            Node::Neg(a) => r(format!("-{}", at(a, Prec::Power)), Prec::Unary),
-            Node::Powi(a, n) => r(format!("{}^{{{n}}}", at(a, Prec::Atom)), Prec::Power),
-            Node::Unary(f, a) => match f {
-                Unary::Sqrt => r(format!("\\sqrt{{{}}}", c.get(a).text), Prec::Atom),
-                Unary::Abs => r(format!("\\left|{}\\right|", c.get(a).text), Prec::Atom),
-                Unary::Sin => call("\\sin", a),
-                Unary::Cos => call("\\cos", a),
-                Unary::Tan => call("\\tan", a),
-                Unary::Asin => call("\\arcsin", a),
-                Unary::Acos => call("\\arccos", a),
-                Unary::Atan => call("\\arctan", a),
-                Unary::Exp => call("\\exp", a),
-                Unary::Ln => call("\\ln", a),
-                Unary::Sign => call("\\operatorname{sgn}", a),
-                Unary::Tanh => call("\\tanh", a),
+            Term::Neg(_) => r(format!("-{}", at(0, Prec::Power)), Prec::Unary),
+            Term::Powi(_, n) => r(format!("{}^{{{n}}}", at(0, Prec::Atom)), Prec::Power),
+            Term::Unary(f, _) => match f {
+                Unary::Sqrt => r(format!("\\sqrt{{{}}}", o[0].text), Prec::Atom),
+                Unary::Abs => r(format!("\\left|{}\\right|", o[0].text), Prec::Atom),
+                Unary::Sin => call("\\sin"),
+                Unary::Cos => call("\\cos"),
+                Unary::Tan => call("\\tan"),
+                Unary::Asin => call("\\arcsin"),
+                Unary::Acos => call("\\arccos"),
+                Unary::Atan => call("\\arctan"),
+                Unary::Exp => call("\\exp"),
+                Unary::Ln => call("\\ln"),
+                Unary::Sign => call("\\operatorname{sgn}"),
+                Unary::Tanh => call("\\tanh"),
             },
-            Node::Binary(f, a, b) => {
+            Term::Binary(f, ..) => {
                 let name = match f {
                     Binary::Atan2 => "\\operatorname{atan2}",
                     Binary::Min => "\\min",
                     Binary::Max => "\\max",
                 };
                 r(
-                    format!("{name}\\left({}, {}\\right)", c.get(a).text, c.get(b).text),
+                    format!("{name}\\left({}, {}\\right)", o[0].text, o[1].text),
                     Prec::Atom,
                 )
             }

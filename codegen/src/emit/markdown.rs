@@ -4,12 +4,12 @@
 //! `name_dot`), so a reader can check them by eye and a program can parse them back with
 //! `gimbalgen_spec::parse_formula` and evaluate them.
 
-use crate::expr::{Binary, Id, Node, Unary};
+use super::number::{number, short_reciprocal};
+use super::print::{Notation, Prec, Rendered};
+use super::section::render_section;
+use crate::expr::{Binary, Term};
 use crate::model::Signal;
-use crate::report::{
-    BodyQuantity, EquationsReport, Lhs, Notation, Operands, Prec, Rendered, number,
-    short_reciprocal,
-};
+use crate::report::{BodyQuantity, EquationsReport, Lhs};
 
 /// The report as a Markdown document.
 pub fn render(report: &EquationsReport) -> String {
@@ -47,6 +47,7 @@ pub fn render(report: &EquationsReport) -> String {
     }
     let notation = Plain {
         prefix: &report.temp_prefix,
+        report,
     };
     for section in &report.sections {
         out += &format!("## {}\n\n{}\n\n", section.title, section.text);
@@ -54,7 +55,7 @@ pub fn render(report: &EquationsReport) -> String {
             out += "None.\n\n";
             continue;
         }
-        let (temps, values) = report.render_section(section, &notation);
+        let (temps, values) = render_section(report, section, &notation);
         out += "```text\n";
         for (k, t) in temps.iter().enumerate() {
             out += &format!("{} = {t}\n", notation.temp(k));
@@ -115,47 +116,34 @@ fn lhs(l: &Lhs) -> String {
 }
 
 /// `k x` for a positive `k`: `x / d` when `k` is the reciprocal of a shorter number `d`.
-fn scale(k: f64, x: Id, c: &Operands<'_>) -> String {
-    let x = c.at(x, Prec::Power, "(", ")");
+fn scale(k: f64, x: &Rendered) -> String {
+    let x = x.at(Prec::Power, "(", ")");
     match short_reciprocal(k) {
         Some(d) => format!("{x} / {}", number(d)),
         None => format!("{} * {x}", number(k)),
     }
 }
 
-/// The magnitude of an operand that is a negative number or a product with a negative
-/// factor, as a term after `+` or `-`.
-fn negative_term(c: &Operands<'_>, id: Id) -> Option<String> {
-    match c.node(id) {
-        Node::Const(bits) if f64::from_bits(bits) < 0.0 => Some(number(-f64::from_bits(bits))),
-        Node::Mul(a, b) => match c.scaled(a, b) {
-            Some((k, x)) if k < 0.0 => Some(scale(-k, x, c)),
-            _ => None,
-        },
-        _ => None,
-    }
-}
-
 /// The spec's formula syntax.
 struct Plain<'a> {
     prefix: &'a str,
+    report: &'a EquationsReport,
 }
 
 impl Notation for Plain<'_> {
+    type Text = String;
+
     fn temp(&self, k: usize) -> String {
         format!("{}{}", self.prefix, k + 1)
     }
 
-    fn node(&self, node: Node, c: &Operands<'_>) -> Rendered {
-        let at = |id, min| c.at(id, min, "(", ")");
+    fn node(&self, term: &Term, o: &[Rendered]) -> Rendered {
+        let at = |i: usize, min| o[i].at(min, "(", ")");
         let r = Rendered::new;
-        match node {
-            Node::Const(bits) => {
-                let v = f64::from_bits(bits);
-                r(number(v), if v < 0.0 { Prec::Unary } else { Prec::Atom })
-            }
-            Node::Var(v) => {
-                let s = c.symbol(v);
+        match *term {
+            Term::Num(v) => r(number(v), if v < 0.0 { Prec::Unary } else { Prec::Atom }),
+            Term::Var(v) => {
+                let s = self.report.symbol(v);
                 let name = if s.rate {
                     format!("{}_dot", s.name)
                 } else {
@@ -163,43 +151,44 @@ impl Notation for Plain<'_> {
                 };
                 r(name, Prec::Atom)
             }
-            Node::Add(a, b) | Node::Sub(a, b) => {
-                c.sum(matches!(node, Node::Add(..)), (a, b), ("(", ")"), |id| {
-                    negative_term(c, id)
-                })
-            }
-            Node::Mul(a, b) => match c.scaled(a, b) {
-                Some((k, x)) if k < 0.0 => r(format!("-{}", scale(-k, x, c)), Prec::Unary),
-                Some((k, x)) => r(scale(k, x, c), Prec::Product),
+            Term::Temp(k) => r(self.temp(k), Prec::Atom),
+            Term::Add(..) => r(
+                format!("{} + {}", at(0, Prec::Sum), at(1, Prec::Product)),
+                Prec::Sum,
+            ),
+            Term::Sub(..) => r(
+                format!("{} - {}", at(0, Prec::Sum), at(1, Prec::Product)),
+                Prec::Sum,
+            ),
+            Term::Mul(..) => match term.scaled() {
+                Some((k, x)) if k < 0.0 => r(format!("-{}", scale(-k, &o[x])), Prec::Unary),
+                Some((k, x)) => r(scale(k, &o[x]), Prec::Product),
                 None => r(
-                    format!("{} * {}", at(a, Prec::Product), at(b, Prec::Power)),
+                    format!("{} * {}", at(0, Prec::Product), at(1, Prec::Power)),
                     Prec::Product,
                 ),
             },
-            Node::Div(a, b) => r(
-                format!("{} / {}", at(a, Prec::Product), at(b, Prec::Power)),
+            Term::Div(..) => r(
+                format!("{} / {}", at(0, Prec::Product), at(1, Prec::Power)),
                 Prec::Product,
             ),
-            Node::Neg(a) => r(format!("-{}", at(a, Prec::Power)), Prec::Unary),
-            Node::Powi(a, n) => {
+            Term::Neg(_) => r(format!("-{}", at(0, Prec::Power)), Prec::Unary),
+            Term::Powi(_, n) => {
                 let n = if n < 0 {
                     format!("({n})")
                 } else {
                     n.to_string()
                 };
-                r(format!("{}^{n}", at(a, Prec::Atom)), Prec::Power)
+                r(format!("{}^{n}", at(0, Prec::Atom)), Prec::Power)
             }
-            Node::Unary(f, a) => r(format!("{}({})", Unary::name(f), c.get(a).text), Prec::Atom),
-            Node::Binary(f, a, b) => {
+            Term::Unary(f, _) => r(format!("{}({})", f.name(), o[0].text), Prec::Atom),
+            Term::Binary(f, ..) => {
                 let name = match f {
                     Binary::Atan2 => "atan2",
                     Binary::Min => "min",
                     Binary::Max => "max",
                 };
-                r(
-                    format!("{name}({}, {})", c.get(a).text, c.get(b).text),
-                    Prec::Atom,
-                )
+                r(format!("{name}({}, {})", o[0].text, o[1].text), Prec::Atom)
             }
         }
     }

@@ -1,10 +1,17 @@
-//! Printers from a derived model to target code, one per target: function bodies ([`body`]),
-//! the Rust module ([`rust`]), and the equations report as Markdown ([`markdown`]) or LaTeX
-//! ([`latex`]).
+//! Printers from a derived model to target code, one per target over one schedule
+//! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
+//! named inputs in [`bindings`], Rust syntax in [`body`]), and the equations report as Markdown
+//! ([`markdown`]) or LaTeX ([`latex`]). [`print`] is the walk they share, [`section`] a report
+//! section's printing, [`number`] the report's numbers.
 
+pub mod bindings;
 pub mod body;
+pub mod function;
 pub mod latex;
 pub mod markdown;
+pub mod number;
+pub mod print;
 pub mod rust;
+pub mod section;
 
 pub use rust::{EmitOptions, emit_module};

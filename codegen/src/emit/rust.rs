@@ -5,10 +5,12 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::body::{Body, body, float, temp_ident};
+use super::bindings::Bindings;
+use super::body::{float, int, unsuffixed};
+use super::function::{FnSpec, dense_function, function};
 use crate::error::CodegenError;
-use crate::expr::{Graph, Id, Node, OpCount, Unary};
-use crate::model::{DerivedModel, VarKind};
+use crate::expr::{Id, Node, OpCount, Unary};
+use crate::model::DerivedModel;
 
 /// Options of the printer.
 #[derive(Debug, Clone)]
@@ -51,7 +53,7 @@ pub fn ident(name: &str) -> Ident {
 
 /// Emits the module of a model as formatted Rust source.
 pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
-    let tokens = module_tokens(model, opts);
+    let tokens = unsuffixed(module_tokens(model, opts));
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Emit {
         model: model.name.clone(),
         message: e.to_string(),
@@ -81,17 +83,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let param_units = strs(l.params.iter().map(|s| s.unit.as_str()).collect());
     let initial: Vec<TokenStream> = l.initial.iter().map(|&v| float(v)).collect();
 
-    let var = |v: u32| -> TokenStream {
-        match l.classify(v) {
-            VarKind::Time => quote! { t },
-            VarKind::State(i) => quote! { x[#i] },
-            VarKind::Input(i) => quote! { u[#i] },
-            VarKind::Param(i) => {
-                let f = ident(&l.params[i].name);
-                quote! { p.#f }
-            }
-        }
-    };
+    let bindings = Bindings::new(l);
 
     let nonsmooth: Vec<&str> = m.nonsmooth.iter().map(String::as_str).collect();
     let n_nonsmooth = nonsmooth.len();
@@ -118,7 +110,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let field_idents: Vec<Ident> = l.params.iter().map(|p| ident(&p.name)).collect();
     let defaults: Vec<TokenStream> = l.params.iter().map(|p| float(p.default)).collect();
     let field_strs: Vec<&str> = l.params.iter().map(|p| p.name.as_str()).collect();
-    let idx: Vec<usize> = (0..np).collect();
+    let idx: Vec<_> = (0..np).map(int).collect();
 
     let params_impl = if np == 0 {
         quote! {
@@ -181,7 +173,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                dest: &dyn Fn(usize) -> TokenStream| {
         function(
             g,
-            &var,
+            &bindings,
             FnSpec {
                 name,
                 doc,
@@ -198,7 +190,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { xdot: &mut [f64; N_STATES] }),
         quote! {},
         &m.rhs,
-        &|i| quote! { xdot[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { xdot[#i] }
+        },
     ));
     functions.push(fun(
         "mass_matrix",
@@ -207,7 +202,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {},
         &mass_flat,
         &|k| {
-            let (i, j) = (k / nq.max(1), k % nq.max(1));
+            let (i, j) = (int(k / nq.max(1)), int(k % nq.max(1)));
             quote! { m[#i][#j] }
         },
     ));
@@ -217,7 +212,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { f: &mut [f64; N_SPEEDS] }),
         quote! {},
         &m.forcing,
-        &|i| quote! { f[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { f[#i] }
+        },
     ));
     functions.push(fun(
         "outputs",
@@ -225,7 +223,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { y: &mut [f64; N_OUTPUTS] }),
         quote! {},
         &m.output_exprs,
-        &|i| quote! { y[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { y[#i] }
+        },
     ));
     functions.push(fun(
         "energy",
@@ -247,21 +248,21 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         let oi = (no_, ni_);
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "jacobians",
             " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
             &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
         ));
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "output_jacobians",
             " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).",
             &[("c", &m.jac_c, os), ("d", &m.jac_d, oi)],
         ));
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "descriptor_mass",
             " The mass matrix `M` of the descriptor form [`descriptor`]: Kane's mass matrix\n `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and columns, the identity on the others.",
             &[("m", &m.desc_m, st.clone())],
@@ -605,154 +606,4 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
         d.push(format!(" | [`{f}`] | {c} |"));
     }
     d
-}
-
-/// Temporaries beyond this count go to a work array filled by several functions, so that rustc
-/// does not face one huge function.
-const MAX_LET_TEMPS: usize = 2500;
-/// Temporaries per part function when split.
-const PART_TEMPS: usize = 1500;
-
-/// One generated function over `(t, x, u, p)`.
-struct FnSpec<'a> {
-    name: &'a str,
-    doc: String,
-    /// The output parameter, or `None` for a function returning its single root.
-    out: Option<TokenStream>,
-    /// Statements before the assignments (zeroing dense outputs).
-    prelude: TokenStream,
-    roots: &'a [Id],
-    dest: &'a dyn Fn(usize) -> TokenStream,
-}
-
-/// Emits one generated function, split into parts when it is long. The literals are the exact
-/// `f64` values the derivation folded (`sin 45°` is one ulp below `1/√2`), not approximations of
-/// named constants, hence the `approx_constant` allowance.
-fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStream {
-    let name = format_ident!("{}", f.name);
-    let doc = f.doc;
-    let prelude = f.prelude;
-    let sig_out = f.out.map(|o| quote! { , #o });
-    let ret = if sig_out.is_none() {
-        quote! { -> f64 }
-    } else {
-        quote! {}
-    };
-    let finish = |b: &Body| {
-        if sig_out.is_none() {
-            let v = &b.values[0];
-            quote! { #v }
-        } else {
-            let sets = b.values.iter().enumerate().map(|(i, v)| {
-                let d = (f.dest)(i);
-                quote! { #d = #v; }
-            });
-            quote! { #(#sets)* }
-        }
-    };
-    let mut lets = body(g, f.roots, var, &|k| {
-        let id = temp_ident(k);
-        quote! { #id }
-    });
-    // A function returning its last temporary returns that expression instead.
-    if sig_out.is_none()
-        && let Some(last) = lets.temps.len().checked_sub(1)
-        && lets.values[0].to_string() == temp_ident(last).to_string().as_str()
-    {
-        lets.values[0] = lets.temps.pop().unwrap_or_default();
-    }
-    if lets.temps.len() <= MAX_LET_TEMPS {
-        let binds = lets.temps.iter().enumerate().map(|(k, e)| {
-            let id = temp_ident(k);
-            quote! { let #id = #e; }
-        });
-        let end = finish(&lets);
-        return quote! {
-            #[doc = #doc]
-            #[allow(unused_variables, clippy::approx_constant)]
-            pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
-                #prelude
-                #(#binds)*
-                #end
-            }
-        };
-    }
-    // Split: temporaries live in a stack array `w`, filled part by part.
-    let split = body(g, f.roots, var, &|k| quote! { w[#k] });
-    let n = split.temps.len();
-    let mut parts = Vec::new();
-    let mut calls = Vec::new();
-    for (pi, chunk) in split.temps.chunks(PART_TEMPS).enumerate() {
-        let part = format_ident!("{}_part{}", f.name, pi);
-        let base = pi * PART_TEMPS;
-        let sets = chunk.iter().enumerate().map(|(k, e)| {
-            let k = base + k;
-            quote! { w[#k] = #e; }
-        });
-        let pdoc = format!(" Temporaries {base}.. of [`{}`].", f.name);
-        parts.push(quote! {
-            #[doc = #pdoc]
-            #[inline(never)]
-            #[allow(unused_variables, clippy::approx_constant)]
-            fn #part(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &mut [f64; #n]) {
-                #(#sets)*
-            }
-        });
-        calls.push(quote! { #part(t, x, u, p, &mut w); });
-    }
-    let end = finish(&split);
-    quote! {
-        #[doc = #doc]
-        #[allow(unused_variables, clippy::approx_constant)]
-        pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
-            #prelude
-            let mut w = [0.0f64; #n];
-            #(#calls)*
-            #end
-        }
-        #(#parts)*
-    }
-}
-
-/// A function writing dense matrices from their structurally nonzero entries.
-fn dense_function(
-    g: &Graph,
-    var: &dyn Fn(u32) -> TokenStream,
-    name: &str,
-    doc_head: &str,
-    mats: &[(&str, &Vec<crate::expr::Entry>, (TokenStream, TokenStream))],
-) -> TokenStream {
-    let roots: Vec<Id> = mats
-        .iter()
-        .flat_map(|(_, e, _)| e.iter().map(|x| x.2))
-        .collect();
-    let ops = OpCount::of(g, &roots);
-    let doc = format!("{doc_head}\n\n Cost: {ops}.");
-    let args = mats.iter().map(|(n, _, (rows, cols))| {
-        let id = format_ident!("{}", n);
-        quote! { #id: &mut [[f64; #cols]; #rows] }
-    });
-    let zeroing = mats.iter().map(|(n, _, (rows, cols))| {
-        let id = format_ident!("{}", n);
-        quote! { *#id = [[0.0; #cols]; #rows]; }
-    });
-    let targets: Vec<TokenStream> = mats
-        .iter()
-        .flat_map(|(n, e, _)| {
-            let id = format_ident!("{}", n);
-            e.iter().map(move |&(i, j, _)| quote! { #id[#i][#j] })
-        })
-        .collect();
-    function(
-        g,
-        var,
-        FnSpec {
-            name,
-            doc,
-            out: Some(quote! { #(#args),* }),
-            prelude: quote! { #(#zeroing)* },
-            roots: &roots,
-            dest: &|k| targets[k].clone(),
-        },
-    )
 }
