@@ -32,18 +32,20 @@ impl OpCount {
                 Node::Mul(..) => c.mul += 1,
                 Node::Div(..) => c.div += 1,
                 Node::Neg(_) => c.neg += 1,
-                Node::Powi(_, n) => {
-                    // square-and-multiply; a negative power adds one division
-                    let m = n.unsigned_abs();
-                    c.mul += (u32::BITS - m.leading_zeros() - 1 + m.count_ones() - 1) as usize;
-                    if n < 0 {
-                        c.div += 1;
-                    }
-                }
+                Node::Powi(_, n) => c.powi(n),
                 Node::Unary(..) | Node::Binary(..) => c.call += 1,
             }
         }
         c
+    }
+
+    /// Adds the operations of `x^n`: square-and-multiply; a negative power adds one division.
+    pub fn powi(&mut self, n: i32) {
+        let m = n.unsigned_abs();
+        self.mul += (u32::BITS - m.leading_zeros() - 1 + m.count_ones() - 1) as usize;
+        if n < 0 {
+            self.div += 1;
+        }
     }
 
     /// All operations together.

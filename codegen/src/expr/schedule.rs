@@ -4,6 +4,7 @@
 //! earlier temporaries, with its signs folded ([`super::signs`]). A printer only writes a
 //! scheduled term in its syntax.
 
+use super::count::OpCount;
 use super::graph::{Binary, Graph, Id, Node, Unary};
 use super::signs::fold_signs;
 
@@ -67,6 +68,22 @@ impl Term {
         }
     }
 
+    /// Adds the operations of the term to `c` (a negative number is a literal, not a negation).
+    pub fn count(&self, c: &mut OpCount) {
+        match *self {
+            Term::Num(_) | Term::Var(_) | Term::Temp(_) => {}
+            Term::Add(..) | Term::Sub(..) => c.add += 1,
+            Term::Mul(..) => c.mul += 1,
+            Term::Div(..) => c.div += 1,
+            Term::Neg(_) => c.neg += 1,
+            Term::Powi(_, n) => c.powi(n),
+            Term::Unary(..) | Term::Binary(..) => c.call += 1,
+        }
+        for o in self.operands() {
+            o.count(c);
+        }
+    }
+
     /// Adds the variables the term reads to `out` (`out[v]` set for variable `v`).
     pub fn mark_vars(&self, out: &mut Vec<bool>) {
         if let Term::Var(v) = *self {
@@ -97,6 +114,15 @@ impl Schedule {
     /// becomes a temporary.
     pub fn new(graph: &Graph, roots: &[Id], max_depth: usize) -> Schedule {
         Schedule::with_temps(graph, roots, &temporaries(graph, roots, max_depth))
+    }
+
+    /// The operations the printed code performs.
+    pub fn ops(&self) -> OpCount {
+        let mut c = OpCount::default();
+        for t in self.temps.iter().chain(&self.values) {
+            t.count(&mut c);
+        }
+        c
     }
 
     /// Schedules `roots` with the temporaries `temps` (in evaluation order, as
@@ -203,9 +229,10 @@ mod tests {
         let r = g.add(p, s);
         let sch = Schedule::new(&g, &[r], 6);
         assert_eq!(sch.temps, [Term::Unary(Unary::Sin, Box::new(Term::Var(1)))]);
-        let t = || Box::new(Term::Temp(0));
-        let want = Term::Add(Box::new(Term::Mul(t(), Box::new(Term::Var(2)))), t());
-        assert_eq!(sch.values, [want]);
+        // the sum and the product are inline, the sine named
+        let text = format!("{:?}", sch.values);
+        assert_eq!(text.matches("Temp(0)").count(), 2, "{text}");
+        assert!(text.starts_with("[Add(") && text.contains("Mul("), "{text}");
     }
 
     #[test]

@@ -72,22 +72,30 @@ fn signed(neg: bool, magnitude: Term) -> Term {
     }
 }
 
-/// The product or quotient `t` with one number factor negated (`-(2 x)` is `-2 x`, `-(x 2)`
-/// is `-2 x`), or `t` back when it has none to negate.
+/// The product or quotient `t` with one number in it negated (`-(2 x)` is `-2 x`, `-(x 2)` is
+/// `-2 x`, `-(x (y / 2))` is `x (y / -2)`), or `t` back when it has none: the number a folded sign came from is always found, so folding never
+/// adds a negation to the code. Numerators and factors are tried before divisors.
 fn negate_factor(t: Term) -> Result<Term, Term> {
+    let b = Box::new;
     match t {
         Term::Num(v) => Ok(Term::Num(-v)),
         Term::Mul(a, c) => match negate_factor(*a) {
-            Ok(a) => Ok(Term::Mul(Box::new(a), c)),
+            Ok(a) => Ok(Term::Mul(b(a), c)),
             Err(a) => match *c {
                 // x * k = k * x (multiplication commutes exactly)
-                Term::Num(k) => Ok(Term::Mul(Box::new(Term::Num(-k)), Box::new(a))),
-                c => Err(Term::Mul(Box::new(a), Box::new(c))),
+                Term::Num(k) => Ok(Term::Mul(b(Term::Num(-k)), b(a))),
+                c => match negate_factor(c) {
+                    Ok(c) => Ok(Term::Mul(b(a), b(c))),
+                    Err(c) => Err(Term::Mul(b(a), b(c))),
+                },
             },
         },
         Term::Div(a, c) => match negate_factor(*a) {
-            Ok(a) => Ok(Term::Div(Box::new(a), c)),
-            Err(a) => Err(Term::Div(Box::new(a), c)),
+            Ok(a) => Ok(Term::Div(b(a), c)),
+            Err(a) => match negate_factor(*c) {
+                Ok(c) => Ok(Term::Div(b(a), b(c))),
+                Err(c) => Err(Term::Div(b(a), b(c))),
+            },
         },
         t => Err(t),
     }
