@@ -606,7 +606,21 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
         }
     };
     let sig = |s: &crate::model::Signal| (s.name.clone(), s.unit.clone(), s.doc.clone());
-    table(&mut d, "States", l.states.iter().map(sig).collect());
+    // Each state's role in `M q̈ = f`.
+    let role = |i: usize| {
+        if let Some(k) = l.coordinate_states.iter().position(|&s| s == i) {
+            format!(" (free coordinate {k})")
+        } else if let Some(k) = l.speed_states.iter().position(|&s| s == i) {
+            format!(" (generalized speed {k}: row {k} of [`mass_matrix`] and [`forcing`])")
+        } else {
+            String::new()
+        }
+    };
+    let states = l.states.iter().enumerate().map(|(i, s)| {
+        let (n, u, doc) = sig(s);
+        (n, u, format!("{doc}{}", role(i)))
+    });
+    table(&mut d, "States", states.collect());
     table(&mut d, "Inputs", l.inputs.iter().map(sig).collect());
     table(&mut d, "Outputs", m.outputs.iter().map(sig).collect());
     table(
