@@ -1,12 +1,19 @@
-//! Printers from a derived model to target code, one per target: function bodies ([`body`]),
-//! the module's contract with the runtime and the registry ([`contract`]),
-//! the Rust module ([`rust`]), and the equations report as Markdown ([`markdown`]) or LaTeX
-//! ([`latex`]).
+//! Printers from a derived model to target code, one per target over one schedule
+//! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
+//! named inputs in [`bindings`], Rust syntax in [`body`], its contract with the runtime and the
+//! registry in [`contract`]), and the equations report as Markdown
+//! ([`markdown`]) or LaTeX ([`latex`]). [`print`] is the walk they share, [`section`] a report
+//! section's printing, [`number`] the report's numbers.
 
+pub mod bindings;
 pub mod body;
 pub mod contract;
+pub mod function;
 pub mod latex;
 pub mod markdown;
+pub mod number;
+pub mod print;
 pub mod rust;
+pub mod section;
 
 pub use rust::{EmitOptions, emit_module};

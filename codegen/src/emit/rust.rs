@@ -6,11 +6,13 @@
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-use super::body::{Body, body, float, temp_ident};
+use super::bindings::Bindings;
+use super::body::{float, int, unsuffixed};
 use super::contract;
+use super::function::{FnSpec, dense_function, function};
 use crate::error::CodegenError;
-use crate::expr::{Graph, Id, Node, OpCount, Unary};
-use crate::model::{DerivedModel, VarKind};
+use crate::expr::{Id, Node, OpCount, Unary};
+use crate::model::DerivedModel;
 
 /// Options of the printer.
 #[derive(Debug, Clone)]
@@ -59,7 +61,7 @@ pub fn ident(name: &str) -> Ident {
 
 /// Emits the module of a model as formatted Rust source.
 pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
-    let tokens = module_tokens(model, opts);
+    let tokens = unsuffixed(module_tokens(model, opts));
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Emit {
         model: model.name.clone(),
         message: e.to_string(),
@@ -89,17 +91,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let param_units = strs(l.params.iter().map(|s| s.unit.as_str()).collect());
     let initial: Vec<TokenStream> = l.initial.iter().map(|&v| float(v)).collect();
 
-    let var = |v: u32| -> TokenStream {
-        match l.classify(v) {
-            VarKind::Time => quote! { t },
-            VarKind::State(i) => quote! { x[#i] },
-            VarKind::Input(i) => quote! { u[#i] },
-            VarKind::Param(i) => {
-                let f = ident(&l.params[i].name);
-                quote! { p.#f }
-            }
-        }
-    };
+    let bindings = Bindings::new(l);
 
     let nonsmooth: Vec<&str> = m.nonsmooth.iter().map(String::as_str).collect();
     let n_nonsmooth = nonsmooth.len();
@@ -126,7 +118,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let field_idents: Vec<Ident> = l.params.iter().map(|p| ident(&p.name)).collect();
     let defaults: Vec<TokenStream> = l.params.iter().map(|p| float(p.default)).collect();
     let field_strs: Vec<&str> = l.params.iter().map(|p| p.name.as_str()).collect();
-    let idx: Vec<usize> = (0..np).collect();
+    let idx: Vec<_> = (0..np).map(int).collect();
 
     let params_impl = if np == 0 {
         quote! {
@@ -189,7 +181,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                dest: &dyn Fn(usize) -> TokenStream| {
         function(
             g,
-            &var,
+            &bindings,
             FnSpec {
                 name,
                 doc,
@@ -206,7 +198,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { xdot: &mut [f64; N_STATES] }),
         quote! {},
         &m.rhs,
-        &|i| quote! { xdot[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { xdot[#i] }
+        },
     ));
     functions.push(fun(
         "mass_matrix",
@@ -215,7 +210,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {},
         &mass_flat,
         &|k| {
-            let (i, j) = (k / nq.max(1), k % nq.max(1));
+            let (i, j) = (int(k / nq.max(1)), int(k % nq.max(1)));
             quote! { m[#i][#j] }
         },
     ));
@@ -225,7 +220,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { f: &mut [f64; N_SPEEDS] }),
         quote! {},
         &m.forcing,
-        &|i| quote! { f[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { f[#i] }
+        },
     ));
     functions.push(fun(
         "outputs",
@@ -233,7 +231,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         out(quote! { y: &mut [f64; N_OUTPUTS] }),
         quote! {},
         &m.output_exprs,
-        &|i| quote! { y[#i] },
+        &|i| {
+            let i = int(i);
+            quote! { y[#i] }
+        },
     ));
     functions.push(fun(
         "energy",
@@ -255,21 +256,21 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         let oi = (no_, ni_);
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "jacobians",
             " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
             &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
         ));
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "output_jacobians",
             " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).",
             &[("c", &m.jac_c, os), ("d", &m.jac_d, oi)],
         ));
         functions.push(dense_function(
             g,
-            &var,
+            &bindings,
             "descriptor_mass",
             " The mass matrix `M` of the descriptor form [`descriptor`]: Kane's mass matrix\n `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and columns, the identity on the others.",
             &[("m", &m.desc_m, st.clone())],
@@ -463,6 +464,35 @@ fn unit_suffix(unit: &str) -> String {
     }
 }
 
+/// Doc text lines are wrapped to this many characters, so that `//! ` + text fits 96 columns.
+const DOC_WIDTH: usize = 92;
+
+/// A paragraph of doc text as doc lines (each with its leading space) of at most
+/// [`DOC_WIDTH`] characters; a word longer than that gets a line of its own. An empty
+/// paragraph is one empty line.
+fn wrap(text: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > DOC_WIDTH {
+            lines.push(format!(" {line}"));
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(if line.is_empty() {
+            line
+        } else {
+            format!(" {line}")
+        });
+    }
+    lines
+}
+
 fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<String> {
     let l = &m.layout;
     let mut d = vec![format!(" # `{}`", m.name), String::new()];
@@ -471,12 +501,12 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
     } else {
         format!(" from `{}`", opts.source)
     };
-    d.push(format!(
-        " Generated by gimbalgen{source}. Do not edit: edit the spec and rebuild."
-    ));
+    d.extend(wrap(&format!(
+        "Generated by gimbalgen{source}. Do not edit: edit the spec and rebuild."
+    )));
     d.push(String::new());
     for line in m.doc.lines() {
-        d.push(format!(" {line}"));
+        d.extend(wrap(line));
     }
     if !m.doc.is_empty() {
         d.push(String::new());
@@ -500,7 +530,21 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
         }
     };
     let sig = |s: &crate::model::Signal| (s.name.clone(), s.unit.clone(), s.doc.clone());
-    table(&mut d, "States", l.states.iter().map(sig).collect());
+    // Each state's role in `M q̈ = f`.
+    let role = |i: usize| {
+        if let Some(k) = l.coordinate_states.iter().position(|&s| s == i) {
+            format!(" (free coordinate {k})")
+        } else if let Some(k) = l.speed_states.iter().position(|&s| s == i) {
+            format!(" (generalized speed {k}: row {k} of [`mass_matrix`] and [`forcing`])")
+        } else {
+            String::new()
+        }
+    };
+    let states = l.states.iter().enumerate().map(|(i, s)| {
+        let (n, u, doc) = sig(s);
+        (n, u, format!("{doc}{}", role(i)))
+    });
+    table(&mut d, "States", states.collect());
     table(&mut d, "Inputs", l.inputs.iter().map(sig).collect());
     table(&mut d, "Outputs", m.outputs.iter().map(sig).collect());
     table(
@@ -531,152 +575,21 @@ fn module_doc(m: &DerivedModel, opts: &EmitOptions, ops: [OpCount; 5]) -> Vec<St
     d
 }
 
-/// Temporaries beyond this count go to a work array filled by several functions, so that rustc
-/// does not face one huge function.
-const MAX_LET_TEMPS: usize = 2500;
-/// Temporaries per part function when split.
-const PART_TEMPS: usize = 1500;
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// One generated function over `(t, x, u, p)`.
-struct FnSpec<'a> {
-    name: &'a str,
-    doc: String,
-    /// The output parameter, or `None` for a function returning its single root.
-    out: Option<TokenStream>,
-    /// Statements before the assignments (zeroing dense outputs).
-    prelude: TokenStream,
-    roots: &'a [Id],
-    dest: &'a dyn Fn(usize) -> TokenStream,
-}
-
-/// Emits one generated function, split into parts when it is long. The literals are the exact
-/// `f64` values the derivation folded (`sin 45°` is one ulp below `1/√2`), not approximations of
-/// named constants, hence the `approx_constant` allowance.
-fn function(g: &Graph, var: &dyn Fn(u32) -> TokenStream, f: FnSpec) -> TokenStream {
-    let name = format_ident!("{}", f.name);
-    let doc = f.doc;
-    let prelude = f.prelude;
-    let sig_out = f.out.map(|o| quote! { , #o });
-    let ret = if sig_out.is_none() {
-        quote! { -> f64 }
-    } else {
-        quote! {}
-    };
-    let finish = |b: &Body| {
-        if sig_out.is_none() {
-            let v = &b.values[0];
-            quote! { #v }
-        } else {
-            let sets = b.values.iter().enumerate().map(|(i, v)| {
-                let d = (f.dest)(i);
-                quote! { #d = #v; }
-            });
-            quote! { #(#sets)* }
-        }
-    };
-    let mut lets = body(g, f.roots, var, &|k| {
-        let id = temp_ident(k);
-        quote! { #id }
-    });
-    // A function returning its last temporary returns that expression instead.
-    if sig_out.is_none()
-        && let Some(last) = lets.temps.len().checked_sub(1)
-        && lets.values[0].to_string() == temp_ident(last).to_string().as_str()
-    {
-        lets.values[0] = lets.temps.pop().unwrap_or_default();
+    #[test]
+    fn doc_paragraphs_wrap_at_96_columns() {
+        let text = "word ".repeat(60);
+        let lines = wrap(&text);
+        assert!(lines.len() > 2);
+        assert!(
+            lines
+                .iter()
+                .all(|l| l.len() <= DOC_WIDTH + 1 && l.starts_with(" word"))
+        );
+        assert_eq!(lines.join(" ").split_whitespace().count(), 60);
+        assert_eq!(wrap(""), [""]);
     }
-    if lets.temps.len() <= MAX_LET_TEMPS {
-        let binds = lets.temps.iter().enumerate().map(|(k, e)| {
-            let id = temp_ident(k);
-            quote! { let #id = #e; }
-        });
-        let end = finish(&lets);
-        return quote! {
-            #[doc = #doc]
-            #[allow(unused_variables, clippy::approx_constant)]
-            pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
-                #prelude
-                #(#binds)*
-                #end
-            }
-        };
-    }
-    // Split: temporaries live in a stack array `w`, filled part by part.
-    let split = body(g, f.roots, var, &|k| quote! { w[#k] });
-    let n = split.temps.len();
-    let mut parts = Vec::new();
-    let mut calls = Vec::new();
-    for (pi, chunk) in split.temps.chunks(PART_TEMPS).enumerate() {
-        let part = format_ident!("{}_part{}", f.name, pi);
-        let base = pi * PART_TEMPS;
-        let sets = chunk.iter().enumerate().map(|(k, e)| {
-            let k = base + k;
-            quote! { w[#k] = #e; }
-        });
-        let pdoc = format!(" Temporaries {base}.. of [`{}`].", f.name);
-        parts.push(quote! {
-            #[doc = #pdoc]
-            #[inline(never)]
-            #[allow(unused_variables, clippy::approx_constant)]
-            fn #part(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &mut [f64; #n]) {
-                #(#sets)*
-            }
-        });
-        calls.push(quote! { #part(t, x, u, p, &mut w); });
-    }
-    let end = finish(&split);
-    quote! {
-        #[doc = #doc]
-        #[allow(unused_variables, clippy::approx_constant)]
-        pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
-            #prelude
-            let mut w = [0.0f64; #n];
-            #(#calls)*
-            #end
-        }
-        #(#parts)*
-    }
-}
-
-/// A function writing dense matrices from their structurally nonzero entries.
-fn dense_function(
-    g: &Graph,
-    var: &dyn Fn(u32) -> TokenStream,
-    name: &str,
-    doc_head: &str,
-    mats: &[(&str, &Vec<crate::expr::Entry>, (TokenStream, TokenStream))],
-) -> TokenStream {
-    let roots: Vec<Id> = mats
-        .iter()
-        .flat_map(|(_, e, _)| e.iter().map(|x| x.2))
-        .collect();
-    let ops = OpCount::of(g, &roots);
-    let doc = format!("{doc_head}\n\n Cost: {ops}.");
-    let args = mats.iter().map(|(n, _, (rows, cols))| {
-        let id = format_ident!("{}", n);
-        quote! { #id: &mut [[f64; #cols]; #rows] }
-    });
-    let zeroing = mats.iter().map(|(n, _, (rows, cols))| {
-        let id = format_ident!("{}", n);
-        quote! { *#id = [[0.0; #cols]; #rows]; }
-    });
-    let targets: Vec<TokenStream> = mats
-        .iter()
-        .flat_map(|(n, e, _)| {
-            let id = format_ident!("{}", n);
-            e.iter().map(move |&(i, j, _)| quote! { #id[#i][#j] })
-        })
-        .collect();
-    function(
-        g,
-        var,
-        FnSpec {
-            name,
-            doc,
-            out: Some(quote! { #(#args),* }),
-            prelude: quote! { #(#zeroing)* },
-            roots: &roots,
-            dest: &|k| targets[k].clone(),
-        },
-    )
 }
