@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 
-use gimbalgen_spec::{Resolved, Scalar, Spec, SpeedKind, StateRef};
+use gimbalgen_spec::{Axis, Resolved, ResolvedCoordinate, Scalar, Spec, SpeedKind, StateRef};
 
 use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
@@ -355,26 +355,35 @@ fn layout(resolved: &Resolved) -> Layout {
     for &state in &resolved.states {
         let (signal, x0) = match state {
             StateRef::Coordinate(k) => {
-                let c = &resolved.coordinates[resolved.free[k]].info;
-                (signal(c.name, "rad", "joint angle"), c.initial)
+                let c = &resolved.coordinates[resolved.free[k]];
+                (
+                    signal(c.info.name, "rad", &joint_angle(resolved, c)),
+                    c.info.initial,
+                )
             }
             StateRef::Speed(k) => {
                 let s = &resolved.speeds[k];
+                let rate = match s.kind {
+                    SpeedKind::RateOf(j) => {
+                        let c = &resolved.coordinates[resolved.free[j]].info;
+                        format!("rate of `{}`", c.name)
+                    }
+                    _ => "generalized speed".to_string(),
+                };
                 let (unit, doc) = match s.declared {
                     Some(d) => (d.unit.as_str(), d.doc.as_str()),
-                    None => ("rad/s", "joint rate"),
+                    None => ("rad/s", ""),
                 };
                 let unit = if unit.is_empty() { "rad/s" } else { unit };
-                let doc = if doc.is_empty() {
-                    "generalized speed"
-                } else {
-                    doc
-                };
+                let doc = if doc.is_empty() { rate.as_str() } else { doc };
                 (signal(&s.name, unit, doc), 0.0)
             }
             StateRef::Auxiliary(k) => {
                 let a = &resolved.auxiliary[k];
-                (signal(a.name, "", "Dahl friction torque"), a.initial)
+                // a torque: the unit system's force times its length, as `N m` or `lb ft`
+                let (length, _, force, _) = spec.units.names();
+                let unit = format!("{force} {length}");
+                (signal(a.name, &unit, "Dahl friction torque"), a.initial)
             }
         };
         states.push(signal);
@@ -409,6 +418,27 @@ fn layout(resolved: &Resolved) -> Layout {
         aux_states: (0..resolved.auxiliary.len())
             .map(|k| position(StateRef::Auxiliary(k)))
             .collect(),
+    }
+}
+
+/// What a free coordinate measures: `angle of `camera` relative to `yoke` about y`.
+fn joint_angle(resolved: &Resolved, c: &ResolvedCoordinate) -> String {
+    let bodies = &resolved.spec.bodies;
+    let parent = resolved.parents[c.info.body].map_or("base", |p| bodies[p].name.as_str());
+    let axis = match c.info.axis {
+        Axis::Named(name) => name.clone(),
+        Axis::Vector(v) => format!("{v:?}"),
+    };
+    let body = &bodies[c.info.body].name;
+    let in_joint = resolved
+        .coordinates
+        .iter()
+        .filter(|o| o.info.body == c.info.body);
+    if in_joint.count() == 1 {
+        format!("angle of `{body}` relative to `{parent}` about {axis}")
+    } else {
+        let k = c.info.index_in_joint + 1;
+        format!("rotation {k} of the joint of `{body}` on `{parent}`, about {axis}")
     }
 }
 
