@@ -39,3 +39,9 @@ pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;
 pub use sampled::{SampledOptions, SampledRun, simulate_sampled};
+
+/// The Rust blocks of the workspace's README.md, run as doctests (the README's shell blocks are
+/// run by the CLI's `tests/readme.rs`).
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct ReadmeDoctests;
