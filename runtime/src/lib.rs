@@ -77,8 +77,9 @@ pub mod trajectory;
 pub use adapters::{Feedforward, LinearPlant, LinearPlantError, StateFeedback, no_feedforward};
 pub use error::{SimError, StiffFailure, invalid_option};
 pub use integrate::{
-    Dopri5, Dopri5Options, InputFn, JacobianSource, Rk4, Rosenbrock, RosenbrockOptions, StepStats,
-    Stepper, zero_input,
+    AdaptiveOptions, Dopri5, Dopri5Options, Dopri5Settings, InputFn, JacobianSource,
+    MethodSettings, Rk4, Rosenbrock, RosenbrockOptions, RosenbrockSettings, StepStats, Stepper,
+    zero_input,
 };
 pub use model::{Model, ModelFamily, ParamCount};
 pub use simulate::{Method, SimOptions, simulate};

@@ -3,8 +3,8 @@
 
 use crate::error::{SimError, invalid_option};
 use crate::integrate::{
-    Dopri5, Dopri5Options, InputFn, Rk4, Rosenbrock, RosenbrockOptions, Stepper, check_inputs,
-    check_start_time, check_state_length,
+    AdaptiveOptions, Dopri5, Dopri5Settings, InputFn, MethodSettings, Rk4, Rosenbrock,
+    RosenbrockSettings, Stepper, check_inputs, check_start_time, check_state_length,
 };
 use crate::model::Model;
 use crate::sample_grid::SampleGrid;
@@ -23,7 +23,7 @@ pub enum Method {
         step: f64,
     },
     /// Adaptive Dormand–Prince 5(4) with Hairer's error control (see
-    /// [`Dopri5Options`] for the other settings, which take their defaults here).
+    /// [`Dopri5Options`](crate::Dopri5Options) for the other settings, which take their defaults here).
     Dopri5 {
         /// Relative tolerance, > 0.
         rtol: f64,
@@ -33,7 +33,7 @@ pub enum Method {
         max_step: f64,
     },
     /// The linearly implicit Rosenbrock method RODAS, order 4(3), L-stable, for stiff models,
-    /// with the model's exact Jacobian when it has one (see [`RosenbrockOptions`] for the
+    /// with the model's exact Jacobian when it has one (see [`RosenbrockOptions`](crate::RosenbrockOptions) for the
     /// other settings, which take their defaults here).
     Rosenbrock {
         /// Relative tolerance, > 0.
@@ -94,10 +94,7 @@ impl Method {
                 atol,
                 max_step,
             } => {
-                let opts = Dopri5Options {
-                    initial_step,
-                    ..dopri5_options(rtol, atol, max_step, t_stop)
-                };
+                let opts = adaptive_options(rtol, atol, max_step, t_stop, initial_step);
                 Box::new(Dopri5::new(model, t0, x0, input, &opts)?)
             }
             Self::Rosenbrock {
@@ -105,26 +102,27 @@ impl Method {
                 atol,
                 max_step,
             } => {
-                let opts = RosenbrockOptions {
-                    initial_step,
-                    ..rosenbrock_options(rtol, atol, max_step, t_stop)
-                };
+                let opts = adaptive_options(rtol, atol, max_step, t_stop, initial_step);
                 Box::new(Rosenbrock::new(model, t0, x0, input, &opts)?)
             }
         })
     }
 }
 
-fn dopri5_options(rtol: f64, atol: f64, max_step: f64, t_end: f64) -> Dopri5Options {
-    Dopri5Options::new(rtol, atol)
-        .with_max_step(max_step)
-        .with_t_end(t_end)
-}
-
-fn rosenbrock_options(rtol: f64, atol: f64, max_step: f64, t_end: f64) -> RosenbrockOptions {
-    RosenbrockOptions::new(rtol, atol)
-        .with_max_step(max_step)
-        .with_t_end(t_end)
+/// A method's defaults with these tolerances, largest step, end time and first step.
+fn adaptive_options<S: MethodSettings>(
+    rtol: f64,
+    atol: f64,
+    max_step: f64,
+    t_end: f64,
+    initial_step: Option<f64>,
+) -> AdaptiveOptions<S> {
+    AdaptiveOptions {
+        initial_step,
+        ..AdaptiveOptions::new(rtol, atol)
+            .with_max_step(max_step)
+            .with_t_end(t_end)
+    }
 }
 
 impl Default for Method {
@@ -237,12 +235,14 @@ impl SimOptions {
                 rtol,
                 atol,
                 max_step,
-            } => dopri5_options(rtol, atol, max_step, self.t_end).validate(),
+            } => adaptive_options::<Dopri5Settings>(rtol, atol, max_step, self.t_end, None)
+                .validate(),
             Method::Rosenbrock {
                 rtol,
                 atol,
                 max_step,
-            } => rosenbrock_options(rtol, atol, max_step, self.t_end).validate(),
+            } => adaptive_options::<RosenbrockSettings>(rtol, atol, max_step, self.t_end, None)
+                .validate(),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! The integrators against closed-form solutions: convergence orders of RK4, Dopri5's step and
 //! dense output, its accuracy at tight tolerances, and its step-control bookkeeping.
 
-use gimbalgen_runtime::{Dopri5, Dopri5Options, Rk4, SimError, Stepper, zero_input};
+use gimbalgen_runtime::{
+    Dopri5, Dopri5Options, Dopri5Settings, Rk4, SimError, Stepper, zero_input,
+};
 use gimbalgen_test_support::models::{Decay, Oscillator, Riccati};
 
 /// RK4 error at t = 10 of the unit oscillator from (1, 0) with step `h`.
@@ -326,7 +328,7 @@ fn dopri5_rejects_bad_options_by_name() {
         (
             "beta",
             Dopri5Options {
-                beta: 0.3,
+                method: Dopri5Settings { beta: 0.3 },
                 ..base.clone()
             },
         ),

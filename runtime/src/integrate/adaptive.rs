@@ -1,45 +1,104 @@
 //! What the adaptive integrators, [`Dopri5`](super::Dopri5) and
-//! [`Rosenbrock`](super::Rosenbrock), share: the ranges of their options' tolerances, step
-//! bounds and step-size controller settings, the check of a start time against the end time,
-//! the choice of a first step and the test of a step too small to advance time.
+//! [`Rosenbrock`](super::Rosenbrock), share: their options ([`AdaptiveOptions`]: tolerances,
+//! step bounds and step-size controller settings, with each method's own settings and defaults
+//! through [`MethodSettings`]) and the ranges those must be in, the check of a start time
+//! against the end time, the choice of a first step and the test of a step too small to advance
+//! time.
 
 use super::system::{ClosedLoop, check_start_time};
 use crate::error::{SimError, invalid_option};
 use crate::model::Model;
 
-/// The settings every adaptive integrator's options have (see
-/// [`Dopri5Options`](super::Dopri5Options) for their meaning).
-pub(super) struct StepControl {
-    pub(super) rtol: f64,
-    pub(super) atol: f64,
-    pub(super) max_step: f64,
-    pub(super) initial_step: Option<f64>,
-    pub(super) t_end: f64,
-    pub(super) max_steps: usize,
-    pub(super) safety: f64,
-    pub(super) min_factor: f64,
-    pub(super) max_factor: f64,
+/// Tolerances, step-size bounds and controller settings of an adaptive integrator, with the
+/// method's own settings `S` ([`Dopri5Options`](super::Dopri5Options),
+/// [`RosenbrockOptions`](super::RosenbrockOptions)); the defaults are the method's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdaptiveOptions<S> {
+    /// Relative tolerance (> 0).
+    pub rtol: f64,
+    /// Absolute tolerance (> 0).
+    pub atol: f64,
+    /// Largest step (> 0; `f64::INFINITY` for no bound).
+    pub max_step: f64,
+    /// First step to try; `None` chooses it from the sizes of `x0`, `f(t0, x0)` and an
+    /// estimate of the second derivative (Hairer's `hinit`).
+    pub initial_step: Option<f64>,
+    /// The integration never steps past this time (`f64::INFINITY` for no end).
+    pub t_end: f64,
+    /// Most step attempts, accepted and rejected, before [`SimError::TooManySteps`] (for
+    /// Rosenbrock, [`StiffFailure::TooManySteps`](crate::StiffFailure::TooManySteps)).
+    pub max_steps: usize,
+    /// Safety factor on the optimal step, in (0, 1].
+    pub safety: f64,
+    /// Smallest ratio of a new step to the last one, in (0, 1].
+    pub min_factor: f64,
+    /// Largest ratio of a new step to the last one, ≥ 1.
+    pub max_factor: f64,
+    /// The method's own settings.
+    pub method: S,
 }
 
-/// The values an integrator's messages suggest for the settings whose defaults differ between
-/// the integrators, as they are printed (`1e-8`, `10`).
-pub(super) struct Suggested {
-    pub(super) rtol: &'static str,
-    pub(super) atol: &'static str,
-    pub(super) max_factor: &'static str,
+/// The settings of one adaptive method beyond those all share, with the method's defaults.
+pub trait MethodSettings: Sized {
+    /// The method's defaults for all its options.
+    fn defaults() -> AdaptiveOptions<Self>;
+    /// Fails with [`SimError::InvalidOption`] naming the first setting out of range (the
+    /// default: none can be).
+    fn validate(&self) -> Result<(), SimError> {
+        Ok(())
+    }
 }
 
-impl StepControl {
-    /// Fails with [`SimError::InvalidOption`] naming the first setting out of range; its
-    /// message suggests the values in `suggested`.
-    pub(super) fn validate(&self, suggested: &Suggested) -> Result<(), SimError> {
+impl<S: MethodSettings> Default for AdaptiveOptions<S> {
+    fn default() -> Self {
+        S::defaults()
+    }
+}
+
+impl<S: MethodSettings> AdaptiveOptions<S> {
+    /// The defaults with these tolerances.
+    pub fn new(rtol: f64, atol: f64) -> Self {
+        Self {
+            rtol,
+            atol,
+            ..Self::default()
+        }
+    }
+
+    /// With a largest step.
+    pub fn with_max_step(self, max_step: f64) -> Self {
+        Self { max_step, ..self }
+    }
+
+    /// With an end time the integration never steps past.
+    pub fn with_t_end(self, t_end: f64) -> Self {
+        Self { t_end, ..self }
+    }
+
+    /// With a step budget.
+    pub fn with_max_steps(self, max_steps: usize) -> Self {
+        Self { max_steps, ..self }
+    }
+
+    /// With a given first step instead of an automatic one.
+    pub fn with_initial_step(self, h: f64) -> Self {
+        Self {
+            initial_step: Some(h),
+            ..self
+        }
+    }
+
+    /// Fails with [`SimError::InvalidOption`] naming the first option out of range; its
+    /// message suggests the method's default.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let defaults = S::defaults();
         if !(self.rtol.is_finite() && self.rtol > 0.0) {
             return invalid_option(
                 "rtol",
                 self.rtol,
                 format!(
-                    "the relative tolerance must be positive, e.g. {}",
-                    suggested.rtol
+                    "the relative tolerance must be positive, e.g. {:e}",
+                    defaults.rtol
                 ),
             );
         }
@@ -48,8 +107,8 @@ impl StepControl {
                 "atol",
                 self.atol,
                 format!(
-                    "the absolute tolerance must be positive, e.g. {}",
-                    suggested.atol
+                    "the absolute tolerance must be positive, e.g. {:e}",
+                    defaults.atol
                 ),
             );
         }
@@ -84,10 +143,10 @@ impl StepControl {
             return invalid_option(
                 "max_factor",
                 self.max_factor,
-                format!("must be at least 1, typically {}", suggested.max_factor),
+                format!("must be at least 1, typically {}", defaults.max_factor),
             );
         }
-        Ok(())
+        self.method.validate()
     }
 }
 
@@ -110,25 +169,19 @@ pub(super) fn cannot_advance(t: f64, h: f64) -> bool {
     0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE
 }
 
-/// The tolerances and the largest step a first step is chosen for.
-pub(super) struct FirstStep {
-    pub(super) rtol: f64,
-    pub(super) atol: f64,
-    pub(super) h_max: f64,
-    /// The method's order.
-    pub(super) order: f64,
-}
-
-/// Hairer's `hinit`: a first step from `(t, x)` with `f0 = f(t, x)`, from the sizes of `x`,
-/// `f0` and an estimate of the second derivative along an explicit Euler step (whose state
-/// and derivative go into the scratch buffers `x1`, `f1`).
-pub(super) fn initial_step<M: Model + ?Sized>(
+/// Hairer's `hinit` for a method of order `order` with options `opts`: a first step from
+/// `(t, x)` with `f0 = f(t, x)`, from the sizes of `x`, `f0` and an estimate of the second
+/// derivative along an explicit Euler step (whose state and derivative go into the scratch
+/// buffers `x1`, `f1`), at most `max_step` and never past `t_end`.
+pub(super) fn initial_step<M: Model + ?Sized, S>(
     system: &mut ClosedLoop<'_, M>,
     (t, x, f0): (f64, &[f64], &[f64]),
     (x1, f1): (&mut [f64], &mut [f64]),
-    first: FirstStep,
+    opts: &AdaptiveOptions<S>,
+    order: f64,
 ) -> Result<f64, SimError> {
-    let scale = |x: f64| first.atol + first.rtol * x.abs();
+    let h_max = opts.max_step.min(opts.t_end - t);
+    let scale = |x: f64| opts.atol + opts.rtol * x.abs();
     let dnf: f64 = f0.iter().zip(x).map(|(f, x)| (f / scale(*x)).powi(2)).sum();
     let dny: f64 = x.iter().map(|x| (x / scale(*x)).powi(2)).sum();
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
@@ -136,7 +189,7 @@ pub(super) fn initial_step<M: Model + ?Sized>(
     } else {
         (dny / dnf).sqrt() * 0.01
     };
-    h = h.min(first.h_max);
+    h = h.min(h_max);
     for ((x1, x), f) in x1.iter_mut().zip(x).zip(f0) {
         *x1 = x + h * f;
     }
@@ -153,7 +206,7 @@ pub(super) fn initial_step<M: Model + ?Sized>(
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
-        (0.01 / der12).powf(1.0 / first.order)
+        (0.01 / der12).powf(1.0 / order)
     };
-    Ok((100.0 * h).min(h1).min(first.h_max))
+    Ok((100.0 * h).min(h1).min(h_max))
 }

@@ -5,9 +5,7 @@
 //! Reference: E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
 //! 2nd ed., Springer 1993, §II.4–II.6, and the DOPRI5 code that accompanies it.
 
-use super::adaptive::{
-    FirstStep, StepControl, Suggested, cannot_advance, check_span, initial_step,
-};
+use super::adaptive::{AdaptiveOptions, MethodSettings, cannot_advance, check_span, initial_step};
 use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
 use super::system::{ClosedLoop, InputFn, check_state, check_state_length};
 use crate::error::{SimError, invalid_option};
@@ -57,33 +55,18 @@ const D7: f64 = 69997945.0 / 29380423.0;
 ///
 /// The defaults are Hairer's: safety 0.9, step ratio within [0.2, 10], PI coefficient
 /// β = 0.04.
+pub type Dopri5Options = AdaptiveOptions<Dopri5Settings>;
+
+/// The setting of [`Dopri5`] beyond those of every [`AdaptiveOptions`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct Dopri5Options {
-    /// Relative tolerance (> 0).
-    pub rtol: f64,
-    /// Absolute tolerance (> 0).
-    pub atol: f64,
-    /// Largest step (> 0; `f64::INFINITY` for no bound).
-    pub max_step: f64,
-    /// First step to try; `None` chooses it (Hairer's `hinit`).
-    pub initial_step: Option<f64>,
-    /// The integration never steps past this time (`f64::INFINITY` for no end).
-    pub t_end: f64,
-    /// Most step attempts, accepted and rejected, before [`SimError::TooManySteps`].
-    pub max_steps: usize,
-    /// Safety factor on the optimal step, in (0, 1].
-    pub safety: f64,
-    /// Smallest ratio of a new step to the last one, in (0, 1].
-    pub min_factor: f64,
-    /// Largest ratio of a new step to the last one, ≥ 1.
-    pub max_factor: f64,
+pub struct Dopri5Settings {
     /// PI-controller coefficient β in [0, 0.2]; 0 gives the standard (I) controller.
     pub beta: f64,
 }
 
-impl Default for Dopri5Options {
-    fn default() -> Self {
-        Self {
+impl MethodSettings for Dopri5Settings {
+    fn defaults() -> Dopri5Options {
+        AdaptiveOptions {
             rtol: 1e-8,
             atol: 1e-10,
             max_step: f64::INFINITY,
@@ -93,62 +76,11 @@ impl Default for Dopri5Options {
             safety: 0.9,
             min_factor: 0.2,
             max_factor: 10.0,
-            beta: 0.04,
-        }
-    }
-}
-
-impl Dopri5Options {
-    /// The defaults with these tolerances.
-    pub fn new(rtol: f64, atol: f64) -> Self {
-        Self {
-            rtol,
-            atol,
-            ..Self::default()
+            method: Self { beta: 0.04 },
         }
     }
 
-    /// With a largest step.
-    pub fn with_max_step(self, max_step: f64) -> Self {
-        Self { max_step, ..self }
-    }
-
-    /// With an end time the integration never steps past.
-    pub fn with_t_end(self, t_end: f64) -> Self {
-        Self { t_end, ..self }
-    }
-
-    /// With a step budget.
-    pub fn with_max_steps(self, max_steps: usize) -> Self {
-        Self { max_steps, ..self }
-    }
-
-    /// With a given first step instead of an automatic one.
-    pub fn with_initial_step(self, h: f64) -> Self {
-        Self {
-            initial_step: Some(h),
-            ..self
-        }
-    }
-
-    /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
-    pub fn validate(&self) -> Result<(), SimError> {
-        StepControl {
-            rtol: self.rtol,
-            atol: self.atol,
-            max_step: self.max_step,
-            initial_step: self.initial_step,
-            t_end: self.t_end,
-            max_steps: self.max_steps,
-            safety: self.safety,
-            min_factor: self.min_factor,
-            max_factor: self.max_factor,
-        }
-        .validate(&Suggested {
-            rtol: "1e-8",
-            atol: "1e-10",
-            max_factor: "10",
-        })?;
+    fn validate(&self) -> Result<(), SimError> {
         if !(0.0..=0.2).contains(&self.beta) {
             return invalid_option("beta", self.beta, "must be in [0, 0.2], typically 0.04");
         }
@@ -330,14 +262,9 @@ impl<'a, M: Model + ?Sized> Dopri5<'a, M> {
     /// Hairer's `hinit` for a method of order 5.
     fn initial_step(&mut self) -> Result<f64, SimError> {
         let [f0, f1, ..] = &mut self.k;
-        let first = FirstStep {
-            rtol: self.opts.rtol,
-            atol: self.opts.atol,
-            h_max: self.opts.max_step.min(self.opts.t_end - self.t),
-            order: 5.0,
-        };
         let point = (self.t, &self.x[..], &f0[..]);
-        initial_step(&mut self.system, point, (&mut self.stage, f1), first)
+        let scratch = (&mut self.stage[..], &mut f1[..]);
+        initial_step(&mut self.system, point, scratch, &self.opts, 5.0)
     }
 }
 
@@ -377,11 +304,11 @@ impl<M: Model + ?Sized> Stepper for Dopri5<'_, M> {
                 }
             };
             let o = &self.opts;
-            let expo1 = 0.2 - 0.75 * o.beta;
+            let expo1 = 0.2 - 0.75 * o.method.beta;
             let fac11 = err.powf(expo1);
             if err <= 1.0 {
                 // PI control (Hairer's LUND stabilization), bounded by the step-ratio limits.
-                let fac = (fac11 / self.fac_old.powf(o.beta) / o.safety)
+                let fac = (fac11 / self.fac_old.powf(o.method.beta) / o.safety)
                     .clamp(1.0 / o.max_factor, 1.0 / o.min_factor);
                 let mut h_next = h / fac;
                 if self.last_rejected {

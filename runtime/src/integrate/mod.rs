@@ -12,10 +12,11 @@ pub mod rosenbrock;
 mod stepper;
 mod system;
 
-pub use dopri5::{Dopri5, Dopri5Options};
+pub use adaptive::{AdaptiveOptions, MethodSettings};
+pub use dopri5::{Dopri5, Dopri5Options, Dopri5Settings};
 pub use jacobian::JacobianSource;
 pub use rk4::Rk4;
-pub use rosenbrock::{Rosenbrock, RosenbrockOptions};
+pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockSettings};
 pub use stepper::{StepStats, Stepper};
 pub use system::{InputFn, zero_input};
 pub use system::{check_inputs, check_start_time, check_state_length};

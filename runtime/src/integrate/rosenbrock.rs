@@ -35,9 +35,7 @@
 //! with Gustafsson's predictive correction, the singular-matrix handling and the dense output
 //! are those of Hairer's Fortran code `rodas.f` that accompanies the book.
 
-use super::adaptive::{
-    FirstStep, StepControl, Suggested, cannot_advance, check_span, initial_step,
-};
+use super::adaptive::{AdaptiveOptions, MethodSettings, cannot_advance, check_span, initial_step};
 use super::jacobian::{Derivatives, JacobianSource, NonFiniteEntry};
 use super::lu::Lu;
 use super::stepper::{StepStats, Stepper, check_stop_time, step_fraction};
@@ -134,34 +132,18 @@ const MAX_SINGULAR: usize = 5;
 /// Tolerances, step-size bounds, controller settings and Jacobian source of [`Rosenbrock`].
 ///
 /// The defaults are those of Hairer's `rodas.f`: safety 0.9, step ratio within [0.2, 6].
+pub type RosenbrockOptions = AdaptiveOptions<RosenbrockSettings>;
+
+/// The setting of [`Rosenbrock`] beyond those of every [`AdaptiveOptions`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct RosenbrockOptions {
-    /// Relative tolerance (> 0).
-    pub rtol: f64,
-    /// Absolute tolerance (> 0).
-    pub atol: f64,
-    /// Largest step (> 0; `f64::INFINITY` for no bound).
-    pub max_step: f64,
-    /// First step to try; `None` chooses it from the sizes of `x0`, `f(t0, x0)` and an
-    /// estimate of the second derivative (Hairer's `hinit`, for order 4).
-    pub initial_step: Option<f64>,
-    /// The integration never steps past this time (`f64::INFINITY` for no end).
-    pub t_end: f64,
-    /// Most step attempts, accepted and failed, before [`StiffFailure::TooManySteps`].
-    pub max_steps: usize,
-    /// Safety factor on the optimal step, in (0, 1].
-    pub safety: f64,
-    /// Smallest ratio of a new step to the last one, in (0, 1].
-    pub min_factor: f64,
-    /// Largest ratio of a new step to the last one, ≥ 1.
-    pub max_factor: f64,
+pub struct RosenbrockSettings {
     /// Where `∂f/∂x` comes from.
     pub jacobian: JacobianSource,
 }
 
-impl Default for RosenbrockOptions {
-    fn default() -> Self {
-        Self {
+impl MethodSettings for RosenbrockSettings {
+    fn defaults() -> RosenbrockOptions {
+        AdaptiveOptions {
             rtol: 1e-6,
             atol: 1e-9,
             max_step: f64::INFINITY,
@@ -171,68 +153,20 @@ impl Default for RosenbrockOptions {
             safety: 0.9,
             min_factor: 0.2,
             max_factor: 6.0,
-            jacobian: JacobianSource::Model,
+            method: Self {
+                jacobian: JacobianSource::Model,
+            },
         }
     }
 }
 
 impl RosenbrockOptions {
-    /// The defaults with these tolerances.
-    pub fn new(rtol: f64, atol: f64) -> Self {
-        Self {
-            rtol,
-            atol,
-            ..Self::default()
-        }
-    }
-
-    /// With a largest step.
-    pub fn with_max_step(self, max_step: f64) -> Self {
-        Self { max_step, ..self }
-    }
-
-    /// With an end time the integration never steps past.
-    pub fn with_t_end(self, t_end: f64) -> Self {
-        Self { t_end, ..self }
-    }
-
-    /// With a step budget.
-    pub fn with_max_steps(self, max_steps: usize) -> Self {
-        Self { max_steps, ..self }
-    }
-
-    /// With a given first step instead of an automatic one.
-    pub fn with_initial_step(self, h: f64) -> Self {
-        Self {
-            initial_step: Some(h),
-            ..self
-        }
-    }
-
     /// With this source of `∂f/∂x`.
     pub fn with_jacobian(self, jacobian: JacobianSource) -> Self {
-        Self { jacobian, ..self }
-    }
-
-    /// Fails with [`SimError::InvalidOption`] naming the first option out of range.
-    pub fn validate(&self) -> Result<(), SimError> {
-        StepControl {
-            rtol: self.rtol,
-            atol: self.atol,
-            max_step: self.max_step,
-            initial_step: self.initial_step,
-            t_end: self.t_end,
-            max_steps: self.max_steps,
-            safety: self.safety,
-            min_factor: self.min_factor,
-            max_factor: self.max_factor,
+        Self {
+            method: RosenbrockSettings { jacobian },
+            ..self
         }
-        .validate(&Suggested {
-            rtol: "1e-6",
-            atol: "1e-9",
-            max_factor: "6",
-        })?;
-        Ok(())
     }
 }
 
@@ -316,7 +250,7 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
             h: 0.0,
             f0: zeros(),
             f0_current: false,
-            derivatives: Derivatives::new(n, opts.jacobian),
+            derivatives: Derivatives::new(n, opts.method.jacobian),
             derivatives_current: false,
             lu: Lu::new(n),
             k: std::array::from_fn(|_| zeros()),
@@ -497,15 +431,9 @@ impl<'a, M: Model + ?Sized> Rosenbrock<'a, M> {
 
     /// Hairer's `hinit` for a method of order 4.
     fn initial_step(&mut self) -> Result<f64, SimError> {
-        let first = FirstStep {
-            rtol: self.opts.rtol,
-            atol: self.opts.atol,
-            h_max: self.opts.max_step.min(self.opts.t_end - self.t),
-            order: 4.0,
-        };
         let point = (self.t, &self.x[..], &self.f0[..]);
         let scratch = (&mut self.stage[..], &mut self.f_stage[..]);
-        initial_step(&mut self.system, point, scratch, first)
+        initial_step(&mut self.system, point, scratch, &self.opts, 4.0)
     }
 }
 
