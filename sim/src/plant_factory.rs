@@ -83,19 +83,6 @@ impl PlantFactory for GeneratedPlants {
         u0: &[f64],
         scheduled: &[usize],
     ) -> Result<LinearPlant, LinearPlantError> {
-        let model = self.model(params)?;
-        // a model without its linearization fills the matrices with NaN, which
-        // `LinearPlant::linearize` reports as a non-finite Jacobian
-        let jacobians = |t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
-            if !model.jacobians(t, x, u, a, b) {
-                a.fill(f64::NAN);
-            }
-        };
-        let output_jacobians = |t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]| {
-            if !model.output_jacobians(t, x, u, c, d) {
-                c.fill(f64::NAN);
-            }
-        };
-        LinearPlant::linearize(&*model, &jacobians, &output_jacobians, x0, u0, scheduled)
+        LinearPlant::linearize(&*self.model(params)?, x0, u0, scheduled)
     }
 }

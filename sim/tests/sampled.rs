@@ -333,6 +333,17 @@ impl Model for Pendulum {
     fn energy(&self, _t: f64, _x: &[f64], _u: &[f64]) -> f64 {
         0.0
     }
+    fn jacobians(&self, _t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        let (g, l, m) = (self.g, self.l, self.m);
+        a.copy_from_slice(&[0.0, 1.0, -(g + u[1]) / l * x[0].cos(), 0.0]);
+        b.copy_from_slice(&[0.0, 0.0, 1.0 / (m * l * l), -x[0].sin() / l]);
+        true
+    }
+    fn output_jacobians(&self, _: f64, _: &[f64], _: &[f64], c: &mut [f64], d: &mut [f64]) -> bool {
+        c.copy_from_slice(&[1.0, 0.0]);
+        d.fill(0.0);
+        true
+    }
 }
 
 #[test]
@@ -343,16 +354,8 @@ fn a_linear_plant_is_the_taylor_expansion_with_the_scheduled_input_in_a() {
         m: 3.0,
     };
     let (g, l, m) = (p.g, p.l, p.m);
-    let jac = |_t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
-        a.copy_from_slice(&[0.0, 1.0, -(g + u[1]) / l * x[0].cos(), 0.0]);
-        b.copy_from_slice(&[0.0, 0.0, 1.0 / (m * l * l), -x[0].sin() / l]);
-    };
-    let out_jac = |_t: f64, _x: &[f64], _u: &[f64], c: &mut [f64], d: &mut [f64]| {
-        c.copy_from_slice(&[1.0, 0.0]);
-        d.fill(0.0);
-    };
     let (x0, u0) = ([0.3, 0.1], [0.5, 1.0]);
-    let lin = LinearPlant::linearize(&p, &jac, &out_jac, &x0, &u0, &[1]).unwrap();
+    let lin = LinearPlant::linearize(&p, &x0, &u0, &[1]).unwrap();
     // N = ∂A/∂a, exact up to rounding (A is affine in a).
     let n = &lin.scheduled()[0].1;
     let expected_n = [0.0, 0.0, -x0[0].cos() / l, 0.0];
@@ -420,23 +423,34 @@ impl Model for Quadratic {
     fn energy(&self, _t: f64, _x: &[f64], _u: &[f64]) -> f64 {
         0.0
     }
+    fn jacobians(&self, _t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        a[0] = u[0] * u[0];
+        b[0] = 2.0 * u[0] * x[0];
+        true
+    }
+    /// No outputs: nothing to write.
+    fn output_jacobians(&self, _: f64, _: &[f64], _: &[f64], _: &mut [f64], _: &mut [f64]) -> bool {
+        true
+    }
+}
+
+#[test]
+fn a_model_without_exact_jacobians_has_no_linear_plant() {
+    let e = LinearPlant::linearize(&FirstOrder { a: 1.0 }, &[0.0], &[0.0, 0.0], &[]).unwrap_err();
+    let model = "first_order".to_string();
+    assert_eq!(e, LinearPlantError::NoJacobians { model }, "{e}");
 }
 
 #[test]
 fn scheduling_an_input_that_enters_a_nonlinearly_is_refused() {
-    let jac = |_t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]| {
-        a[0] = u[0] * u[0];
-        b[0] = 2.0 * u[0] * x[0];
-    };
-    let none = |_t: f64, _x: &[f64], _u: &[f64], _c: &mut [f64], _d: &mut [f64]| {};
-    let e = LinearPlant::linearize(&Quadratic, &jac, &none, &[1.0], &[2.0], &[0]).unwrap_err();
+    let e = LinearPlant::linearize(&Quadratic, &[1.0], &[2.0], &[0]).unwrap_err();
     assert!(matches!(e, LinearPlantError::NotAffine { .. }), "{e}");
-    let e = LinearPlant::linearize(&Quadratic, &jac, &none, &[1.0], &[2.0], &[3]).unwrap_err();
+    let e = LinearPlant::linearize(&Quadratic, &[1.0], &[2.0], &[3]).unwrap_err();
     assert!(
         matches!(e, LinearPlantError::UnknownInput { index: 3, .. }),
         "{e}"
     );
-    let e = LinearPlant::linearize(&Quadratic, &jac, &none, &[1.0, 2.0], &[2.0], &[]).unwrap_err();
+    let e = LinearPlant::linearize(&Quadratic, &[1.0, 2.0], &[2.0], &[]).unwrap_err();
     assert!(
         matches!(e, LinearPlantError::Size { what: "x0", .. }),
         "{e}"

@@ -49,6 +49,16 @@ impl Model for Rotor {
     fn energy(&self, _t: f64, x: &[f64], _u: &[f64]) -> f64 {
         0.5 * self.j * x[1] * x[1] + 0.5 * self.k * x[0] * x[0]
     }
+    fn jacobians(&self, _t: f64, _x: &[f64], _u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        a.copy_from_slice(&[0.0, 1.0, -self.k / self.j, 0.0]);
+        b.copy_from_slice(&[0.0, 0.0, 1.0 / self.j, 1.0 / self.j]);
+        true
+    }
+    fn output_jacobians(&self, _: f64, _: &[f64], _: &[f64], c: &mut [f64], d: &mut [f64]) -> bool {
+        c.copy_from_slice(&[1.0, 0.0]);
+        d.fill(0.0);
+        true
+    }
 }
 
 struct RotorFactory;
@@ -76,16 +86,7 @@ impl PlantFactory for RotorFactory {
     ) -> Result<LinearPlant, LinearPlantError> {
         check_param_count(p, 2)?;
         let model = Rotor { j: p[0], k: p[1] };
-        let (j, k) = (p[0], p[1]);
-        let jac = move |_t: f64, _x: &[f64], _u: &[f64], a: &mut [f64], b: &mut [f64]| {
-            a.copy_from_slice(&[0.0, 1.0, -k / j, 0.0]);
-            b.copy_from_slice(&[0.0, 0.0, 1.0 / j, 1.0 / j]);
-        };
-        let out = |_t: f64, _x: &[f64], _u: &[f64], c: &mut [f64], d: &mut [f64]| {
-            c.copy_from_slice(&[1.0, 0.0]);
-            d.fill(0.0);
-        };
-        LinearPlant::linearize(&model, &jac, &out, x0, u0, scheduled)
+        LinearPlant::linearize(&model, x0, u0, scheduled)
     }
 }
 

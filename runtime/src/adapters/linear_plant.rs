@@ -10,16 +10,13 @@
 //! balloon acceleration `a_B(LS1)` as `W + m a_B(LS1)` terms (the listing refills them in `FCN`
 //! at every call).
 //!
-//! [`LinearPlant::linearize`] builds one from exact Jacobian functions (the generated
-//! `jacobians` and `output_jacobians`). `Nₖ` is the difference of two exact Jacobians a unit
-//! of `u_k` apart, which is exact when `A` is affine in `u_k` (as it is for a base
-//! acceleration, which enters the equations like gravity); a third Jacobian checks that, and
-//! the build fails if `A` is not affine in the input.
+//! [`LinearPlant::linearize`] builds one from the model's exact Jacobians
+//! ([`Model::jacobians`], [`Model::output_jacobians`]). `Nₖ` is the difference of two exact
+//! Jacobians a unit of `u_k` apart, which is exact when `A` is affine in `u_k` (as it is for a
+//! base acceleration, which enters the equations like gravity); a third Jacobian checks that,
+//! and the build fails if `A` is not affine in the input.
 
 use crate::model::Model;
-
-/// A Jacobian function: at `(t, x, u)` writes two row-major matrices (`A`/`B`, or `C`/`D`).
-pub type JacobianFn<'a> = dyn Fn(f64, &[f64], &[f64], &mut [f64], &mut [f64]) + 'a;
 
 /// Why a linear plant could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -44,6 +41,12 @@ pub enum LinearPlantError {
         what: String,
         /// Its value.
         value: f64,
+    },
+    /// The model has no exact Jacobians to linearize with.
+    #[error("model `{model}` has no exact Jacobians to linearize with; generate its linearization")]
+    NoJacobians {
+        /// The model's name.
+        model: String,
     },
     /// A scheduled input is not an input of the model.
     #[error("scheduled input {index} does not exist: the model has {n_inputs} inputs")]
@@ -90,13 +93,12 @@ pub struct LinearPlant {
 
 impl LinearPlant {
     /// The linearization of `model` at `(x0, u0)` (time `t = 0`) from its exact Jacobians
-    /// `jacobians` (writes `A`, `B`) and `output_jacobians` (writes `C`, `D`), with the inputs
-    /// `scheduled` entering `A` as the module docs say. Its name is the model's with
-    /// `_linear` appended.
+    /// ([`Model::jacobians`] gives `A`, `B`; [`Model::output_jacobians`] gives `C`, `D`), with
+    /// the inputs `scheduled` entering `A` as the module docs say. Its name is the model's with
+    /// `_linear` appended. Fails with [`LinearPlantError::NoJacobians`] when the model has
+    /// none.
     pub fn linearize<M: Model + ?Sized>(
         model: &M,
-        jacobians: &JacobianFn<'_>,
-        output_jacobians: &JacobianFn<'_>,
         x0: &[f64],
         u0: &[f64],
         scheduled: &[usize],
@@ -111,9 +113,13 @@ impl LinearPlant {
         let mut y0 = vec![0.0; p];
         model.outputs(0.0, x0, u0, &mut y0);
         let (mut a, mut b) = (vec![0.0; n * n], vec![0.0; n * m]);
-        jacobians(0.0, x0, u0, &mut a, &mut b);
         let (mut c, mut d) = (vec![0.0; p * n], vec![0.0; p * m]);
-        output_jacobians(0.0, x0, u0, &mut c, &mut d);
+        let exact = model.jacobians(0.0, x0, u0, &mut a, &mut b)
+            && model.output_jacobians(0.0, x0, u0, &mut c, &mut d);
+        if !exact {
+            let model = model.name().to_string();
+            return Err(LinearPlantError::NoJacobians { model });
+        }
         for (what, v) in [("f(x0, u0)", &f0), ("h(x0, u0)", &y0), ("A", &a), ("B", &b)] {
             check_finite(what, v)?;
         }
@@ -135,16 +141,16 @@ impl LinearPlant {
             scheduled: Vec::new(),
         };
         for &k in scheduled {
-            let nk = plant.schedule_matrix(jacobians, k)?;
+            let nk = plant.schedule_matrix(model, k)?;
             plant.scheduled.push((k, nk));
         }
         Ok(plant)
     }
 
     /// `Nₖ = A(u₀ + e_k) − A(u₀)`, checked against `A(u₀ − e_k)`.
-    fn schedule_matrix(
+    fn schedule_matrix<M: Model + ?Sized>(
         &self,
-        jacobians: &JacobianFn<'_>,
+        model: &M,
         k: usize,
     ) -> Result<Vec<f64>, LinearPlantError> {
         let (n, m) = (self.x0.len(), self.u0.len());
@@ -158,7 +164,7 @@ impl LinearPlant {
             let mut u = self.u0.clone();
             u[k] += delta;
             let (mut a, mut b) = (vec![0.0; n * n], vec![0.0; n * m]);
-            jacobians(0.0, &self.x0, &u, &mut a, &mut b);
+            model.jacobians(0.0, &self.x0, &u, &mut a, &mut b);
             a
         };
         let (plus, minus) = (jac_at(1.0), jac_at(-1.0));

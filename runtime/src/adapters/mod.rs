@@ -9,5 +9,5 @@
 pub mod linear_plant;
 pub mod state_feedback;
 
-pub use linear_plant::{JacobianFn, LinearPlant, LinearPlantError};
+pub use linear_plant::{LinearPlant, LinearPlantError};
 pub use state_feedback::{Feedforward, StateFeedback, no_feedforward};
