@@ -9,7 +9,7 @@ use gimbalgen_codegen::{DerivedModel, EmitOptions, Evaluator, emit_module};
 
 #[test]
 fn articulated_body_accelerations_satisfy_the_mass_matrix_equations() {
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut rng = Rng::new(0x9E37_79B9_7F4A_7C15);
     for path in shipped_specs() {
         let spec = gimbalgen_spec::load(&path).unwrap();
         let eval = Evaluator::from_spec(&spec).unwrap();

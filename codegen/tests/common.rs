@@ -1,5 +1,5 @@
-//! Helpers shared by the codegen integration tests: the shipped specs and a deterministic
-//! random source.
+//! Helpers shared by the codegen integration tests: the shipped specs and the deterministic
+//! random source of `gimbalgen-test-support`.
 
 use std::path::PathBuf;
 
@@ -15,15 +15,5 @@ pub fn shipped_specs() -> Vec<PathBuf> {
     v
 }
 
-/// A small deterministic generator (xorshift64*), uniform in [lo, hi).
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let r = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        lo + (hi - lo) * ((r >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+/// The deterministic random source every test and bench shares.
+pub use gimbalgen_test_support::Rng;

@@ -185,7 +185,7 @@ fn balloon_markdown_mass_matrix_forcing_and_rhs_match_the_evaluator_at_random_st
     let mass_lines = block(&doc, "Mass matrix");
     let forcing_lines = block(&doc, "Forcing");
     let rhs_lines = block(&doc, "Right-hand side");
-    let mut rng = Rng(0x5eed_1234);
+    let mut rng = Rng::new(0x5eed_1234);
     let mut ws = eval.workspace();
     for _ in 0..5 {
         let x: Vec<f64> = states.iter().map(|_| rng.uniform(-0.6, 0.6)).collect();
@@ -259,7 +259,7 @@ fn pendulum_report_gives_the_closed_forms() {
 fn double_pendulum_kinematics_is_the_planar_closed_form() {
     let (_, doc) = report_at_zero("double_pendulum");
     let lines = block(&doc, "Kinematics");
-    let mut rng = Rng(77);
+    let mut rng = Rng::new(77);
     for _ in 0..5 {
         let (q1, q2, w1, w2) = (
             rng.uniform(-2.0, 2.0),

@@ -36,7 +36,7 @@ fn eval(s: &Schedule, vars: &[f64]) -> Vec<f64> {
 
 #[test]
 fn printed_code_does_no_more_operations_than_the_graph_and_computes_the_same_bits() {
-    let mut rng = common::Rng(0x5eed);
+    let mut rng = common::Rng::new(0x5eed);
     for path in common::shipped_specs() {
         let spec = gimbalgen_spec::load(&path).unwrap();
         let m = DerivedModel::derive(&spec).unwrap();
