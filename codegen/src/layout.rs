@@ -1,6 +1,9 @@
 //! The variable layout of a derived model: variable 0 is `t`, then the states, the inputs and
 //! the numeric parameters; the names, units and docs of each signal and parameter; the default
 //! initial state; and where the coordinates, speeds and auxiliary states sit in the state.
+//! [`Layout::of`] reads it off the validated spec's resolved view.
+
+use gimbalgen_spec::{Axis, Resolved, ResolvedCoordinate, Scalar, SpeedKind, StateRef};
 
 /// A named signal (state, input or output) with its unit.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,4 +107,110 @@ pub enum VarKind {
     Input(usize),
     /// Numeric parameter number.
     Param(usize),
+}
+
+impl Layout {
+    /// The layout of a validated spec: its states in the state order with names, units and
+    /// docs, its inputs and numeric parameters, the default initial state, and where each free
+    /// coordinate, speed and auxiliary state sits.
+    pub fn of(resolved: &Resolved) -> Layout {
+        let spec = resolved.spec;
+        let (mut states, mut initial) = (Vec::new(), Vec::new());
+        for &state in &resolved.states {
+            let (signal, x0) = match state {
+                StateRef::Coordinate(k) => {
+                    let c = &resolved.coordinates[resolved.free[k]];
+                    (
+                        signal(c.info.name, "rad", &joint_angle(resolved, c)),
+                        c.info.initial,
+                    )
+                }
+                StateRef::Speed(k) => {
+                    let s = &resolved.speeds[k];
+                    let rate = match s.kind {
+                        SpeedKind::RateOf(j) => {
+                            let c = &resolved.coordinates[resolved.free[j]].info;
+                            format!("rate of `{}`", c.name)
+                        }
+                        _ => "generalized speed".to_string(),
+                    };
+                    let (unit, doc) = match s.declared {
+                        Some(d) => (d.unit.as_str(), d.doc.as_str()),
+                        None => ("rad/s", ""),
+                    };
+                    let unit = if unit.is_empty() { "rad/s" } else { unit };
+                    let doc = if doc.is_empty() { rate.as_str() } else { doc };
+                    (signal(&s.name, unit, doc), 0.0)
+                }
+                StateRef::Auxiliary(k) => {
+                    let a = &resolved.auxiliary[k];
+                    // a torque: the unit system's force times its length, as `N m` or `lb ft`
+                    let (length, _, force, _) = spec.units.names();
+                    let unit = format!("{force} {length}");
+                    (signal(a.name, &unit, "Dahl friction torque"), a.initial)
+                }
+            };
+            states.push(signal);
+            initial.push(x0);
+        }
+        let nf = resolved.free.len();
+        let position = |r: StateRef| resolved.position(r);
+        Layout {
+            states,
+            inputs: spec
+                .inputs
+                .iter()
+                .map(|i| signal(&i.name, &i.unit, &i.doc))
+                .collect(),
+            params: spec
+                .parameters
+                .iter()
+                .filter_map(|p| match p.value {
+                    Scalar::Number(default) => Some(ParamInfo {
+                        name: p.name.clone(),
+                        unit: p.unit.clone(),
+                        doc: p.doc.clone(),
+                        default,
+                    }),
+                    Scalar::Formula(_) => None,
+                })
+                .collect(),
+            initial,
+            n_speeds: nf,
+            coordinate_states: (0..nf).map(|k| position(StateRef::Coordinate(k))).collect(),
+            speed_states: (0..nf).map(|k| position(StateRef::Speed(k))).collect(),
+            aux_states: (0..resolved.auxiliary.len())
+                .map(|k| position(StateRef::Auxiliary(k)))
+                .collect(),
+        }
+    }
+}
+
+/// What a free coordinate measures: `angle of `camera` relative to `yoke` about y`.
+fn joint_angle(resolved: &Resolved, c: &ResolvedCoordinate) -> String {
+    let bodies = &resolved.spec.bodies;
+    let parent = resolved.parents[c.info.body].map_or("base", |p| bodies[p].name.as_str());
+    let axis = match c.info.axis {
+        Axis::Named(name) => name.clone(),
+        Axis::Vector(v) => format!("{v:?}"),
+    };
+    let body = &bodies[c.info.body].name;
+    let in_joint = resolved
+        .coordinates
+        .iter()
+        .filter(|o| o.info.body == c.info.body);
+    if in_joint.count() == 1 {
+        format!("angle of `{body}` relative to `{parent}` about {axis}")
+    } else {
+        let k = c.info.index_in_joint + 1;
+        format!("rotation {k} of the joint of `{body}` on `{parent}`, about {axis}")
+    }
+}
+
+fn signal(name: &str, unit: &str, doc: &str) -> Signal {
+    Signal {
+        name: name.to_string(),
+        unit: unit.to_string(),
+        doc: doc.to_string(),
+    }
 }

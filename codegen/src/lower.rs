@@ -7,13 +7,13 @@
 
 use std::collections::HashMap;
 
-use gimbalgen_spec::{Axis, Resolved, ResolvedCoordinate, Scalar, Spec, SpeedKind, StateRef};
+use gimbalgen_spec::{Resolved, Scalar, Spec, SpeedKind};
 
 use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
 use crate::forces::{self, LowerCx};
 use crate::formulas::Scope;
-use crate::layout::{Layout, ParamInfo, Signal};
+use crate::layout::Layout;
 use crate::mechanics::base;
 use crate::mechanics::spatial::{M3, Sv};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
@@ -88,7 +88,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         .collect();
 
     let nf = resolved.free.len();
-    let layout = layout(resolved);
+    let layout = Layout::of(resolved);
     let speeds: Vec<SpeedInfo> = resolved
         .speeds
         .iter()
@@ -344,108 +344,4 @@ fn mass_properties(
         links[last].body = Some(MassProps { mass, com, inertia });
     }
     Ok(())
-}
-
-/// The variable layout of `resolved`: its states in the state order with names, units and
-/// docs, its inputs and numeric parameters, the default initial state, and where each free
-/// coordinate, speed and auxiliary state sits.
-fn layout(resolved: &Resolved) -> Layout {
-    let spec = resolved.spec;
-    let (mut states, mut initial) = (Vec::new(), Vec::new());
-    for &state in &resolved.states {
-        let (signal, x0) = match state {
-            StateRef::Coordinate(k) => {
-                let c = &resolved.coordinates[resolved.free[k]];
-                (
-                    signal(c.info.name, "rad", &joint_angle(resolved, c)),
-                    c.info.initial,
-                )
-            }
-            StateRef::Speed(k) => {
-                let s = &resolved.speeds[k];
-                let rate = match s.kind {
-                    SpeedKind::RateOf(j) => {
-                        let c = &resolved.coordinates[resolved.free[j]].info;
-                        format!("rate of `{}`", c.name)
-                    }
-                    _ => "generalized speed".to_string(),
-                };
-                let (unit, doc) = match s.declared {
-                    Some(d) => (d.unit.as_str(), d.doc.as_str()),
-                    None => ("rad/s", ""),
-                };
-                let unit = if unit.is_empty() { "rad/s" } else { unit };
-                let doc = if doc.is_empty() { rate.as_str() } else { doc };
-                (signal(&s.name, unit, doc), 0.0)
-            }
-            StateRef::Auxiliary(k) => {
-                let a = &resolved.auxiliary[k];
-                // a torque: the unit system's force times its length, as `N m` or `lb ft`
-                let (length, _, force, _) = spec.units.names();
-                let unit = format!("{force} {length}");
-                (signal(a.name, &unit, "Dahl friction torque"), a.initial)
-            }
-        };
-        states.push(signal);
-        initial.push(x0);
-    }
-    let nf = resolved.free.len();
-    let position = |r: StateRef| resolved.position(r);
-    Layout {
-        states,
-        inputs: spec
-            .inputs
-            .iter()
-            .map(|i| signal(&i.name, &i.unit, &i.doc))
-            .collect(),
-        params: spec
-            .parameters
-            .iter()
-            .filter_map(|p| match p.value {
-                Scalar::Number(default) => Some(ParamInfo {
-                    name: p.name.clone(),
-                    unit: p.unit.clone(),
-                    doc: p.doc.clone(),
-                    default,
-                }),
-                Scalar::Formula(_) => None,
-            })
-            .collect(),
-        initial,
-        n_speeds: nf,
-        coordinate_states: (0..nf).map(|k| position(StateRef::Coordinate(k))).collect(),
-        speed_states: (0..nf).map(|k| position(StateRef::Speed(k))).collect(),
-        aux_states: (0..resolved.auxiliary.len())
-            .map(|k| position(StateRef::Auxiliary(k)))
-            .collect(),
-    }
-}
-
-/// What a free coordinate measures: `angle of `camera` relative to `yoke` about y`.
-fn joint_angle(resolved: &Resolved, c: &ResolvedCoordinate) -> String {
-    let bodies = &resolved.spec.bodies;
-    let parent = resolved.parents[c.info.body].map_or("base", |p| bodies[p].name.as_str());
-    let axis = match c.info.axis {
-        Axis::Named(name) => name.clone(),
-        Axis::Vector(v) => format!("{v:?}"),
-    };
-    let body = &bodies[c.info.body].name;
-    let in_joint = resolved
-        .coordinates
-        .iter()
-        .filter(|o| o.info.body == c.info.body);
-    if in_joint.count() == 1 {
-        format!("angle of `{body}` relative to `{parent}` about {axis}")
-    } else {
-        let k = c.info.index_in_joint + 1;
-        format!("rotation {k} of the joint of `{body}` on `{parent}`, about {axis}")
-    }
-}
-
-fn signal(name: &str, unit: &str, doc: &str) -> Signal {
-    Signal {
-        name: name.to_string(),
-        unit: unit.to_string(),
-        doc: doc.to_string(),
-    }
 }
