@@ -2,7 +2,7 @@
 //! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
 //! named inputs in [`bindings`], Rust syntax in [`body`], its contract with the runtime and the
 //! registry in [`contract`]), and the equations report as Markdown
-//! ([`markdown`]) or LaTeX ([`latex`]). [`print`] is the walk they share, [`section`] a report
+//! ([`markdown`]) or LaTeX ([`latex`]). [`mod@print`] is the walk they share, [`section`] a report
 //! section's printing, [`number`] the report's numbers.
 
 pub mod bindings;

@@ -1,6 +1,6 @@
 //! The Rust printer: a [`DerivedModel`] becomes one formatted, documented module — constants,
 //! `Params`, `rhs`, `mass_matrix`, `forcing`, `outputs`, `energy`, the linearization, and
-//! (through [`contract`](super::contract)) the runtime's `Model` trait on `System` and its
+//! (through [`contract`]) the runtime's `Model` trait on `System` and its
 //! `Family`. Built with `quote` into a `syn::File`, printed by `prettyplease`.
 
 use proc_macro2::{Ident, TokenStream};

@@ -1,7 +1,7 @@
 //! The schedule of a set of roots, shared by every printer (Rust, Markdown, LaTeX): which
 //! nodes become temporaries (shared ones, and those nested deeper than an inlining depth), and
 //! each temporary's and root's expression as a [`Term`] tree over constants, variables and
-//! earlier temporaries, with its signs folded ([`super::signs`]). A printer only writes a
+//! earlier temporaries, with its signs folded (`expr::signs`). A printer only writes a
 //! scheduled term in its syntax.
 
 use super::count::OpCount;
