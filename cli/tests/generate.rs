@@ -23,6 +23,9 @@ fn generate_writes_a_module_marked_do_not_edit() {
     assert!(code.contains("Do not edit"));
     assert!(code.contains("pub fn rhs("));
     assert!(code.contains("impl gimbalgen_runtime::Model for System"));
+    // the module records the spec it came from, as the build's modules do
+    let digest = gimbalgen_spec::digest(&std::fs::read_to_string(&path).unwrap());
+    assert!(code.contains(&format!("pub const SPEC_DIGEST: &str = \"{digest}\";")));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! Every line of a ```` ```sh ```` block is a command. `cargo run --release -p gimbalgen -- ARGS`
 //! lines run the built `gimbalgen` with `ARGS` in a temporary copy of `model-spec/` and
 //! `scenarios/`, and must succeed. The other cargo commands are checked for what they name:
-//! `cargo test --workspace --release` must be what `.ci/run` runs, an `--example` must exist,
+//! `cargo test --workspace --release` and every `--example` must be run by `.ci/run` as written,
 //! a bench must exist. A ```` ```text ```` block is the output of the `gimbalgen` command
 //! before it: each of its lines must be a line of that command's output, in order (a line
 //! ending in `...` stands for a line that starts with what comes before the dots), indentation
@@ -99,13 +99,12 @@ fn every_readme_command_runs_and_every_shown_output_is_what_it_prints() {
                         ran += 1;
                     } else if line == "cargo test --workspace --release" {
                         assert!(ci.lines().any(|l| l == line), "{at}: .ci/run must run it");
-                    } else if let Some(rest) = line.strip_prefix("cargo run --release -p ") {
-                        let (package, example) = rest
-                            .split_once(" --example ")
-                            .unwrap_or_else(|| panic!("{at}: not a command this test knows"));
-                        let folder = package.trim_start_matches("gimbalgen-");
-                        let file = top().join(folder).join(format!("examples/{example}.rs"));
-                        assert!(file.exists(), "{at}: no {}", file.display());
+                    } else if line.starts_with("cargo run --release -p ") {
+                        assert!(
+                            line.contains(" --example "),
+                            "{at}: not a command this test knows"
+                        );
+                        assert!(ci.lines().any(|l| l == line), "{at}: .ci/run must run it");
                     } else if let Some(rest) = line.strip_prefix("cargo bench -p gimbalgen-benches")
                     {
                         if let Some(bench) = rest.trim().strip_prefix("--bench ") {

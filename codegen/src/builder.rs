@@ -240,7 +240,11 @@ impl Builder {
             })?;
             let opts = EmitOptions {
                 source: display_path(&path),
-                spec_file: path.display().to_string(),
+                // canonical, so it names the file wherever the build ran from
+                spec_file: std::fs::canonicalize(&path)
+                    .unwrap_or_else(|_| path.clone())
+                    .display()
+                    .to_string(),
                 spec_digest: gimbalgen_spec::digest(&text),
                 runtime_impl: self.runtime_impl,
                 linearization: self.linearization,

@@ -191,9 +191,4 @@ impl<'a> Resolved<'a> {
             .position(|&s| s == state)
             .expect("every state has a position")
     }
-
-    /// Index in [`Resolved::coordinates`] of the coordinate named `name`.
-    pub fn coordinate_index(&self, name: &str) -> Option<usize> {
-        self.coordinates.iter().position(|c| c.info.name == name)
-    }
 }

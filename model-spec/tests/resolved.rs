@@ -70,7 +70,7 @@ fn validation_resolves_coordinates_speeds_and_the_state_order() {
         ]
     );
     assert_eq!(r.position(StateRef::Coordinate(1)), 4);
-    assert_eq!(r.coordinate_index("b"), Some(2));
+    assert_eq!(r.coordinates[2].info.name, "b");
     assert_eq!(r.base_frame, Some(0));
 }
 

@@ -32,19 +32,6 @@ pub trait PlantFactory: Sync {
     ) -> Result<LinearPlant, LinearPlantError>;
 }
 
-/// Fails with [`LinearPlantError::Size`] unless there is one value per parameter.
-pub fn check_param_count(params: &[f64], expected: usize) -> Result<(), LinearPlantError> {
-    if params.len() == expected {
-        Ok(())
-    } else {
-        Err(LinearPlantError::Size {
-            what: "parameters",
-            expected,
-            got: params.len(),
-        })
-    }
-}
-
 /// The plants of a generated model: its registry [`ModelFamily`] (`gimbalgen_models::MODELS`,
 /// or a module's `Family`) as a [`PlantFactory`], its linearization built from the model's own
 /// exact Jacobians ([`Model::jacobians`], [`Model::output_jacobians`]).

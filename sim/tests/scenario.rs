@@ -5,7 +5,7 @@
 
 use gimbalgen_runtime::Model;
 use gimbalgen_runtime::{LinearPlant, LinearPlantError};
-use gimbalgen_sim::plant_factory::{PlantFactory, check_param_count};
+use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario};
 use gimbalgen_sim::sweep::{Shard, SweepSpec, merge, run_sweep};
 use std::path::Path;
@@ -58,6 +58,19 @@ impl Model for Rotor {
         c.copy_from_slice(&[1.0, 0.0]);
         d.fill(0.0);
         true
+    }
+}
+
+/// Fails with [`LinearPlantError::Size`] unless there is one value per parameter.
+fn check_param_count(params: &[f64], expected: usize) -> Result<(), LinearPlantError> {
+    if params.len() == expected {
+        Ok(())
+    } else {
+        Err(LinearPlantError::Size {
+            what: "parameters",
+            expected,
+            got: params.len(),
+        })
     }
 }
 

@@ -25,8 +25,17 @@ pub struct GenerateArgs {
 /// Runs `generate`.
 pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (_, model) = derive(&args.spec)?;
+    // `derive` has read it already: a read error here is a file changed underneath
+    let text = std::fs::read_to_string(&args.spec).map_err(|e| {
+        CliError::usage(format!(
+            "{}: cannot read the spec: {e}",
+            args.spec.display()
+        ))
+    })?;
     let opts = EmitOptions {
         source: args.spec.display().to_string(),
+        spec_file: args.spec.display().to_string(),
+        spec_digest: gimbalgen_spec::digest(&text),
         runtime_impl: !args.no_runtime,
         ..EmitOptions::default()
     };

@@ -67,17 +67,7 @@ pub(super) fn scenario_error(e: ScenarioError) -> CliError {
 
 /// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
 pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
-    match gimbalgen_models::find_model(name) {
-        Some(family) => Ok(Box::new(GeneratedPlants(family))),
-        None => Err(scenario_error(ScenarioError::UnknownModel {
-            name: name.to_string(),
-            available: gimbalgen_models::MODELS
-                .iter()
-                .map(|m| m.name())
-                .collect::<Vec<_>>()
-                .join(", "),
-        })),
-    }
+    Ok(Box::new(GeneratedPlants(crate::compiled::family(name)?)))
 }
 
 /// Loads the scenario at `path` with the factory of its model.

@@ -167,7 +167,8 @@ fn jacobian_methods(n_inputs: usize) -> TokenStream {
     }
 }
 
-/// The registry that closes `models.rs`: `MODELS`, every family in build order, `find_model`,
+/// The registry that closes `models.rs`: `MODELS`, every family in build order, `find_model`
+/// (by module name, so two modules of one spec are both found),
 /// and the `for_each_model!` macro that hands each module's path to a macro of the caller's
 /// (static dispatch over every model, for tests and benches). `modules` are the module
 /// identifiers as `models.rs` declares them.
@@ -187,12 +188,22 @@ pub fn registry(modules: &[String], runtime_impl: bool) -> String {
             .iter()
             .map(|m| format!("    &{m}::Family,\n"))
             .collect();
+        let arms: String = modules
+            .iter()
+            .map(|m| {
+                format!(
+                    "        {:?} => Some(&{m}::Family),\n",
+                    m.trim_start_matches("r#")
+                )
+            })
+            .collect();
         text.push_str(&format!(
             "\n/// Every model generated here, in build order, before its parameters are bound.\n\
              pub static MODELS: &[&dyn gimbalgen_runtime::ModelFamily] = &[\n{families}];\n\n\
-             /// The generated model called `name` (its `NAME`), if there is one.\n\
+             /// The generated model whose module is `name` (the model's `NAME` unless the build\n\
+             /// named the module itself), if there is one.\n\
              pub fn find_model(name: &str) -> Option<&'static dyn gimbalgen_runtime::ModelFamily> {{\n\
-             \x20   MODELS.iter().copied().find(|m| m.name() == name)\n}}\n",
+             \x20   match name {{\n{arms}        _ => None,\n    }}\n}}\n",
         ));
     }
     text

@@ -39,14 +39,6 @@ pub enum ScenarioError {
         /// What is wrong and what to do.
         reason: String,
     },
-    /// The scenario names a model this program does not have.
-    #[error("no compiled model `{name}`; the compiled models are: {available}")]
-    UnknownModel {
-        /// The name.
-        name: String,
-        /// The compiled models.
-        available: String,
-    },
     /// A profile is invalid or its table unreadable.
     #[error("{0}")]
     Profile(#[from] ProfileError),
