@@ -62,7 +62,7 @@ pub use digest::digest;
 pub use error::{Diagnostic, SpecError};
 pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
-pub use load::{from_str, load};
+pub use load::{MAX_SPEC_BYTES, from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};
 pub use resolved::{
     AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,

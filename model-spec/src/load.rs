@@ -1,27 +1,40 @@
 //! Reading a spec: file → text → JSON → [`Spec`] → validated, with JSON errors as
 //! `file:line:column: message`.
 
+use std::io::Read;
 use std::path::Path;
 
 use crate::error::{Diagnostic, SpecError};
 use crate::types::Spec;
 use crate::validate;
 
+/// The largest spec file read (16 MiB): the shipped specs are a few kilobytes, the largest
+/// (the MICOM mirror's) 30 KB, and a bound keeps `/dev/zero` or a wrong file from exhausting
+/// the memory.
+pub const MAX_SPEC_BYTES: u64 = 16 << 20;
+
 /// Read, parse and validate the spec in `path`.
 ///
 /// The error's display names the file; JSON syntax and type errors give line and column,
-/// semantic errors the field path (see [`SpecError`]).
+/// semantic errors the field path (see [`SpecError`]). A file over [`MAX_SPEC_BYTES`] is an
+/// error, read no further.
 pub fn load(path: &Path) -> Result<Spec, SpecError> {
     let file = path.display().to_string();
-    match std::fs::read_to_string(path) {
-        Ok(text) => from_str(&text, &file),
-        Err(e) => Err(SpecError {
-            file,
-            diagnostics: vec![Diagnostic::at(
-                "",
-                format!("cannot read the spec file: {e}"),
-            )],
-        }),
+    let cannot = |message: String| SpecError {
+        file: file.clone(),
+        diagnostics: vec![Diagnostic::at("", message)],
+    };
+    let mut text = String::new();
+    let read = std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_SPEC_BYTES + 1).read_to_string(&mut text));
+    match read {
+        Err(e) => Err(cannot(format!("cannot read the spec file: {e}"))),
+        Ok(n) if n as u64 > MAX_SPEC_BYTES => Err(cannot(format!(
+            "the file is larger than {} MiB; a spec is a JSON text of a few kilobytes: is this \
+             the right file?",
+            MAX_SPEC_BYTES >> 20
+        ))),
+        Ok(_) => from_str(&text, &file),
     }
 }
 

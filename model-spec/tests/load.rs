@@ -252,3 +252,23 @@ fn speeds_state_order_and_dahl_serialize_back_to_the_same_spec() {
     let reread = from_str(&again, "roundtrip.json").unwrap_or_else(|e| panic!("{e}\n{again}"));
     assert_eq!(spec, reread);
 }
+
+#[test]
+fn a_file_past_the_size_bound_is_an_error_read_no_further() {
+    let dir = std::env::temp_dir().join(format!("gimbalgen-spec-size-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("huge.json");
+    let bytes = gimbalgen_spec::MAX_SPEC_BYTES as usize + 1;
+    std::fs::write(&path, " ".repeat(bytes)).unwrap();
+    let e = gimbalgen_spec::load(&path).unwrap_err().to_string();
+    assert!(
+        e.contains("huge.json") && e.contains("larger than 16 MiB"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    // an endless device stops at the bound too, instead of reading until memory runs out
+    if std::path::Path::new("/dev/zero").exists() {
+        let e = gimbalgen_spec::load(std::path::Path::new("/dev/zero")).unwrap_err();
+        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+    }
+}

@@ -305,3 +305,31 @@ fn the_pointing_law_names_no_model_itself_a_missing_name_is_an_error_naming_the_
         );
     }
 }
+
+#[test]
+fn output_names_that_leave_the_output_folder_are_errors_naming_the_field() {
+    let base = r#"{"name": "NAME", "model": "rotor", "duration": 1.0, "sample_time": 0.1,
+                   "plots": [{"file": "FILE", "panels": [["theta"]]}]}"#;
+    let cases = [
+        ("ok", "../../x.png", "plots[0].file"),
+        ("ok", "/tmp/x.png", "plots[0].file"),
+        ("ok", "", "plots[0].file"),
+        ("../up", "a.png", "name"),
+        ("/abs", "a.png", "name"),
+    ];
+    for (name, file, field) in cases {
+        let text = base.replace("NAME", name).replace("FILE", file);
+        let e = Scenario::from_json(&text, Path::new("s.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("scenario field `{field}`:"))
+                && e.contains("outside the output folder"),
+            "{name} {file}: {e}"
+        );
+    }
+    let inside = base
+        .replace("NAME", "ok")
+        .replace("FILE", "plots/angles.png");
+    Scenario::from_json(&inside, Path::new("s.json")).unwrap();
+}

@@ -489,13 +489,38 @@ impl Scenario {
         Self::from_json(&text, path)
     }
 
-    /// Parses scenario JSON; `path` names it in errors.
+    /// Parses scenario JSON; `path` names it in errors. The names that become output files
+    /// (`name`, each `plots[i].file`) must stay inside the output folder.
     pub fn from_json(text: &str, path: &Path) -> Result<Self, ScenarioError> {
-        serde_json::from_str(text).map_err(|e| ScenarioError::Json {
+        let scenario: Scenario = serde_json::from_str(text).map_err(|e| ScenarioError::Json {
             path: path.to_path_buf(),
             line: e.line(),
             column: e.column(),
             message: e.to_string(),
-        })
+        })?;
+        inside_output_folder("name", &scenario.name)?;
+        for (i, p) in scenario.plots.iter().enumerate() {
+            inside_output_folder(&format!("plots[{i}].file"), &p.file)?;
+        }
+        Ok(scenario)
     }
+}
+
+/// Fails unless `name` is a relative path of plain names (no `..`, no root, not empty), so
+/// that what is written under it stays inside the output folder.
+fn inside_output_folder(field: &str, name: &str) -> Result<(), ScenarioError> {
+    use std::path::Component;
+    let plain = Path::new(name)
+        .components()
+        .all(|c| matches!(c, Component::Normal(_) | Component::CurDir));
+    if plain && Path::new(name).file_name().is_some() {
+        return Ok(());
+    }
+    Err(ScenarioError::Invalid {
+        field: field.to_string(),
+        reason: format!(
+            "`{name}` would be written outside the output folder (-o); give a name inside it, \
+             such as `angles.png`, without `..` or a leading `/`"
+        ),
+    })
 }
