@@ -40,9 +40,40 @@ pub fn load(path: &Path) -> Result<Spec, SpecError> {
 
 /// Parse and validate a spec from JSON text; `file` is used only in messages.
 pub fn from_str(text: &str, file: &str) -> Result<Spec, SpecError> {
+    if let Some(e) = direction_control(text, file) {
+        return Err(e);
+    }
     let spec: Spec = serde_json::from_str(text).map_err(|e| json_error(&e, file))?;
     validate(&spec, file)?;
     Ok(spec)
+}
+
+/// The first Unicode text-direction control (U+202A–U+202E, U+2066–U+2069) in `text`, as an
+/// error at its line and column: invisible, it makes text read differently from what it is,
+/// and rustc refuses it in the generated module's doc comments.
+fn direction_control(text: &str, file: &str) -> Option<SpecError> {
+    let (line, l) = text
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.chars().any(|c| is_direction_control(&c)))?;
+    let column = l.chars().take_while(|c| !is_direction_control(c)).count() + 1;
+    let c = l.chars().find(is_direction_control)?;
+    Some(SpecError {
+        file: file.to_string(),
+        diagnostics: vec![Diagnostic {
+            path: String::new(),
+            line_column: Some((line + 1, column)),
+            message: format!(
+                "the invisible text-direction control U+{:04X} is not allowed (it makes the text \
+                 read differently from what it is); delete it",
+                c as u32
+            ),
+        }],
+    })
+}
+
+fn is_direction_control(c: &char) -> bool {
+    matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
 }
 
 /// A serde_json error as a diagnostic with its line and column split off the message.

@@ -272,3 +272,15 @@ fn a_file_past_the_size_bound_is_an_error_read_no_further() {
         assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
     }
 }
+
+#[test]
+fn a_text_direction_control_is_an_error_at_its_line_and_column() {
+    let text = "{\n  \"name\": \"p\",\n  \"doc\": \"abc\u{202E}def\"\n}";
+    let e = gimbalgen_spec::from_str(text, "p.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("p.json:3:14: the invisible text-direction control U+202E"),
+        "{e}"
+    );
+}

@@ -1306,3 +1306,21 @@ fn wire_drive_damping_is_one_per_segment_and_not_negative() {
         &["cannot be negative"],
     );
 }
+
+#[test]
+fn coulomb_smoothing_must_be_positive_and_torque_not_negative() {
+    for eps in [-0.01, 0.0] {
+        rejected(
+            &with_force(
+                json!({ "type": "coulomb", "coordinate": "q1", "torque": 0.05, "smoothing": eps }),
+            ),
+            "forces[7].smoothing",
+            &["must be > 0", "-C tanh(rate / smoothing)"],
+        );
+    }
+    rejected(
+        &with_force(json!({ "type": "coulomb", "coordinate": "q1", "torque": -0.05 })),
+        "forces[7].torque",
+        &["cannot be negative"],
+    );
+}

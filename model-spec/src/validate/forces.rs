@@ -47,13 +47,7 @@ impl Checker<'_> {
                     coordinate,
                     torque,
                     smoothing,
-                } => {
-                    let mut formulas = vec![("torque", torque)];
-                    if let Some(e) = smoothing {
-                        formulas.push(("smoothing", e));
-                    }
-                    self.on_coordinate(i, "Coulomb friction", coordinate, &formulas);
-                }
+                } => self.coulomb(i, coordinate, torque, smoothing.as_ref()),
                 Force::WireDrive {
                     wheels,
                     segments,
@@ -91,6 +85,41 @@ impl Checker<'_> {
         self.force_coordinate(&format!("forces[{i}].coordinate"), kind, coordinate);
         for (field, value) in formulas {
             self.value(value, &format!("forces[{i}].{field}"), Scope::State);
+        }
+    }
+
+    /// `forces[i]`, a Coulomb friction: its coordinate and formulas, and at the default
+    /// parameter values a torque that is not negative and a smoothing rate that is positive (a
+    /// negative one makes the friction feed energy in, zero divides by zero).
+    fn coulomb(&mut self, i: usize, coordinate: &str, torque: &Scalar, smoothing: Option<&Scalar>) {
+        self.force_coordinate(
+            &format!("forces[{i}].coordinate"),
+            "Coulomb friction",
+            coordinate,
+        );
+        let path = |field: &str| format!("forces[{i}].{field}");
+        if self
+            .value(torque, &path("torque"), Scope::State)
+            .is_some_and(|c| c < 0.0)
+        {
+            self.report(
+                path("torque"),
+                "a Coulomb friction torque cannot be negative (it would feed energy in)",
+            );
+        }
+        let Some(eps) = smoothing else { return };
+        if let Some(e) = self.value(eps, &path("smoothing"), Scope::State)
+            && e <= 0.0
+        {
+            self.report(
+                path("smoothing"),
+                format!(
+                    "the smoothing rate of a Coulomb friction must be > 0 at the default \
+                     parameter values, got {}: the law is -C tanh(rate / smoothing); leave it \
+                     out for the exact sgn law",
+                    short(e)
+                ),
+            );
         }
     }
 
