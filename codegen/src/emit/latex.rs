@@ -5,7 +5,7 @@
 //! matrices are written as the partial derivatives they are.
 
 use super::number::{number, short_reciprocal};
-use super::print::{Notation, Prec, Rendered};
+use super::print::{Notation, Prec, Rendered, sum};
 use super::section::render_section;
 use crate::expr::{Binary, Term, Unary};
 use crate::model::Signal;
@@ -251,14 +251,8 @@ impl Notation for Math<'_> {
                 r(symbol(&s.name, s.rate), Prec::Atom)
             }
             Term::Temp(k) => r(self.temp(k), Prec::Atom),
-            Term::Add(..) => r(
-                format!("{} + {}", at(0, Prec::Sum), at(1, Prec::Product)),
-                Prec::Sum,
-            ),
-            Term::Sub(..) => r(
-                format!("{} - {}", at(0, Prec::Sum), at(1, Prec::Product)),
-                Prec::Sum,
-            ),
+            Term::Add(..) => sum(o, "+", "\\left(", "\\right)"),
+            Term::Sub(..) => sum(o, "-", "\\left(", "\\right)"),
             Term::Mul(..) => match term.scaled() {
                 Some((k, x)) if k < 0.0 => {
                     let (t, _) = scale(-k, &o[x]);

@@ -5,7 +5,7 @@
 //! `gimbalgen_spec::parse_formula` and evaluate them.
 
 use super::number::{number, short_reciprocal};
-use super::print::{Notation, Prec, Rendered};
+use super::print::{Notation, Prec, Rendered, sum};
 use super::section::render_section;
 use crate::expr::{Binary, Term};
 use crate::model::Signal;
@@ -152,14 +152,8 @@ impl Notation for Plain<'_> {
                 r(name, Prec::Atom)
             }
             Term::Temp(k) => r(self.temp(k), Prec::Atom),
-            Term::Add(..) => r(
-                format!("{} + {}", at(0, Prec::Sum), at(1, Prec::Product)),
-                Prec::Sum,
-            ),
-            Term::Sub(..) => r(
-                format!("{} - {}", at(0, Prec::Sum), at(1, Prec::Product)),
-                Prec::Sum,
-            ),
+            Term::Add(..) => sum(o, "+", "(", ")"),
+            Term::Sub(..) => sum(o, "-", "(", ")"),
             Term::Mul(..) => match term.scaled() {
                 Some((k, x)) if k < 0.0 => r(format!("-{}", scale(-k, &o[x])), Prec::Unary),
                 Some((k, x)) => r(scale(k, &o[x]), Prec::Product),

@@ -47,6 +47,16 @@ impl Rendered<String> {
     }
 }
 
+/// `a + b` or `a - b` (`op` between the operands `o`) as the text printers write it: the right
+/// operand parenthesized by `open`/`close` unless it is a product or binds tighter.
+pub fn sum(o: &[Rendered], op: &str, open: &str, close: &str) -> Rendered {
+    let (a, b) = (
+        o[0].at(Prec::Sum, open, close),
+        o[1].at(Prec::Product, open, close),
+    );
+    Rendered::new(format!("{a} {op} {b}"), Prec::Sum)
+}
+
 /// A target notation: how temporaries and the nodes of a scheduled term are written.
 pub trait Notation {
     /// What the printer writes.
