@@ -3,7 +3,7 @@
 //! initial state; and where the coordinates, speeds and auxiliary states sit in the state.
 //! [`Layout::of`] reads it off the validated spec's resolved view.
 
-use gimbalgen_spec::{Axis, Resolved, ResolvedCoordinate, Scalar, SpeedKind, StateRef};
+use gimbalgen_spec::{Axis, Force, Resolved, ResolvedCoordinate, Scalar, SpeedKind, StateRef};
 
 /// A named signal (state, input or output) with its unit.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +46,7 @@ pub struct Layout {
     pub coordinate_states: Vec<usize>,
     /// The state index of each generalized speed.
     pub speed_states: Vec<usize>,
-    /// The state index of each auxiliary state (Dahl friction torques).
+    /// The state index of each auxiliary state (Dahl friction torques, LuGre deflections).
     pub aux_states: Vec<usize>,
 }
 
@@ -144,10 +144,15 @@ impl Layout {
                 }
                 StateRef::Auxiliary(k) => {
                     let a = &resolved.auxiliary[k];
-                    // a torque: the unit system's force times its length, as `N m` or `lb ft`
-                    let (length, _, force, _) = spec.units.names();
-                    let unit = format!("{force} {length}");
-                    (signal(a.name, &unit, "Dahl friction torque"), a.initial)
+                    if let Force::Lugre { .. } = spec.forces[a.force] {
+                        // a deflection of the joint coordinate, an angle
+                        (signal(a.name, "rad", "LuGre bristle deflection"), a.initial)
+                    } else {
+                        // a torque: the unit system's force times its length, `N m` or `lb ft`
+                        let (length, _, force, _) = spec.units.names();
+                        let unit = format!("{force} {length}");
+                        (signal(a.name, &unit, "Dahl friction torque"), a.initial)
+                    }
                 }
             };
             states.push(signal);

@@ -69,6 +69,8 @@ pub enum NameRef {
     /// The friction-torque state of the Dahl friction `forces[i]`. Usable in formulas only when
     /// its form is nonlinear (the linear form has no state).
     DahlState(usize),
+    /// The bristle-deflection state of the LuGre friction `forces[i]`.
+    LugreState(usize),
     /// A body (not usable in formulas).
     Body(usize),
     /// An output (not usable in formulas).
@@ -193,7 +195,7 @@ impl Spec {
     }
 
     /// Every declared name with the field that declares it, in file order: parameters,
-    /// inputs, bodies (each followed by its coordinates), Dahl friction states, outputs,
+    /// inputs, bodies (each followed by its coordinates), Dahl and LuGre friction states, outputs,
     /// speeds.
     pub fn declarations(&self) -> Vec<Declaration<'_>> {
         let mut out = Vec::new();
@@ -232,11 +234,16 @@ impl Spec {
             }
         }
         for (i, force) in self.forces.iter().enumerate() {
-            if let Force::Dahl { state, .. } = force {
+            let what = match force {
+                Force::Dahl { state, .. } => Some((state, NameRef::DahlState(i))),
+                Force::Lugre { state, .. } => Some((state, NameRef::LugreState(i))),
+                _ => None,
+            };
+            if let Some((state, what)) = what {
                 out.push(Declaration {
                     name: state,
                     path: format!("forces[{i}].state"),
-                    what: NameRef::DahlState(i),
+                    what,
                 });
             }
         }
@@ -283,7 +290,7 @@ impl Spec {
     }
 
     /// The auxiliary states, in force order, each with the index in `forces` of the force that
-    /// declares it: the `state` of every nonlinear Dahl friction.
+    /// declares it: the `state` of every nonlinear Dahl friction and every LuGre friction.
     pub fn auxiliary_states(&self) -> Vec<(usize, &str)> {
         self.forces
             .iter()
@@ -294,6 +301,7 @@ impl Spec {
                     form: DahlForm::Nonlinear,
                     ..
                 } => Some((i, state.as_str())),
+                Force::Lugre { state, .. } => Some((i, state.as_str())),
                 _ => None,
             })
             .collect()

@@ -22,7 +22,7 @@ pub struct Resolved<'a> {
     pub free: Vec<usize>,
     /// The generalized speeds, one per free coordinate, in speed order.
     pub speeds: Vec<ResolvedSpeed<'a>>,
-    /// The auxiliary states (of the nonlinear Dahl frictions), in force order.
+    /// The auxiliary states (of the nonlinear Dahl and the LuGre frictions), in force order.
     pub auxiliary: Vec<AuxiliaryState<'a>>,
     /// The state vector: what each position holds.
     pub states: Vec<StateRef>,
@@ -65,7 +65,8 @@ pub enum SpeedKind {
     },
 }
 
-/// An auxiliary state: the friction torque of a nonlinear Dahl friction.
+/// An auxiliary state: the friction torque of a nonlinear Dahl friction, or the bristle
+/// deflection of a LuGre friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AuxiliaryState<'a> {
     /// Index in `forces` of the force that declares it.
@@ -148,8 +149,9 @@ impl<'a> Resolved<'a> {
                 force,
                 name,
                 initial: match &spec.forces[force] {
-                    crate::types::Force::Dahl { initial, .. } => initial.unwrap_or(0.0),
-                    _ => unreachable!("an auxiliary state belongs to a Dahl friction"),
+                    crate::types::Force::Dahl { initial, .. }
+                    | crate::types::Force::Lugre { initial, .. } => initial.unwrap_or(0.0),
+                    _ => unreachable!("an auxiliary state belongs to a Dahl or LuGre friction"),
                 },
             })
             .collect();

@@ -447,6 +447,40 @@ pub enum Force {
         #[serde(default)]
         initial: Option<f64>,
     },
+    /// LuGre friction on a joint (Canudas de Wit, Olsson, Åström and Lischinsky, IEEE TAC 40(3),
+    /// 1995): an auxiliary state `z`, the mean bristle deflection (in the coordinate's unit),
+    /// with `ż = q̇ - σ0 |q̇| z / g(q̇)`, `g(q̇) = F_c + (F_s - F_c) exp(-|q̇/v_s|^δ)`, and the
+    /// friction `F = σ0 z + σ1 ż + σ2 q̇` acting as `-F` on the coordinate (reacting on the
+    /// parent). In steady sliding `F = g(q̇) sgn(q̇) + σ2 q̇` (the Stribeck curve); below
+    /// breakaway the bristles act as a spring of stiffness σ0 (presliding).
+    Lugre {
+        /// The coordinate it acts on.
+        coordinate: String,
+        /// Name of the auxiliary state (the bristle deflection `z`).
+        state: String,
+        /// Bristle stiffness σ0 (torque per radian).
+        stiffness: Scalar,
+        /// Bristle (micro-)damping σ1 (torque per rad/s; default 0).
+        #[serde(default = "zero")]
+        micro_damping: Scalar,
+        /// Viscous friction σ2 (torque per rad/s; default 0).
+        #[serde(default = "zero")]
+        viscous: Scalar,
+        /// Coulomb friction torque `F_c`.
+        coulomb: Scalar,
+        /// Static (stiction) friction torque `F_s >= F_c`.
+        #[serde(rename = "static")]
+        static_friction: Scalar,
+        /// Stribeck rate `v_s` (rad/s).
+        stribeck: Scalar,
+        /// Stribeck shape exponent δ, a whole number from 1 to 16 (default 2, the paper's
+        /// Gaussian curve).
+        #[serde(default = "two_f64")]
+        exponent: f64,
+        /// Initial bristle deflection (default 0).
+        #[serde(default)]
+        initial: Option<f64>,
+    },
     /// Coulomb friction on a joint, `-C sgn(q̇)` (with `sgn(0) = 0`), reacting on the parent;
     /// with `smoothing` ε, `-C tanh(q̇/ε)` for integrators that need a smooth right-hand side.
     /// Not differentiable at `q̇ = 0`: the linearization lists it in `NONSMOOTH`.
@@ -519,6 +553,10 @@ fn one() -> f64 {
 
 fn two() -> Scalar {
     Scalar::Number(2.0)
+}
+
+fn two_f64() -> f64 {
+    2.0
 }
 
 /// Which Dahl model to use.

@@ -337,12 +337,20 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         }
     }
 
+    // The Jacobians count too: the derivative of `abs` is `sign` (a LuGre friction's |q̇|).
+    let jacobian_exprs: Vec<Id> = [
+        &m.jac_a, &m.jac_b, &m.jac_c, &m.jac_d, &m.desc_m, &m.desc_k, &m.desc_c,
+    ]
+    .iter()
+    .flat_map(|entries| DerivedModel::entry_exprs(entries))
+    .collect();
     let uses_sign = [
         &m.rhs[..],
         &mass_flat,
         &m.forcing,
         &m.output_exprs,
         &[m.energy],
+        &jacobian_exprs,
     ]
     .iter()
     .any(|roots| {

@@ -7,6 +7,7 @@ pub mod coulomb;
 pub mod dahl;
 pub mod damper;
 pub mod joint_torque;
+pub mod lugre;
 pub mod spring;
 pub mod wire_drive;
 
@@ -111,6 +112,32 @@ pub fn lower(cx: &mut LowerCx, path: &str, force: &Force) -> Result<(), CodegenE
             state,
             [stiffness, breakaway, exponent],
             *form,
+        ),
+        Force::Lugre {
+            coordinate,
+            state,
+            stiffness,
+            micro_damping,
+            viscous,
+            coulomb,
+            static_friction,
+            stribeck,
+            exponent,
+            ..
+        } => lugre::lower(
+            cx,
+            path,
+            coordinate,
+            state,
+            [
+                stiffness,
+                micro_damping,
+                viscous,
+                coulomb,
+                static_friction,
+                stribeck,
+            ],
+            *exponent,
         ),
         Force::Coulomb {
             coordinate,

@@ -116,7 +116,7 @@ impl Checker<'_> {
             } else if let Some(&first) = self.first_declaration.get(name) {
                 Some(format!(
                     "duplicate name `{name}`: already declared at {}; every parameter, input, \
-                     body, coordinate, Dahl state, output and speed needs its own name",
+                     body, coordinate, Dahl or LuGre state, output and speed needs its own name",
                     declarations[first].path
                 ))
             } else {

@@ -43,6 +43,30 @@ impl Checker<'_> {
                     self.force_coordinate(&path, "Dahl friction", coordinate);
                     self.dahl(i, [stiffness, breakaway, exponent], *form, *initial);
                 }
+                Force::Lugre {
+                    coordinate,
+                    stiffness,
+                    micro_damping,
+                    viscous,
+                    coulomb,
+                    static_friction,
+                    stribeck,
+                    exponent,
+                    initial,
+                    ..
+                } => {
+                    let path = format!("forces[{i}].coordinate");
+                    self.force_coordinate(&path, "LuGre friction", coordinate);
+                    let numbers = [
+                        stiffness,
+                        micro_damping,
+                        viscous,
+                        coulomb,
+                        static_friction,
+                        stribeck,
+                    ];
+                    self.lugre(i, numbers, *exponent, *initial);
+                }
                 Force::Coulomb {
                     coordinate,
                     torque,
@@ -273,8 +297,8 @@ impl Checker<'_> {
         }
     }
 
-    /// The coordinate a spring, damper, actuator, Dahl friction or generalized force acts on:
-    /// it exists and is free.
+    /// The coordinate a spring, damper, actuator, Dahl or LuGre friction or generalized force
+    /// acts on: it exists and is free.
     fn force_coordinate(&mut self, path: &str, kind: &str, name: &str) {
         let spec = self.spec;
         let coordinates = spec.coordinates();

@@ -21,7 +21,7 @@ pub(super) enum Scope {
     /// Prescribed motion and base acceleration: parameters, inputs, `t`, `g`.
     Motion,
     /// Forces and outputs: parameters, inputs, coordinates, rates, speeds, nonlinear Dahl
-    /// states, `t`, `g`.
+    /// and LuGre states, `t`, `g`.
     State,
 }
 
@@ -37,6 +37,7 @@ impl Scope {
             NameRef::Input(_) | NameRef::Time => matches!(self, Scope::Motion | Scope::State),
             NameRef::Coordinate(_) | NameRef::Rate(_) | NameRef::Speed(_) => self == Scope::State,
             NameRef::DahlState(i) => self == Scope::State && spec.is_nonlinear_dahl(i),
+            NameRef::LugreState(_) => self == Scope::State,
             NameRef::Body(_) | NameRef::Output(_) => false,
         }
     }
@@ -57,8 +58,8 @@ impl Scope {
             }
             Scope::State => {
                 "forces and outputs may use parameters, inputs, coordinates, their rates \
-                 `<coordinate>_dot`, speeds, the states of nonlinear Dahl frictions, `t`, `g` \
-                 and `pi`"
+                 `<coordinate>_dot`, speeds, the states of nonlinear Dahl and of LuGre \
+                 frictions, `t`, `g` and `pi`"
             }
         }
     }
@@ -218,6 +219,7 @@ pub(super) fn kind_of(what: NameRef) -> &'static str {
         NameRef::Rate(_) => "a coordinate rate",
         NameRef::Speed(_) => "a speed",
         NameRef::DahlState(_) => "a Dahl friction state",
+        NameRef::LugreState(_) => "a LuGre friction state",
         NameRef::Body(_) => "a body",
         NameRef::Output(_) => "an output",
     }

@@ -8,6 +8,7 @@ mod declarations;
 mod forces;
 mod formulas;
 mod inertia;
+mod lugre;
 mod speeds;
 mod states;
 
@@ -24,7 +25,7 @@ use crate::types::Spec;
 /// Reports every problem found (unknown or duplicate names, a bad body tree, zero or unknown
 /// axes, negative mass, a non-physical inertia tensor, formulas that do not parse, use names
 /// not in scope or divide by a literal zero, contradictory coordinate motions, forces on
-/// unknown or non-free coordinates, Dahl friction numbers out of range, speeds that do not
+/// unknown or non-free coordinates, Dahl or LuGre friction numbers out of range, speeds that do not
 /// match the free coordinates, a state order that is not a permutation of the states, ...),
 /// each naming its field path.
 ///

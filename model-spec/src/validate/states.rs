@@ -1,6 +1,6 @@
 //! The state order: `states`, when given, lists every state once — the free coordinates, the
 //! speeds (or the rates `<coordinate>_dot` without `speeds`) and the states of the nonlinear
-//! Dahl frictions — in any order.
+//! Dahl and the LuGre frictions — in any order.
 
 use std::collections::HashMap;
 
@@ -88,7 +88,8 @@ impl Checker<'_> {
 /// The state names, quoted, with what they are.
 fn describe(expected: &[String]) -> String {
     format!(
-        "{} (the free coordinates, the speeds, the states of nonlinear Dahl frictions)",
+        "{} (the free coordinates, the speeds, the states of nonlinear Dahl and of LuGre \
+         frictions)",
         quoted(expected)
     )
 }
