@@ -8,8 +8,8 @@
 //!   accelerations, composite-rigid-body mass matrix, Newton–Euler forcing, energy).
 //! * [`lower`] turns a validated spec's resolved view into symbols ([`layout`] is the variable
 //!   layout, [`formulas`] lowers each formula); [`DerivedModel::derive`] derives every function.
-//! * [`forces`]: the force elements, one per file (springs, dampers, joint torques, Coulomb and
-//!   Dahl friction, wire drives, body torques), each with its lowering and its physics.
+//! * [`forces`]: the force elements, one per file (springs, dampers, joint torques, Coulomb,
+//!   Dahl and LuGre friction, wire drives, body torques), each with its lowering and its physics.
 //! * [`emit`] prints the Rust module (and the equations as Markdown or LaTeX); [`Builder`] does it
 //!   all from a `build.rs`.
 //! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize()`] gives the

@@ -54,8 +54,9 @@ pub struct DerivedModel {
     pub desc_k: Vec<Entry>,
     /// `C = M_d B`.
     pub desc_c: Vec<Entry>,
-    /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`): the linearization
-    /// takes their derivative as zero, valid away from the switching surface `q̇ = 0`.
+    /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`, LuGre `|q̇|`): the
+    /// linearization takes their derivative as zero, valid away from the switching surface
+    /// `q̇ = 0`.
     pub nonsmooth: Vec<String>,
     /// Each body's velocities, in the coordinates and the placeholder variables of their rates
     /// (variable `layout.n_vars() + k` is the rate of free coordinate `k`).

@@ -1,7 +1,7 @@
 //! The gimbalgen model spec: the JSON format that describes a mechanism (bodies on revolute,
 //! universal and gimbal joints, free, prescribed and locked coordinates, force elements
-//! including Dahl friction with its own state, gravity, base acceleration, user-chosen
-//! generalized speeds such as body rates, the state order, outputs), the parser for its
+//! including Dahl and LuGre friction with their own states, gravity, base acceleration,
+//! user-chosen generalized speeds such as body rates, the state order, outputs), the parser for its
 //! formulas, validation with messages that name the place and say what to do, the
 //! [`Resolved`] view validation returns (what the code generator consumes), and its JSON
 //! Schema.

@@ -418,8 +418,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             pub const RHS_OPS: usize = #rhs_total;
             /// Arithmetic operations in one [`mass_matrix`] call.
             pub const MASS_MATRIX_OPS: usize = #mass_total;
-        /// Terms that are not differentiable everywhere (Coulomb or Dahl friction's `sgn(q̇)`):
-        /// the generated `jacobians` take their derivative as zero, which holds away from `q̇ = 0`.
+        /// Terms that are not differentiable everywhere (Coulomb or Dahl friction's `sgn(q̇)`,
+        /// LuGre friction's `|q̇|`): the generated `jacobians` take their derivative as zero,
+        /// which holds away from `q̇ = 0`.
         pub const NONSMOOTH: [&str; #n_nonsmooth] = [#(#nonsmooth),*];
 
             /// The numeric parameters, defaults from the spec. Formula parameters of the spec are
