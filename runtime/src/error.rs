@@ -8,12 +8,13 @@ pub enum SimError {
     /// A state, a derivative or an input stopped being a finite number.
     ///
     /// `name` is the state's name for a state (`theta`), `d/dt <state>` for a derivative
-    /// (`d/dt theta`), and `input <input>` for an input the input function wrote (`input tau`).
+    /// (`d/dt theta`), `input <input>` for an input the input function wrote (`input tau`),
+    /// and `output <output>` for an output (`output tip_height`).
     #[error("{}", non_finite_message(name, *time, *value))]
     NonFinite {
         /// Time of the offending evaluation (s).
         time: f64,
-        /// Which quantity: `theta`, `d/dt theta` or `input tau`.
+        /// Which quantity: `theta`, `d/dt theta`, `input tau` or `output tip_height`.
         name: String,
         /// The offending value (NaN or ±inf).
         value: f64,
@@ -46,7 +47,7 @@ pub enum SimError {
     /// The adaptive integrator used its whole budget of steps before reaching the end time.
     #[error(
         "the integrator took its maximum of {max_steps} steps and stopped at t = {time} s; \
-         loosen rtol/atol, shorten the run or raise the step limit (the model may be stiff)"
+         loosen rtol/atol, shorten the run or raise max_steps (the model may be stiff)"
     )]
     TooManySteps {
         /// The step budget.
@@ -170,15 +171,12 @@ pub enum StiffFailure {
 fn non_finite_message(name: &str, time: f64, value: f64) -> String {
     if let Some(input) = name.strip_prefix("input ") {
         format!("input `{input}` became {value} at t = {time} s; check the input function")
-    } else if name.starts_with("d/dt ") {
-        format!(
-            "derivative `{name}` became {value} at t = {time} s; check the spec's parameters \
-             and the step size"
-        )
+    } else if let Some(output) = name.strip_prefix("output ") {
+        format!("output `{output}` became {value} at t = {time} s; check its formula")
     } else {
+        let kind = ["state", "derivative"][usize::from(name.starts_with("d/dt "))];
         format!(
-            "state `{name}` became {value} at t = {time} s; check the spec's parameters and the \
-             step size"
+            "{kind} `{name}` became {value} at t = {time} s; check the spec's parameters and the step size"
         )
     }
 }

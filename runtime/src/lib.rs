@@ -9,8 +9,9 @@
 //!   a time.
 //! * [`simulate()`] ([`simulate`](mod@simulate)): a whole run from an initial state and an input
 //!   function `u(t, x)` (which may be a feedback law) into a [`Trajectory`] ([`trajectory`]),
-//!   sampled every step or on a uniform time grid. A state, derivative or input that stops
-//!   being finite stops the run with [`SimError::NonFinite`], naming it and the time.
+//!   sampled every step or on a uniform time grid, or sample by sample into a sink
+//!   ([`simulate_into`]). A state, derivative, input or output that stops being finite stops
+//!   the run with [`SimError::NonFinite`], naming it and the time.
 //! * Model adapters ([`adapters`]): a model's linearization as a [`LinearPlant`] (with inputs
 //!   that enter `A`, as the balloon report's vertical balloon acceleration) and a continuous
 //!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
@@ -82,5 +83,5 @@ pub use integrate::{
     zero_input,
 };
 pub use model::{Model, ModelFamily, ParamCount};
-pub use simulate::{Method, SimOptions, simulate};
+pub use simulate::{Method, SimOptions, simulate, simulate_into};
 pub use trajectory::Trajectory;

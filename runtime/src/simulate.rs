@@ -1,10 +1,11 @@
 //! [`simulate`]: runs a model from an initial state over a time span with a chosen integrator
-//! ([`Method`]) and samples the result into a [`Trajectory`].
+//! ([`Method`]) and samples the result into a [`Trajectory`]; [`simulate_into`] hands each
+//! sample to a sink instead (a file writer), so a long run needs no memory for its samples.
 
 use crate::error::{SimError, invalid_option};
 use crate::integrate::{
     AdaptiveOptions, Dopri5, Dopri5Settings, InputFn, MethodSettings, Rk4, Rosenbrock,
-    RosenbrockSettings, Stepper, check_inputs, check_start_time, check_state_length,
+    RosenbrockSettings, Stepper, check_inputs, check_outputs, check_start_time, check_state_length,
 };
 use crate::model::Model;
 use crate::sample_grid::SampleGrid;
@@ -83,6 +84,21 @@ impl Method {
         t_stop: f64,
         initial_step: Option<f64>,
     ) -> Result<Box<dyn Stepper + 'a>, SimError> {
+        self.budgeted_stepper(model, (t0, x0), input, t_stop, initial_step, None)
+    }
+
+    /// [`stepper`](Self::stepper) with a budget of `max_steps` step attempts for the adaptive
+    /// methods (their default when `None`); RK4's steps are counted by its caller.
+    pub fn budgeted_stepper<'a, M: Model + ?Sized>(
+        &self,
+        model: &'a M,
+        (t0, x0): (f64, &[f64]),
+        input: &'a InputFn<'a>,
+        t_stop: f64,
+        initial_step: Option<f64>,
+        max_steps: Option<usize>,
+    ) -> Result<Box<dyn Stepper + 'a>, SimError> {
+        let limits = (t_stop, initial_step, max_steps);
         Ok(match *self {
             Self::Rk4 { step } => {
                 let mut rk4 = Rk4::new(model, t0, x0, input, step)?;
@@ -94,7 +110,7 @@ impl Method {
                 atol,
                 max_step,
             } => {
-                let opts = adaptive_options(rtol, atol, max_step, t_stop, initial_step);
+                let opts = adaptive_options(rtol, atol, max_step, limits);
                 Box::new(Dopri5::new(model, t0, x0, input, &opts)?)
             }
             Self::Rosenbrock {
@@ -102,26 +118,26 @@ impl Method {
                 atol,
                 max_step,
             } => {
-                let opts = adaptive_options(rtol, atol, max_step, t_stop, initial_step);
+                let opts = adaptive_options(rtol, atol, max_step, limits);
                 Box::new(Rosenbrock::new(model, t0, x0, input, &opts)?)
             }
         })
     }
 }
 
-/// A method's defaults with these tolerances, largest step, end time and first step.
+/// A method's defaults with these tolerances, largest step, end time, first step and step
+/// budget (the method's default when `None`).
 fn adaptive_options<S: MethodSettings>(
     rtol: f64,
     atol: f64,
     max_step: f64,
-    t_end: f64,
-    initial_step: Option<f64>,
+    (t_end, initial_step, max_steps): (f64, Option<f64>, Option<usize>),
 ) -> AdaptiveOptions<S> {
+    let defaults = AdaptiveOptions::new(rtol, atol);
     AdaptiveOptions {
         initial_step,
-        ..AdaptiveOptions::new(rtol, atol)
-            .with_max_step(max_step)
-            .with_t_end(t_end)
+        max_steps: max_steps.unwrap_or(defaults.max_steps),
+        ..defaults.with_max_step(max_step).with_t_end(t_end)
     }
 }
 
@@ -132,7 +148,7 @@ impl Default for Method {
     }
 }
 
-/// The time span, method and sampling of a simulation.
+/// The time span, method, sampling and step budget of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimOptions {
     /// Start time (s).
@@ -146,17 +162,15 @@ pub struct SimOptions {
     /// Dopri5 and Rosenbrock sample through their dense output; RK4 shortens its step so that a whole number
     /// of steps fits each interval, and samples at the interval ends.
     pub output_interval: Option<f64>,
+    /// Most step attempts of the run ([`SimError::TooManySteps`] past them); `None`: the
+    /// adaptive method's default budget, and no limit for RK4.
+    pub max_steps: Option<usize>,
 }
 
 impl Default for SimOptions {
-    /// 0 to 10 s with the default [`Method`], sampled every step.
+    /// 0 to 10 s with the default [`Method`], sampled every step, the method's step budget.
     fn default() -> Self {
-        Self {
-            t0: 0.0,
-            t_end: 10.0,
-            method: Method::default(),
-            output_interval: None,
-        }
+        Self::new(0.0, 10.0, Method::default())
     }
 }
 
@@ -168,6 +182,7 @@ impl SimOptions {
             t_end,
             method,
             output_interval: None,
+            max_steps: None,
         }
     }
 
@@ -235,14 +250,24 @@ impl SimOptions {
                 rtol,
                 atol,
                 max_step,
-            } => adaptive_options::<Dopri5Settings>(rtol, atol, max_step, self.t_end, None)
-                .validate(),
+            } => adaptive_options::<Dopri5Settings>(
+                rtol,
+                atol,
+                max_step,
+                (self.t_end, None, self.max_steps),
+            )
+            .validate(),
             Method::Rosenbrock {
                 rtol,
                 atol,
                 max_step,
-            } => adaptive_options::<RosenbrockSettings>(rtol, atol, max_step, self.t_end, None)
-                .validate(),
+            } => adaptive_options::<RosenbrockSettings>(
+                rtol,
+                atol,
+                max_step,
+                (self.t_end, None, self.max_steps),
+            )
+            .validate(),
         }
     }
 }
@@ -251,33 +276,78 @@ impl SimOptions {
 ///
 /// `input` writes `u(t, x)` (one entry per model input); it is called at every right-hand-side
 /// evaluation, so it may be a feedback law. The first sample is `(t0, x0)`, the last is at
-/// `t_end`. Fails on invalid options, an `x0` of the wrong length, or a state, derivative or
-/// input that stops being finite ([`SimError::NonFinite`] names which, and when).
+/// `t_end`. Fails on invalid options, an `x0` of the wrong length, a used-up step budget, or a
+/// state, derivative, input or output that stops being finite ([`SimError::NonFinite`] names
+/// which, and when).
 pub fn simulate<M: Model + ?Sized>(
     model: &M,
     x0: &[f64],
     input: &InputFn<'_>,
     opts: &SimOptions,
 ) -> Result<Trajectory, SimError> {
+    let mut trajectory = Trajectory::new(model);
+    simulate_into(model, x0, input, opts, |t, x, u, y| {
+        trajectory.push(t, x, u, y);
+        Ok::<_, SimError>(())
+    })?;
+    Ok(trajectory)
+}
+
+/// [`simulate`], handing each sample `(t, x, u, y)` to `sink` as it is computed instead of
+/// keeping it; the run stops at the first error of `sink`. After a failure `sink` has had
+/// every sample before it.
+pub fn simulate_into<M, E, F>(
+    model: &M,
+    x0: &[f64],
+    input: &InputFn<'_>,
+    opts: &SimOptions,
+    mut sink: F,
+) -> Result<(), E>
+where
+    M: Model + ?Sized,
+    E: From<SimError>,
+    F: FnMut(f64, &[f64], &[f64], &[f64]) -> Result<(), E>,
+{
     opts.validate()?;
     check_state_length(model, x0)?;
-    let mut stepper = opts
-        .method
-        .stepper(model, opts.t0, x0, input, opts.t_end, None)?;
-    let mut rec = Recorder::new(model, input);
-    rec.record(opts.t0, x0)?;
+    let mut stepper = opts.method.budgeted_stepper(
+        model,
+        (opts.t0, x0),
+        input,
+        opts.t_end,
+        None,
+        opts.max_steps,
+    )?;
+    // Each sample's input and outputs, checked, go to the sink.
+    let (mut u, mut y) = (vec![0.0; model.n_inputs()], vec![0.0; model.n_outputs()]);
+    let mut record = |t: f64, x: &[f64]| -> Result<(), E> {
+        input(t, x, &mut u);
+        check_inputs(model, t, &u)?;
+        model.outputs(t, x, &u, &mut y);
+        check_outputs(model, t, &y)?;
+        sink(t, x, &u, &y)
+    };
+    record(opts.t0, x0)?;
     // RK4 lands on every sample (every step when there is no interval), with as many equal
     // steps as needed before it; the adaptive methods sample their dense output.
     let fixed_step = match opts.method {
         Method::Rk4 { step } => Some(step),
         _ => None,
     };
+    // RK4 counts its steps here; the adaptive steppers count their attempts themselves.
+    let step = |stepper: &mut Box<dyn Stepper + '_>| match opts.max_steps {
+        Some(max_steps) if stepper.stats().accepted >= max_steps => Err(SimError::TooManySteps {
+            max_steps,
+            time: stepper.t(),
+        }),
+        _ => stepper.step(),
+    };
     let Some(dt) = opts.output_interval.or(fixed_step) else {
         while !stepper.is_finished() {
-            stepper.step()?;
-            rec.record(stepper.t(), stepper.x())?;
+            step(&mut stepper)?;
+            record(stepper.t(), stepper.x())?;
         }
-        return Ok(rec.trajectory);
+        return Ok(());
     };
     let grid = SampleGrid::new(opts.t0, dt, opts.t_end);
     let mut x = vec![0.0; x0.len()];
@@ -286,42 +356,13 @@ pub fn simulate<M: Model + ?Sized>(
         if fixed_step.is_some() {
             stepper.set_stop_time(grid.time(j))?;
         }
-        stepper.step()?;
+        step(&mut stepper)?;
         while j < grid.len() && grid.time(j) <= stepper.t() {
             let t = grid.time(j);
             stepper.interpolate(t, &mut x)?;
-            rec.record(t, &x)?;
+            record(t, &x)?;
             j += 1;
         }
     }
-    Ok(rec.trajectory)
-}
-
-/// Builds the trajectory: evaluates the input and the outputs at each sample.
-struct Recorder<'a, M: Model + ?Sized> {
-    model: &'a M,
-    input: &'a InputFn<'a>,
-    u: Vec<f64>,
-    y: Vec<f64>,
-    trajectory: Trajectory,
-}
-
-impl<'a, M: Model + ?Sized> Recorder<'a, M> {
-    fn new(model: &'a M, input: &'a InputFn<'a>) -> Self {
-        Self {
-            model,
-            input,
-            u: vec![0.0; model.n_inputs()],
-            y: vec![0.0; model.n_outputs()],
-            trajectory: Trajectory::new(model),
-        }
-    }
-
-    fn record(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
-        (self.input)(t, x, &mut self.u);
-        check_inputs(self.model, t, &self.u)?;
-        self.model.outputs(t, x, &self.u, &mut self.y);
-        self.trajectory.push(t, x, &self.u, &self.y);
-        Ok(())
-    }
+    Ok(())
 }

@@ -19,4 +19,4 @@ pub use rk4::Rk4;
 pub use rosenbrock::{Rosenbrock, RosenbrockOptions, RosenbrockSettings};
 pub use stepper::{StepStats, Stepper};
 pub use system::{InputFn, zero_input};
-pub use system::{check_inputs, check_start_time, check_state_length};
+pub use system::{check_inputs, check_outputs, check_start_time, check_state_length};

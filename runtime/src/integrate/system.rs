@@ -97,6 +97,18 @@ pub fn check_inputs<M: Model + ?Sized>(model: &M, t: f64, u: &[f64]) -> Result<(
     }
 }
 
+/// Fails with [`SimError::NonFinite`] naming the first output of `y` that is not finite.
+pub fn check_outputs<M: Model + ?Sized>(model: &M, t: f64, y: &[f64]) -> Result<(), SimError> {
+    match y.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(SimError::NonFinite {
+            time: t,
+            name: format!("output {}", model.output_name(i)),
+            value: y[i],
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Fails with [`SimError::StateLength`] unless `x0` has one entry per state.
 pub fn check_state_length<M: Model + ?Sized>(model: &M, x0: &[f64]) -> Result<(), SimError> {
     let n = model.n_states();
