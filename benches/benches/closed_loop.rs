@@ -15,7 +15,7 @@ use gimbalgen_runtime::{Method, Model, zero_input};
 use gimbalgen_sim::control::{AntiWindup, SignalRef};
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_sim::reports::balloon_pointing_law::{PointingGains, PointingLaw, PointingLawConfig};
-use gimbalgen_sim::{Profile, SampledOptions, simulate_sampled};
+use gimbalgen_sim::{Budget, Profile, SampledOptions, simulate_sampled};
 
 /// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
 #[allow(clippy::approx_constant)]
@@ -69,6 +69,7 @@ fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
         t_end: 15.0,
         sample_time: 0.05,
         method: Method::dopri5(1e-11, 1e-15),
+        budget: Budget::default(),
     };
     let mut controller = law.clone();
     let x0 = vec![0.0; plant.n_states()];

@@ -55,6 +55,17 @@ pub enum SimError {
         /// Time reached.
         time: f64,
     },
+    /// The run took longer than its budget of wall-clock time.
+    #[error(
+        "the run took longer than max_wall_s = {max_wall_s} s of wall-clock time and stopped at \
+         t = {time} s; raise max_wall_s, loosen rtol/atol or shorten the run"
+    )]
+    OverTime {
+        /// The budget (s).
+        max_wall_s: f64,
+        /// Time reached (s).
+        time: f64,
+    },
     /// The adaptive step size fell below what floating point can resolve at this time.
     #[error(
         "the step size fell to {step:e} s at t = {time} s, below the resolution of the time \

@@ -104,21 +104,14 @@ impl Trajectory {
     /// Fails with [`SimError::ModelMismatch`] if `model` does not have this trajectory's
     /// numbers of states and inputs.
     pub fn energy<M: Model + ?Sized>(&self, model: &M) -> Result<Vec<f64>, SimError> {
-        if model.n_states() != self.state_names.len() || model.n_inputs() != self.input_names.len()
-        {
+        let sizes = |name: &str, states: usize, inputs: usize| {
+            format!("`{name}` ({states} states, {inputs} inputs)")
+        };
+        let (states, inputs) = (self.state_names.len(), self.input_names.len());
+        if model.n_states() != states || model.n_inputs() != inputs {
             return Err(SimError::ModelMismatch {
-                trajectory: format!(
-                    "`{}` ({} states, {} inputs)",
-                    self.model,
-                    self.state_names.len(),
-                    self.input_names.len()
-                ),
-                model: format!(
-                    "`{}` ({} states, {} inputs)",
-                    model.name(),
-                    model.n_states(),
-                    model.n_inputs()
-                ),
+                trajectory: sizes(&self.model, states, inputs),
+                model: sizes(model.name(), model.n_states(), model.n_inputs()),
             });
         }
         Ok(self

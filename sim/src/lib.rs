@@ -32,13 +32,14 @@ pub mod sweep;
 
 pub use control::{Controller, Measurement};
 pub use output::OutputError;
-pub use output::csv::{save_csv, write_csv};
+pub use output::csv::{CsvWriter, save_csv, write_csv};
+pub use output::decimate::Decimator;
 #[cfg(feature = "plot")]
 pub use output::plot::{PlotOptions, save_plot};
 pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;
-pub use sampled::{SampledOptions, SampledRun, simulate_sampled};
+pub use sampled::{Budget, SampledOptions, SampledRun, simulate_sampled};
 
 /// The Rust blocks of the workspace's README.md, run as doctests (the README's shell blocks are
 /// run by the CLI's `tests/readme.rs`).

@@ -20,9 +20,11 @@ use gimbalgen_runtime::Method;
 use gimbalgen_runtime::Model;
 use gimbalgen_runtime::Trajectory;
 use gimbalgen_runtime::integrate::{
-    Dopri5Options, InputFn, RosenbrockOptions, check_inputs, check_start_time, check_state_length,
+    Dopri5Options, InputFn, RosenbrockOptions, check_inputs, check_outputs, check_start_time,
+    check_state_length,
 };
-use gimbalgen_runtime::{SimError, invalid_option};
+use gimbalgen_runtime::{SimError, StiffFailure, invalid_option};
+use std::time::Instant;
 
 /// Most samples a sampled run may take.
 const MAX_SAMPLES: f64 = 1e8;
@@ -39,6 +41,33 @@ pub struct SampledOptions {
     pub sample_time: f64,
     /// The integrator between samples.
     pub method: Method,
+    /// The run's limits on integrator work.
+    pub budget: Budget,
+}
+
+/// Per-run limits on a sampled run's work, over all its intervals.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Budget {
+    /// Most integrator step attempts (accepted and rejected) of the run; `None`: no limit but
+    /// each interval's adaptive integrator's own.
+    pub max_steps: Option<usize>,
+    /// Most wall-clock seconds of the run, checked at every step; `None`: no limit.
+    pub max_wall_s: Option<f64>,
+}
+
+impl Budget {
+    /// Fails with [`SimError::InvalidOption`] on a budget of no steps or no positive time.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if self.max_steps == Some(0) {
+            return invalid_option("max_steps", 0.0, "must allow at least one step");
+        }
+        match self.max_wall_s {
+            Some(w) if !(w > 0.0) => {
+                invalid_option("max_wall_s", w, "must be a positive number of seconds")
+            }
+            _ => Ok(()),
+        }
+    }
 }
 
 impl SampledOptions {
@@ -66,6 +95,7 @@ impl SampledOptions {
                 "gives more than 1e8 samples; sample less often or shorten the run",
             );
         }
+        self.budget.validate()?;
         match self.method {
             Method::Rk4 { step } if !(step.is_finite() && step > 0.0) => invalid_option(
                 "step",
@@ -120,6 +150,8 @@ pub struct SampledRun {
     pub channel_limits: Vec<(usize, Option<(f64, f64)>)>,
     /// Right-hand-side evaluations of the plant.
     pub rhs_evaluations: usize,
+    /// Integrator step attempts, accepted and rejected, over all intervals.
+    pub step_attempts: usize,
 }
 
 /// Simulates `plant` from `x0` closed by `controller`, sampled every `opts.sample_time`.
@@ -128,7 +160,8 @@ pub struct SampledRun {
 /// by its held commands. `progress`, when given, is called with the time reached after every
 /// interval. The controller is [`reset`](Controller::reset) first. Fails on invalid options, an
 /// `x0` of the wrong length, a channel that is not an input of the plant, or a state,
-/// derivative, input or command that stops being finite.
+/// derivative, input, output or command that stops being finite, or a used-up
+/// [`Budget`].
 pub fn simulate_sampled<M: Model + ?Sized>(
     plant: &M,
     controller: &mut dyn Controller,
@@ -165,7 +198,7 @@ pub fn simulate_sampled<M: Model + ?Sized>(
     let mut u = vec![0.0; plant.n_inputs()];
     let mut y = vec![0.0; plant.n_outputs()];
     let mut record = vec![0.0; plant.n_outputs() + n_signals];
-    let mut stepper = IntervalStepper::new(opts.method);
+    let mut stepper = IntervalStepper::new(opts.method, opts.budget);
 
     for (k, &t) in times.iter().enumerate() {
         let is_sample = k + 1 < times.len() || last_is_sample;
@@ -184,6 +217,7 @@ pub fn simulate_sampled<M: Model + ?Sized>(
         inputs(t, &x, &mut u, &held);
         check_inputs(plant, t, &u)?;
         plant.outputs(t, &x, &u, &mut y);
+        check_outputs(plant, t, &y)?;
         record[..y.len()].copy_from_slice(&y);
         record[y.len()..].copy_from_slice(&signals);
         trajectory.push(t, &x, &u, &record);
@@ -201,23 +235,30 @@ pub fn simulate_sampled<M: Model + ?Sized>(
         sample_time: opts.sample_time,
         channel_limits: channels.into_iter().zip(limits).collect(),
         rhs_evaluations: stepper.evaluations,
+        step_attempts: stepper.attempts,
     })
 }
 
 /// Integrates one interval between samples, carrying the adaptive methods' step size across
-/// (RK4 keeps its own).
+/// (RK4 keeps its own), and charging every step to the run's budget.
 struct IntervalStepper {
     method: Method,
+    budget: Budget,
+    started: Instant,
     next_step: Option<f64>,
     evaluations: usize,
+    attempts: usize,
 }
 
 impl IntervalStepper {
-    fn new(method: Method) -> Self {
+    fn new(method: Method, budget: Budget) -> Self {
         Self {
             method,
+            budget,
+            started: Instant::now(),
             next_step: None,
             evaluations: 0,
+            attempts: 0,
         }
     }
 
@@ -231,10 +272,56 @@ impl IntervalStepper {
         input: &InputFn<'_>,
     ) -> Result<Vec<f64>, SimError> {
         let initial_step = self.next_step.map(|h| h.min(b - a));
-        let mut stepper = self.method.stepper(plant, a, x, input, b, initial_step)?;
+        let left = self
+            .budget
+            .max_steps
+            .map(|n| n.saturating_sub(self.attempts));
+        let mut stepper = self.method.budgeted_stepper(
+            plant,
+            (a, x),
+            input,
+            b,
+            initial_step,
+            left.map(|n| n.max(1)),
+        )?;
+        let over = |stepper: &dyn gimbalgen_runtime::Stepper| {
+            let time = stepper.t();
+            let stats = stepper.stats();
+            match (self.budget.max_steps, self.budget.max_wall_s) {
+                (Some(max_steps), _)
+                    if self.attempts + stats.accepted + stats.rejected >= max_steps =>
+                {
+                    Some(SimError::TooManySteps { max_steps, time })
+                }
+                (_, Some(max_wall_s)) if self.started.elapsed().as_secs_f64() > max_wall_s => {
+                    Some(SimError::OverTime { max_wall_s, time })
+                }
+                _ => None,
+            }
+        };
         while !stepper.is_finished() {
+            if let Some(e) = over(stepper.as_ref()) {
+                return Err(e);
+            }
             let proposed = stepper.next_step_size();
-            stepper.step()?;
+            if let Err(e) = stepper.step() {
+                // The interval's integrator ran out of what was left of the run's budget.
+                let budget_error = matches!(
+                    e,
+                    SimError::TooManySteps { .. }
+                        | SimError::StiffStepFailed {
+                            reason: StiffFailure::TooManySteps { .. },
+                            ..
+                        }
+                );
+                return Err(match (budget_error, self.budget.max_steps) {
+                    (true, Some(max_steps)) => SimError::TooManySteps {
+                        max_steps,
+                        time: stepper.t(),
+                    },
+                    _ => e,
+                });
+            }
             let (start, end) = stepper.last_step();
             // A last step shortened to land on `b` says little about the next interval: carry
             // the step it was shortened from.
@@ -245,7 +332,9 @@ impl IntervalStepper {
                 stepper.next_step_size()
             });
         }
-        self.evaluations += stepper.stats().rhs_evaluations;
+        let stats = stepper.stats();
+        self.evaluations += stats.rhs_evaluations;
+        self.attempts += stats.accepted + stats.rejected;
         Ok(stepper.x().to_vec())
     }
 }

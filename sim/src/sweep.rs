@@ -7,6 +7,11 @@
 //! Every run's parameters depend only on the sweep file and the run's index (grid order, or the
 //! seed and the index through [`Rng::for_run`]), so shards, thread counts and reruns give the
 //! same rows. Draws perturb the *plant*; the controller keeps the nominal design.
+//!
+//! Memory stays bounded however many runs a sweep has: a [`Plan`] finds a run's values from its
+//! index (a grid's combinations are not listed), [`run_sweep`] runs them in batches and hands
+//! the rows on in run order as each batch finishes, and [`Statistics`] accumulates the
+//! columns' count, mean, standard deviation, min and max without keeping the rows.
 
 use crate::random::Rng;
 use crate::scenario::{PlantKind, Prepared, ScenarioError};
@@ -35,6 +40,12 @@ pub struct SweepSpec {
     /// name order varying slowest).
     #[serde(default)]
     pub grid: Option<BTreeMap<String, Vec<f64>>>,
+    /// Overrides the scenario's `max_steps` (each run's budget of integrator steps).
+    #[serde(default)]
+    pub max_steps: Option<usize>,
+    /// Overrides the scenario's `max_wall_s` (each run's budget of wall-clock seconds).
+    #[serde(default)]
+    pub max_wall_s: Option<f64>,
 }
 
 /// Monte Carlo draws.
@@ -146,15 +157,77 @@ impl fmt::Display for Shard {
     }
 }
 
-/// The runs of a sweep: their parameter values.
+/// The runs of a sweep: which parameters vary, and how run `r`'s values follow from `r`
+/// ([`run`](Self::run)); the runs are not listed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     /// Names of the varied parameters.
     pub names: Vec<String>,
     /// Their indices among the model's parameters.
     pub indices: Vec<usize>,
-    /// Per run, the varied parameters' values.
-    pub runs: Vec<Vec<f64>>,
+    draws: Draws,
+    len: usize,
+}
+
+/// Where the runs' values come from.
+#[derive(Debug, Clone, PartialEq)]
+enum Draws {
+    /// Per parameter its distribution and nominal value, drawn from the run's generator.
+    MonteCarlo {
+        seed: u64,
+        dists: Vec<(Distribution, f64)>,
+    },
+    /// Per parameter its values; run `r` is `r` in mixed radix, the last parameter fastest.
+    Grid(Vec<Vec<f64>>),
+}
+
+impl Plan {
+    /// Number of runs.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether there are no runs (never, for a plan from [`SweepSpec::plan`]).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Run `r`'s values of the varied parameters (`r < len`).
+    pub fn run(&self, r: usize) -> Vec<f64> {
+        match &self.draws {
+            Draws::MonteCarlo { seed, dists } => {
+                let mut rng = Rng::for_run(*seed, r as u64);
+                dists
+                    .iter()
+                    .map(|(d, nominal)| d.draw(*nominal, &mut rng))
+                    .collect()
+            }
+            Draws::Grid(values) => {
+                let mut rest = r;
+                let mut row = vec![0.0; values.len()];
+                for (v, slot) in values.iter().zip(&mut row).rev() {
+                    *slot = v[rest % v.len()];
+                    rest /= v.len();
+                }
+                row
+            }
+        }
+    }
+
+    /// How many runs `shard` has; fails on a shard with none (one past the run count).
+    pub fn shard_len(&self, shard: Shard) -> Result<usize, ScenarioError> {
+        let first = shard.index - 1;
+        if first >= self.len {
+            return Err(ScenarioError::Invalid {
+                field: "--shard".into(),
+                reason: format!(
+                    "shard {shard} has no runs: the sweep has {} run(s), so use at most {} shards",
+                    self.len, self.len
+                ),
+            });
+        }
+        Ok((self.len - first - 1) / shard.count + 1)
+    }
 }
 
 impl SweepSpec {
@@ -172,40 +245,31 @@ impl SweepSpec {
         })
     }
 
-    /// Every run's parameter values for `prepared`'s model.
+    /// The plan of the runs for `prepared`'s model. Fails on an unknown parameter, a bad
+    /// distribution or grid, no runs, or a grid of more runs than a `usize` counts.
     pub fn plan(&self, prepared: &Prepared<'_>) -> Result<Plan, ScenarioError> {
         let nominal = prepared.nominal_params();
-        match (&self.monte_carlo, &self.grid) {
+        let mut names = Vec::new();
+        let mut indices = Vec::new();
+        let (draws, len) = match (&self.monte_carlo, &self.grid) {
             (Some(mc), None) => {
-                let mut names = Vec::new();
-                let mut indices = Vec::new();
+                let mut dists = Vec::new();
                 for (name, dist) in &mc.parameters {
                     let field = format!("monte_carlo.parameters.{name}");
-                    indices.push(prepared.param_index(name, &field)?);
+                    let i = prepared.param_index(name, &field)?;
                     dist.validate(&field)?;
                     names.push(name.clone());
+                    indices.push(i);
+                    dists.push((*dist, nominal[i]));
                 }
-                let dists: Vec<&Distribution> = mc.parameters.values().collect();
-                let runs = (0..mc.runs)
-                    .map(|r| {
-                        let mut rng = Rng::for_run(mc.seed, r as u64);
-                        dists
-                            .iter()
-                            .zip(&indices)
-                            .map(|(d, &i)| d.draw(nominal[i], &mut rng))
-                            .collect()
-                    })
-                    .collect();
-                Ok(Plan {
-                    names,
-                    indices,
-                    runs,
-                })
+                let draws = Draws::MonteCarlo {
+                    seed: mc.seed,
+                    dists,
+                };
+                (draws, mc.runs)
             }
             (None, Some(grid)) => {
-                let mut names = Vec::new();
-                let mut indices = Vec::new();
-                let mut runs: Vec<Vec<f64>> = vec![Vec::new()];
+                let mut len: usize = 1;
                 for (name, values) in grid {
                     let field = format!("grid.{name}");
                     indices.push(prepared.param_index(name, &field)?);
@@ -216,28 +280,41 @@ impl SweepSpec {
                         });
                     }
                     names.push(name.clone());
-                    runs = runs
-                        .iter()
-                        .flat_map(|prefix| {
-                            values.iter().map(move |v| {
-                                let mut row = prefix.clone();
-                                row.push(*v);
-                                row
-                            })
-                        })
-                        .collect();
+                    len = len.checked_mul(values.len()).ok_or_else(|| {
+                        let sizes: Vec<String> =
+                            grid.values().map(|v| v.len().to_string()).collect();
+                        ScenarioError::Invalid {
+                            field: "grid".into(),
+                            reason: format!(
+                                "{} combinations are more runs than can be counted ({}); \
+                                 split the grid into several sweeps",
+                                sizes.join(" × "),
+                                usize::MAX
+                            ),
+                        }
+                    })?;
                 }
-                Ok(Plan {
-                    names,
-                    indices,
-                    runs,
-                })
+                (Draws::Grid(grid.values().cloned().collect()), len)
             }
-            _ => Err(ScenarioError::Invalid {
-                field: "monte_carlo / grid".into(),
-                reason: "a sweep needs exactly one of `monte_carlo` and `grid`".into(),
-            }),
+            _ => {
+                return Err(ScenarioError::Invalid {
+                    field: "monte_carlo / grid".into(),
+                    reason: "a sweep needs exactly one of `monte_carlo` and `grid`".into(),
+                });
+            }
+        };
+        if len == 0 {
+            return Err(ScenarioError::Invalid {
+                field: "monte_carlo.runs".into(),
+                reason: "a sweep needs at least one run".into(),
+            });
         }
+        Ok(Plan {
+            names,
+            indices,
+            draws,
+            len,
+        })
     }
 }
 
@@ -277,99 +354,126 @@ pub fn thread_count() -> usize {
     1
 }
 
-/// Runs the runs of `plan` in `shard` (in parallel with the feature `parallel`); `done` is
-/// called after each run.
-pub fn run_sweep(
+/// Runs per batch and thread: a batch runs in parallel, then its rows are handed on in run
+/// order, so at most this many rows per thread wait for a slower one.
+const BATCH_PER_THREAD: usize = 32;
+
+/// Runs the runs of `plan` in `shard` (in parallel with the feature `parallel`), handing each
+/// run's row to `row` in run order as its batch finishes; `done` is called after each run.
+/// Stops at the first error of `row`. Fails on a shard without runs.
+pub fn run_sweep<E: From<ScenarioError>>(
     prepared: &Prepared<'_>,
     plan: &Plan,
     shard: Shard,
     done: &(dyn Fn() + Sync),
-) -> SweepTable {
-    let metrics = prepared.metric_names();
-    let selected: Vec<usize> = (0..plan.runs.len())
-        .filter(|&r| shard.contains(r))
-        .collect();
-    #[cfg(feature = "parallel")]
-    let runs = selected.par_iter();
-    #[cfg(not(feature = "parallel"))]
-    let runs = selected.iter();
-    let rows = runs
-        .map(|&r| {
-            let mut params = prepared.nominal_params().to_vec();
-            for (&i, &v) in plan.indices.iter().zip(&plan.runs[r]) {
-                params[i] = v;
-            }
-            let result = prepared.run(Some(&params), None);
-            done();
-            let (values, error) = match result {
-                Ok(run) => (
-                    run.summary.metrics().into_iter().map(|(_, v)| v).collect(),
-                    None,
-                ),
-                Err(e) => (vec![f64::NAN; metrics.len()], Some(e.to_string())),
-            };
-            SweepRow {
-                run: r,
-                params: plan.runs[r].clone(),
-                metrics: values,
-                error,
-            }
-        })
-        .collect();
-    SweepTable {
-        params: plan.names.clone(),
-        metrics,
-        rows,
+    row: &mut dyn FnMut(SweepRow) -> Result<(), E>,
+) -> Result<(), E> {
+    let total = plan.shard_len(shard)?;
+    let batch = BATCH_PER_THREAD * thread_count();
+    let mut start = 0;
+    while start < total {
+        let end = total.min(start + batch);
+        let runs = (start..end).map(|k| shard.index - 1 + k * shard.count);
+        #[cfg(feature = "parallel")]
+        let rows: Vec<SweepRow> = runs
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|r| run_one(prepared, plan, r, done))
+            .collect();
+        #[cfg(not(feature = "parallel"))]
+        let rows: Vec<SweepRow> = runs.map(|r| run_one(prepared, plan, r, done)).collect();
+        for r in rows {
+            row(r)?;
+        }
+        start = end;
     }
+    Ok(())
+}
+
+/// [`run_sweep`] into a table in memory (for sweeps of a size that fits).
+pub fn collect_sweep(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    shard: Shard,
+    done: &(dyn Fn() + Sync),
+) -> Result<SweepTable, ScenarioError> {
+    let mut rows = Vec::new();
+    run_sweep(prepared, plan, shard, done, &mut |r| {
+        rows.push(r);
+        Ok::<_, ScenarioError>(())
+    })?;
+    Ok(SweepTable {
+        params: plan.names.clone(),
+        metrics: prepared.metric_names(),
+        rows,
+    })
+}
+
+/// Run `r` of `plan`: its row, with the error if it failed.
+fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sync)) -> SweepRow {
+    let varied = plan.run(r);
+    let mut params = prepared.nominal_params().to_vec();
+    for (&i, &v) in plan.indices.iter().zip(&varied) {
+        params[i] = v;
+    }
+    let result = prepared.run(Some(&params), None);
+    done();
+    let (metrics, error) = match result {
+        Ok(run) => (
+            run.summary.metrics().into_iter().map(|(_, v)| v).collect(),
+            None,
+        ),
+        Err(e) => (
+            vec![f64::NAN; prepared.metric_names().len()],
+            Some(e.to_string()),
+        ),
+    };
+    SweepRow {
+        run: r,
+        params: varied,
+        metrics,
+        error,
+    }
+}
+
+/// Writes the header of a sweep's CSV: `run`, the parameters, the metrics, `error`.
+pub fn write_header<W: Write>(w: &mut W, params: &[String], metrics: &[String]) -> io::Result<()> {
+    let header: Vec<&str> = std::iter::once("run")
+        .chain(params.iter().map(String::as_str))
+        .chain(metrics.iter().map(String::as_str))
+        .chain(std::iter::once("error"))
+        .collect();
+    writeln!(w, "{}", header.join(","))
+}
+
+/// Writes one row of a sweep's CSV.
+pub fn write_row<W: Write>(w: &mut W, row: &SweepRow) -> io::Result<()> {
+    write!(w, "{}", row.run)?;
+    for v in row.params.iter().chain(&row.metrics) {
+        write!(w, ",{v}")?;
+    }
+    let error = row.error.as_deref().unwrap_or("");
+    let error = error.replace('"', "\"\"").replace(['\n', '\r'], " ");
+    writeln!(w, ",\"{error}\"")
 }
 
 impl SweepTable {
     /// Writes the table as CSV: `run`, the parameters, the metrics, `error`.
     pub fn write_csv<W: Write>(&self, mut w: W) -> io::Result<()> {
-        let header: Vec<&str> = std::iter::once("run")
-            .chain(self.params.iter().map(String::as_str))
-            .chain(self.metrics.iter().map(String::as_str))
-            .chain(std::iter::once("error"))
-            .collect();
-        writeln!(w, "{}", header.join(","))?;
+        write_header(&mut w, &self.params, &self.metrics)?;
         for row in &self.rows {
-            write!(w, "{}", row.run)?;
-            for v in row.params.iter().chain(&row.metrics) {
-                write!(w, ",{v}")?;
-            }
-            let error = row.error.as_deref().unwrap_or("");
-            let error = error.replace('"', "\"\"").replace(['\n', '\r'], " ");
-            writeln!(w, ",\"{error}\"")?;
+            write_row(&mut w, row)?;
         }
         w.flush()
     }
 
     /// Per parameter and metric: count of finite values, mean, standard deviation, min, max.
     pub fn statistics(&self) -> Vec<ColumnStats> {
-        let ok: Vec<&SweepRow> = self.rows.iter().filter(|r| r.error.is_none()).collect();
-        let column = |name: &str, values: Vec<f64>| {
-            let finite: Vec<f64> = values.into_iter().filter(|v| v.is_finite()).collect();
-            let n = finite.len();
-            let mean = finite.iter().sum::<f64>() / n.max(1) as f64;
-            let var =
-                finite.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
-            ColumnStats {
-                name: name.to_string(),
-                count: n,
-                mean: if n > 0 { mean } else { f64::NAN },
-                std_dev: if n > 1 { var.sqrt() } else { f64::NAN },
-                min: finite.iter().copied().fold(f64::INFINITY, f64::min),
-                max: finite.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            }
-        };
-        let mut out = Vec::new();
-        for (j, name) in self.params.iter().enumerate() {
-            out.push(column(name, ok.iter().map(|r| r.params[j]).collect()));
+        let mut stats = Statistics::new(&self.params, &self.metrics);
+        for row in &self.rows {
+            stats.add(row);
         }
-        for (j, name) in self.metrics.iter().enumerate() {
-            out.push(column(name, ok.iter().map(|r| r.metrics[j]).collect()));
-        }
-        out
+        stats.columns()
     }
 
     /// Number of runs that failed.
@@ -378,7 +482,88 @@ impl SweepTable {
     }
 }
 
-/// Statistics of one column of a sweep.
+/// The statistics of a sweep's columns over its successful runs, accumulated row by row:
+/// per column the count of finite values, their sum (the mean is sum / count, as a two-pass
+/// mean would add them) and Welford's running mean and sum of squared deviations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Statistics {
+    names: Vec<String>,
+    columns: Vec<Accumulator>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Accumulator {
+    count: usize,
+    sum: f64,
+    mean: f64,
+    m2: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Statistics {
+    /// No rows yet, for these parameter and metric columns.
+    pub fn new(params: &[String], metrics: &[String]) -> Self {
+        let empty = Accumulator {
+            count: 0,
+            sum: 0.0,
+            mean: 0.0,
+            m2: 0.0,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+        };
+        let names: Vec<String> = params.iter().chain(metrics).cloned().collect();
+        Self {
+            columns: vec![empty; names.len()],
+            names,
+        }
+    }
+
+    /// Adds `row` if its run succeeded (its finite values; a failed run's are left out).
+    pub fn add(&mut self, row: &SweepRow) {
+        if row.error.is_some() {
+            return;
+        }
+        for (a, &v) in self
+            .columns
+            .iter_mut()
+            .zip(row.params.iter().chain(&row.metrics))
+        {
+            if !v.is_finite() {
+                continue;
+            }
+            a.count += 1;
+            a.sum += v;
+            let delta = v - a.mean;
+            a.mean += delta / a.count as f64;
+            a.m2 += delta * (v - a.mean);
+            a.min = a.min.min(v);
+            a.max = a.max.max(v);
+        }
+    }
+
+    /// Each column's statistics; a value a column has too few finite values for is `None`.
+    pub fn columns(&self) -> Vec<ColumnStats> {
+        self.names
+            .iter()
+            .zip(&self.columns)
+            .map(|(name, a)| {
+                let some = |v: f64| (a.count > 0).then_some(v);
+                ColumnStats {
+                    name: name.clone(),
+                    count: a.count,
+                    mean: some(a.sum / a.count as f64),
+                    std_dev: (a.count > 1).then(|| (a.m2 / (a.count - 1) as f64).sqrt()),
+                    min: some(a.min),
+                    max: some(a.max),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Statistics of one column of a sweep; `None` where the column has no finite values (for
+/// the standard deviation: fewer than two).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColumnStats {
     /// The column.
@@ -386,23 +571,30 @@ pub struct ColumnStats {
     /// Finite values.
     pub count: usize,
     /// Mean.
-    pub mean: f64,
+    pub mean: Option<f64>,
     /// Sample standard deviation.
-    pub std_dev: f64,
+    pub std_dev: Option<f64>,
     /// Smallest.
-    pub min: f64,
+    pub min: Option<f64>,
     /// Largest.
-    pub max: f64,
+    pub max: Option<f64>,
 }
 
-/// Writes `stats` as CSV: `column,count,mean,std_dev,min,max`.
+/// Writes `stats` as CSV: `column,count,mean,std_dev,min,max`; a value a column does not have
+/// is an empty field.
 pub fn write_statistics_csv<W: Write>(stats: &[ColumnStats], mut w: W) -> io::Result<()> {
     writeln!(w, "column,count,mean,std_dev,min,max")?;
+    let field = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     for s in stats {
         writeln!(
             w,
             "{},{},{},{},{},{}",
-            s.name, s.count, s.mean, s.std_dev, s.min, s.max
+            s.name,
+            s.count,
+            field(s.mean),
+            field(s.std_dev),
+            field(s.min),
+            field(s.max)
         )?;
     }
     w.flush()

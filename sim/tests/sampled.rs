@@ -8,7 +8,7 @@ use gimbalgen_runtime::{Method, Model, SimError};
 use gimbalgen_sim::control::{OpenLoop, Pid, PidLoop, PidLoops, SignalRef};
 use gimbalgen_sim::profile::{Interval, Profile};
 use gimbalgen_sim::summary::{SignalRequest, summarize};
-use gimbalgen_sim::{SampledOptions, simulate_sampled};
+use gimbalgen_sim::{Budget, SampledOptions, simulate_sampled};
 
 /// `ẋ = −a x + u + d`: inputs `[u, d]`, output `x`.
 struct FirstOrder {
@@ -66,6 +66,7 @@ fn options(t_end: f64, sample_time: f64, method: Method) -> SampledOptions {
         t_end,
         sample_time,
         method,
+        budget: Budget::default(),
     }
 }
 

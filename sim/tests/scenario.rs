@@ -7,7 +7,7 @@ use gimbalgen_runtime::Model;
 use gimbalgen_runtime::{LinearPlant, LinearPlantError};
 use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario};
-use gimbalgen_sim::sweep::{Shard, SweepSpec, merge, run_sweep};
+use gimbalgen_sim::sweep::{Shard, SweepSpec, collect_sweep, merge};
 use std::path::Path;
 
 /// `J θ̈ = T − k θ + d`: states `[theta, omega]`, inputs `[T, d]`, output `angle`, parameters
@@ -210,8 +210,8 @@ fn monte_carlo_draws_are_within_their_bounds_and_shards_merge_to_the_whole_sweep
     let spec: SweepSpec = serde_json::from_str(SWEEP).unwrap();
     let plan = spec.plan(&prepared).unwrap();
     assert_eq!(plan.names, ["J", "k"]);
-    assert_eq!(plan.runs.len(), 12);
-    for run in &plan.runs {
+    assert_eq!(plan.len(), 12);
+    for run in (0..12).map(|r| plan.run(r)) {
         assert!(
             (1.8..=2.2).contains(&run[0]) && (1.0..2.0).contains(&run[1]),
             "{run:?}"
@@ -222,13 +222,13 @@ fn monte_carlo_draws_are_within_their_bounds_and_shards_merge_to_the_whole_sweep
         plan,
         "the plan depends on the file only"
     );
-    let whole = run_sweep(&prepared, &plan, Shard::ALL, &|| {});
+    let whole = collect_sweep(&prepared, &plan, Shard::ALL, &|| {}).unwrap();
     let dir = std::env::temp_dir().join(format!("gimbalgen-sweep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut files = Vec::new();
     for index in 1..=3 {
         let shard = Shard { index, count: 3 };
-        let table = run_sweep(&prepared, &plan, shard, &|| {});
+        let table = collect_sweep(&prepared, &plan, shard, &|| {}).unwrap();
         assert_eq!(table.rows.len(), 4);
         let path = dir.join(format!("shard{index}.csv"));
         table
@@ -271,7 +271,9 @@ fn a_grid_runs_every_combination_in_name_order() {
         .iter()
         .flat_map(|&j| [1.0, 2.0, 3.0].map(move |k| vec![j, k]))
         .collect();
-    assert_eq!(plan.runs, expected);
+    assert_eq!(plan.len(), 6);
+    let runs: Vec<Vec<f64>> = (0..6).map(|r| plan.run(r)).collect();
+    assert_eq!(runs, expected);
     let bad: SweepSpec = serde_json::from_str(r#"{ "scenario": "x.json" }"#).unwrap();
     assert!(bad.plan(&prepared).is_err());
 }

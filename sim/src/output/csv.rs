@@ -1,48 +1,112 @@
 //! A trajectory as CSV: a header `t,<states>,<inputs>,<outputs>`, then one row per sample with
 //! every number in Rust's shortest round-trip form, so reading a file back gives the exact
-//! values.
+//! values. [`write_csv`] writes a whole trajectory, [`CsvWriter`] one sample at a time as a
+//! run produces them.
 
 use super::{OutputError, create_parent};
 use gimbalgen_runtime::Trajectory;
+use std::fs::File;
 use std::io::{self, BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Writes `traj` as CSV to `w`.
 ///
 /// Names containing a comma, a quote or a line break are quoted (RFC 4180). Non-finite numbers
 /// are written as `NaN`, `inf` and `-inf`.
 pub fn write_csv<W: Write>(traj: &Trajectory, mut w: W) -> io::Result<()> {
-    let names: Vec<&str> = traj.signal_names().collect();
-    for (i, name) in names.iter().enumerate() {
+    write_header(&mut w, traj.signal_names())?;
+    for (j, t) in traj.t.iter().enumerate() {
+        let rows = [&traj.x, &traj.u, &traj.y];
+        let values = rows.iter().filter_map(|r| r.get(j)).flatten();
+        write_row(&mut w, *t, values)?;
+    }
+    w.flush()
+}
+
+fn write_header<'a, W: Write>(w: &mut W, names: impl Iterator<Item = &'a str>) -> io::Result<()> {
+    for (i, name) in names.enumerate() {
         if i > 0 {
             w.write_all(b",")?;
         }
-        write_field(&mut w, name)?;
+        write_field(w, name)?;
     }
-    w.write_all(b"\n")?;
-    for (j, t) in traj.t.iter().enumerate() {
-        write!(w, "{t}")?;
-        let rows = [&traj.x, &traj.u, &traj.y];
-        for row in rows.iter().filter_map(|r| r.get(j)) {
-            for v in row {
-                write!(w, ",{v}")?;
-            }
-        }
-        w.write_all(b"\n")?;
+    w.write_all(b"\n")
+}
+
+fn write_row<'a, W: Write>(
+    w: &mut W,
+    t: f64,
+    values: impl Iterator<Item = &'a f64>,
+) -> io::Result<()> {
+    write!(w, "{t}")?;
+    for v in values {
+        write!(w, ",{v}")?;
     }
-    w.flush()
+    w.write_all(b"\n")
+}
+
+/// A trajectory's CSV file written sample by sample, in the format of [`write_csv`]: the file
+/// is created (with its folder) and the header written when it is made, so a path that
+/// cannot be written is reported before a run starts.
+pub struct CsvWriter {
+    path: PathBuf,
+    w: BufWriter<File>,
+    rows: u64,
+}
+
+impl CsvWriter {
+    /// Creates `path` with the header of the signals `names` (`t`, states, inputs, outputs).
+    pub fn create<'a>(
+        path: impl AsRef<Path>,
+        names: impl Iterator<Item = &'a str>,
+    ) -> Result<Self, OutputError> {
+        let path = path.as_ref().to_path_buf();
+        create_parent(&path)?;
+        let file = File::create(&path).map_err(|source| io_error(&path, source))?;
+        let mut w = BufWriter::new(file);
+        write_header(&mut w, names).map_err(|source| io_error(&path, source))?;
+        Ok(Self { path, w, rows: 0 })
+    }
+
+    /// Appends the sample `(t, x, u, y)`.
+    pub fn push(&mut self, t: f64, x: &[f64], u: &[f64], y: &[f64]) -> Result<(), OutputError> {
+        let values = x.iter().chain(u).chain(y);
+        write_row(&mut self.w, t, values).map_err(|source| io_error(&self.path, source))?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> u64 {
+        self.rows
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Writes out what is buffered; the file stays open for more rows.
+    pub fn flush(&mut self) -> Result<(), OutputError> {
+        self.w
+            .flush()
+            .map_err(|source| io_error(&self.path, source))
+    }
+}
+
+fn io_error(path: &Path, source: io::Error) -> OutputError {
+    OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 /// Writes `traj` as CSV to the file `path`, creating its folder if needed.
 pub fn save_csv(traj: &Trajectory, path: impl AsRef<Path>) -> Result<(), OutputError> {
     let path = path.as_ref();
     create_parent(path)?;
-    let io_error = |source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file = std::fs::File::create(path).map_err(io_error)?;
-    write_csv(traj, BufWriter::new(file)).map_err(io_error)
+    let file = File::create(path).map_err(|source| io_error(path, source))?;
+    write_csv(traj, BufWriter::new(file)).map_err(|source| io_error(path, source))
 }
 
 fn write_field<W: Write>(w: &mut W, name: &str) -> io::Result<()> {

@@ -1,7 +1,9 @@
-//! Writing trajectories out: CSV files ([`csv`]) and, with the default feature `plot`, PNG/SVG
-//! plots (`plot`), and why that can fail ([`OutputError`]).
+//! Writing trajectories out: CSV files ([`csv`]), a bounded copy of a long run for its plot
+//! ([`decimate`]) and, with the default feature `plot`, PNG/SVG plots (`plot`), and why that
+//! can fail ([`OutputError`]).
 
 pub mod csv;
+pub mod decimate;
 #[cfg(feature = "plot")]
 pub mod plot;
 

@@ -105,6 +105,12 @@ where
         message,
     })?;
     create_parent(path)?;
+    // The drawing library reports a file it cannot write in its own debug text: try the
+    // file first, so that the error is the system's, with the path.
+    std::fs::File::create(path).map_err(|source| OutputError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let title = opts.title.clone().unwrap_or_else(|| traj.model.clone());
     let height = opts
         .panel_height

@@ -4,7 +4,7 @@ use crate::control::ControlError;
 use crate::output::OutputError;
 use crate::profile::ProfileError;
 use crate::summary::SummaryError;
-use gimbalgen_runtime::{LinearPlantError, SimError};
+use gimbalgen_runtime::{LinearPlantError, SimError, StiffFailure};
 use std::path::PathBuf;
 
 /// Why a scenario could not be read, prepared or run.
@@ -49,7 +49,7 @@ pub enum ScenarioError {
     #[error("plant: {0}")]
     Plant(#[from] LinearPlantError),
     /// The simulation failed.
-    #[error("simulation failed: {0}")]
+    #[error("simulation failed: {0}{hint}", hint = budget_hint(.0))]
     Sim(#[from] SimError),
     /// The summary could not be made.
     #[error("{0}")]
@@ -57,6 +57,19 @@ pub enum ScenarioError {
     /// Writing a file failed.
     #[error("{0}")]
     Output(#[from] OutputError),
+}
+
+/// Where a used-up budget is raised.
+fn budget_hint(e: &SimError) -> &'static str {
+    match e {
+        SimError::TooManySteps { .. }
+        | SimError::StiffStepFailed {
+            reason: StiffFailure::TooManySteps { .. },
+            ..
+        } => " (max_steps in the scenario or sweep file, or --max-steps)",
+        SimError::OverTime { .. } => " (max_wall_s in the scenario or sweep file, or --max-wall-s)",
+        _ => "",
+    }
 }
 
 pub(super) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {

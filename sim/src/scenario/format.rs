@@ -37,6 +37,13 @@ pub struct Scenario {
     /// The integrator between samples.
     #[serde(default)]
     pub integrator: IntegratorSpec,
+    /// Most integrator step attempts of a run; by default 10,000 plus 100 per sample (plus
+    /// the steps the integrator's `step` or `max_step` forces per sample).
+    #[serde(default)]
+    pub max_steps: Option<usize>,
+    /// Most wall-clock seconds of a run; no limit by default.
+    #[serde(default)]
+    pub max_wall_s: Option<f64>,
     /// Initial state values that replace the model's initial state.
     #[serde(default)]
     pub initial_state: BTreeMap<String, f64>,

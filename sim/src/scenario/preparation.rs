@@ -9,9 +9,9 @@ use super::format::{PlantKind, Scenario};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
-use crate::sampled::{SampledOptions, SampledRun, simulate_sampled};
+use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled};
 use crate::summary::{RunSummary, SignalRequest, summarize};
-use gimbalgen_runtime::Model;
+use gimbalgen_runtime::{Method, Model};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -109,6 +109,20 @@ impl ModelNames {
             ),
         ))
     }
+}
+
+/// Step attempts a run may take when the scenario does not say: 10,000, and per sample 100
+/// plus the steps its integrator's `step` (RK4) or `max_step` forces — several times what
+/// a run that goes well needs, so that a run that fails (a diverging draw of a sweep, a
+/// stiff plant on Dormand–Prince) stops in seconds rather than after a million steps.
+fn default_max_steps(options: &SampledOptions) -> usize {
+    let samples = ((options.t_end - options.t0) / options.sample_time).ceil();
+    let longest = match options.method {
+        Method::Rk4 { step } => step,
+        Method::Dopri5 { max_step, .. } | Method::Rosenbrock { max_step, .. } => max_step,
+    };
+    let forced = (options.sample_time / longest).ceil();
+    (10_000.0 + samples * (100.0 + forced)).min(usize::MAX as f64) as usize
 }
 
 /// One run of a prepared scenario.
@@ -215,15 +229,25 @@ impl<'f> Prepared<'f> {
                 "must be a fraction between 0 and 1, e.g. 0.02",
             ));
         }
-        let options = SampledOptions {
+        let mut options = SampledOptions {
             t0: scenario.t0,
             t_end: scenario.t0 + scenario.duration,
             sample_time: scenario.sample_time,
             method: scenario.integrator.method(),
+            budget: Budget {
+                max_steps: scenario.max_steps,
+                max_wall_s: scenario.max_wall_s,
+            },
         };
-        options
-            .validate()
-            .map_err(|e| invalid("duration / sample_time / integrator", e.to_string()))?;
+        options.validate().map_err(|e| {
+            invalid(
+                "duration / sample_time / integrator / max_steps / max_wall_s",
+                e.to_string(),
+            )
+        })?;
+        if scenario.max_steps.is_none() {
+            options.budget.max_steps = Some(default_max_steps(&options));
+        }
         Ok(Self {
             scenario: scenario.clone(),
             factory,
