@@ -15,6 +15,9 @@ pub enum CliError {
     /// The simulation could not start or stopped.
     #[error("simulation failed: {0}")]
     Sim(#[from] gimbalgen_runtime::SimError),
+    /// A scenario or sweep could not be read, prepared or run.
+    #[error("{0}")]
+    Scenario(#[from] gimbalgen_sim::scenario::ScenarioError),
     /// Writing a CSV file or a plot failed.
     #[error("{0}")]
     Output(#[from] gimbalgen_sim::OutputError),

@@ -40,6 +40,22 @@ pub struct RunArgs {
     /// Write no plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// The run's budgets, over the scenario's.
+    #[command(flatten)]
+    pub budgets: Budgets,
+}
+
+/// Per-run budgets on the command line of `run` and `sweep`.
+#[derive(Debug, Args)]
+pub struct Budgets {
+    /// Stop a run after this many integrator step attempts [default: the scenario's
+    /// `max_steps`, else 10000 plus 100 per sample].
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<usize>,
+    /// Stop a run after this many seconds of wall-clock time [default: the scenario's
+    /// `max_wall_s`, else no limit].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub max_wall_s: Option<f64>,
 }
 
 /// The plant kinds on the command line.
@@ -90,6 +106,8 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if let Some(t) = args.sample_time {
         scenario.sample_time = t;
     }
+    scenario.max_steps = args.budgets.max_steps.or(scenario.max_steps);
+    scenario.max_wall_s = args.budgets.max_wall_s.or(scenario.max_wall_s);
     let base = base_dir(&args.scenario);
     let kind = args.plant.map(PlantKind::from);
     let prepared =

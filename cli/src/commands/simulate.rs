@@ -1,7 +1,9 @@
 //! `gimbalgen simulate`: runs a spec through the tape evaluator (no rebuild needed), or with
 //! `--model NAME` the model compiled into `gimbalgen-models`, from a chosen initial state with
-//! constant inputs; writes the trajectory as CSV and a plot, and prints a summary (final state,
-//! energy change when the inputs are zero, samples and right-hand-side evaluations).
+//! constant inputs; writes the trajectory as CSV sample by sample as it is computed (so a run
+//! of any length needs no memory for it, and a failed run leaves what it computed) and a plot
+//! of a bounded copy (each signal's extremes per pixel column), and prints a summary (final
+//! state, energy change when the inputs are zero, samples and right-hand-side evaluations).
 
 use super::evaluator;
 use crate::assign::PointArgs;
@@ -9,8 +11,8 @@ use crate::compiled;
 use crate::error::CliError;
 use crate::spec_model::SpecModel;
 use clap::{Args, ValueEnum};
-use gimbalgen_runtime::{Method, Model, SimOptions, Trajectory};
-use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
+use gimbalgen_runtime::{Method, Model, SimError, SimOptions, StiffFailure};
+use gimbalgen_sim::{CsvWriter, Decimator, PlotOptions, save_plot};
 use std::cell::Cell;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -57,6 +59,13 @@ pub struct SimulateArgs {
         allow_negative_numbers = true
     )]
     pub output_interval: f64,
+    /// Stop the run after this many integrator step attempts [default: dopri5 1000000,
+    /// rosenbrock 100000, rk4 no limit].
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<usize>,
+    /// Stop the run after this many seconds of wall-clock time [default: no limit].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub max_wall_s: Option<f64>,
     /// The point: states, inputs and parameters by name.
     #[command(flatten)]
     pub point: PointArgs,
@@ -132,18 +141,59 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_plot_format(&plot)?;
     let panels = panels(args, &runnable)?;
 
-    let opts =
-        SimOptions::new(0.0, args.duration, method).with_output_interval(args.output_interval);
+    let opts = SimOptions {
+        max_steps: args.max_steps,
+        ..SimOptions::new(0.0, args.duration, method).with_output_interval(args.output_interval)
+    };
+    opts.validate()?;
+    if let Some(w) = args.max_wall_s.filter(|w| !(*w > 0.0)) {
+        return Err(CliError::usage(format!(
+            "--max-wall-s {w}: give a positive number of seconds"
+        )));
+    }
     let counted = Counted {
         inner: model,
         calls: Cell::new(0),
     };
     let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
+    // The CSV is created before the run, so an unwritable path is reported at once.
+    let signals: Vec<String> = gimbalgen_runtime::Trajectory::new(model)
+        .signal_names()
+        .map(String::from)
+        .collect();
+    let mut writer = CsvWriter::create(&csv, signals.iter().map(String::as_str))?;
+    let mut plotted = Decimator::new(model, 0.0, args.duration, PLOT_COLUMNS);
+    // The last sample's time and state, and the energy at the first.
+    let mut last: Option<(f64, Vec<f64>, f64)> = None;
     let started = Instant::now();
-    let traj = gimbalgen_runtime::simulate(&counted, &x0, &input, &opts)?;
+    let result = gimbalgen_runtime::simulate_into(&counted, &x0, &input, &opts, |t, x, u, y| {
+        if let Some(max_wall_s) = args.max_wall_s
+            && started.elapsed().as_secs_f64() > max_wall_s
+        {
+            return Err(Failure::Sim(SimError::OverTime {
+                max_wall_s,
+                time: t,
+            }));
+        }
+        writer.push(t, x, u, y).map_err(Failure::Output)?;
+        plotted.push(t, x, u, y);
+        match &mut last {
+            Some(l) => {
+                l.0 = t;
+                l.1.copy_from_slice(x);
+            }
+            None => last = Some((t, x.to_vec(), model.energy(t, x, u))),
+        }
+        Ok(())
+    });
     let elapsed = started.elapsed().as_secs_f64();
-
-    save_csv(&traj, &csv)?;
+    writer.flush()?;
+    match result {
+        Ok(()) => {}
+        Err(Failure::Output(e)) => return Err(e.into()),
+        Err(Failure::Sim(e)) => return Err(failed(e, &writer, last.as_ref().map(|l| l.0))),
+    }
+    let traj = plotted.finish();
     save_plot(&traj, &panels, &plot, &PlotOptions::default())?;
 
     writeln!(
@@ -152,14 +202,54 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         runnable.kind,
         args.duration,
         describe(method),
-        traj.len(),
+        writer.rows(),
         counted.calls.get(),
         elapsed * 1e3,
     )?;
-    summary(&traj, model, &u, out)?;
+    if let Some((t_end, x_end, e0)) = &last {
+        summary(model, (*t_end, x_end), *e0, &u, out)?;
+    }
     writeln!(out, "wrote {}", csv.display())?;
     writeln!(out, "wrote {}", plot.display())?;
     Ok(())
+}
+
+/// Time columns of the plot's copy of the run: two per pixel of its default width.
+const PLOT_COLUMNS: usize = 2000;
+
+/// Why the run stopped: the simulation, or writing its CSV.
+enum Failure {
+    Sim(SimError),
+    Output(gimbalgen_sim::OutputError),
+}
+
+impl From<SimError> for Failure {
+    fn from(e: SimError) -> Self {
+        Failure::Sim(e)
+    }
+}
+
+/// The error of a failed run: what stopped it, the option that raises a used-up budget, and
+/// what of the run the CSV holds.
+fn failed(e: SimError, writer: &CsvWriter, last: Option<f64>) -> CliError {
+    let option = match &e {
+        SimError::TooManySteps { .. }
+        | SimError::StiffStepFailed {
+            reason: StiffFailure::TooManySteps { .. },
+            ..
+        } => "; --max-steps N raises the budget",
+        SimError::OverTime { .. } => "; --max-wall-s S raises the budget",
+        _ => "",
+    };
+    let kept = match last {
+        Some(t) => format!(
+            "the {} samples up to t = {t} s are in {}",
+            writer.rows(),
+            writer.path().display()
+        ),
+        None => format!("{} holds no samples", writer.path().display()),
+    };
+    CliError::usage(format!("simulation failed: {e}{option}; {kept}"))
 }
 
 /// The integration method from `--method`, `--step`, `--rtol`, `--atol`.
@@ -313,37 +403,35 @@ fn by_unit<'a>(names: &[String], units: impl Iterator<Item = &'a str>) -> Vec<Ve
     groups.into_iter().map(|(_, group)| group).collect()
 }
 
-/// Prints the final state and, when every input is zero, the change of the total energy.
+/// Prints the final state and, when every input is zero, the change of the total energy from
+/// `e0` at t = 0.
 fn summary(
-    traj: &Trajectory,
     model: &dyn Model,
+    (t_end, x_end): (f64, &[f64]),
+    e0: f64,
     u: &[f64],
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let (Some(t_end), Some(x_end)) = (traj.final_time(), traj.final_state()) else {
-        return Ok(());
-    };
     writeln!(out, "final state at t = {t_end} s:")?;
-    let width = traj.state_names.iter().map(String::len).max().unwrap_or(0);
-    for (name, value) in traj.state_names.iter().zip(x_end) {
+    let names: Vec<&str> = (0..model.n_states()).map(|i| model.state_name(i)).collect();
+    let width = names.iter().map(|n| n.len()).max().unwrap_or(0);
+    for (name, value) in names.iter().zip(x_end) {
         writeln!(out, "  {name:<width$} = {}", number(*value))?;
     }
     if u.iter().all(|&v| v == 0.0) {
-        let energy = traj.energy(model)?;
-        if let (Some(&e0), Some(&e1)) = (energy.first(), energy.last()) {
-            let relative = if e0 != 0.0 {
-                format!(", relative {:.3e}", (e1 - e0) / e0.abs())
-            } else {
-                String::new()
-            };
-            writeln!(
-                out,
-                "energy (inputs zero): {} at t = 0, {} at t = {t_end} s; change {:.3e}{relative}",
-                number(e0),
-                number(e1),
-                e1 - e0
-            )?;
-        }
+        let e1 = model.energy(t_end, x_end, u);
+        let relative = if e0 != 0.0 {
+            format!(", relative {:.3e}", (e1 - e0) / e0.abs())
+        } else {
+            String::new()
+        };
+        writeln!(
+            out,
+            "energy (inputs zero): {} at t = 0, {} at t = {t_end} s; change {:.3e}{relative}",
+            number(e0),
+            number(e1),
+            e1 - e0
+        )?;
     }
     Ok(())
 }

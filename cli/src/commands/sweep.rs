@@ -1,14 +1,17 @@
 //! `gimbalgen sweep SWEEP`: runs a sweep file (a scenario over a parameter grid or Monte Carlo
 //! draws) in parallel on all cores (`RAYON_NUM_THREADS` to choose), writes one summary row per
-//! run to a CSV file and the statistics of every column to a second one, and prints them;
-//! `--shard i/N` runs only every N-th run (from the i-th), and `--merge` joins the shard files.
+//! run to a CSV file as the runs finish and the statistics of every column to a second one, and
+//! prints them; `--shard i/N` runs only every N-th run (from the i-th), and `--merge` joins the
+//! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
+//! with an error (after writing both files) unless `--allow-failures` is given.
 
-use super::run::{Progress, base_dir, factory, scenario_error};
+use super::run::{Budgets, Progress, base_dir, factory, scenario_error};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
 use gimbalgen_sim::sweep::{
-    Shard, SweepSpec, SweepTable, merge, run_sweep, thread_count, write_statistics_csv,
+    ColumnStats, Shard, Statistics, SweepRow, SweepSpec, merge, run_sweep, thread_count,
+    write_header, write_row, write_statistics_csv,
 };
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -33,22 +36,51 @@ pub struct SweepArgs {
     /// with `_stats` before the extension.
     #[arg(long, short, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Each run's budgets, over the sweep and scenario files'.
+    #[command(flatten)]
+    pub budgets: Budgets,
+    /// Exit with success even when runs failed (their rows carry the error).
+    #[arg(long)]
+    pub allow_failures: bool,
+}
+
+/// What the rows of a sweep (or of merged shards) add up to.
+struct Tally {
+    rows: usize,
+    failures: usize,
+    first_failure: Option<(usize, String)>,
+    stats: Statistics,
+}
+
+impl Tally {
+    fn new(params: &[String], metrics: &[String]) -> Self {
+        Self {
+            rows: 0,
+            failures: 0,
+            first_failure: None,
+            stats: Statistics::new(params, metrics),
+        }
+    }
+
+    fn add(&mut self, row: &SweepRow) {
+        self.rows += 1;
+        self.stats.add(row);
+        if let Some(e) = &row.error {
+            self.failures += 1;
+            self.first_failure.get_or_insert((row.run, e.clone()));
+        }
+    }
 }
 
 /// Runs `gimbalgen sweep`.
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (table, path) = if args.merge.is_empty() {
+    let (tally, path) = if args.merge.is_empty() {
         let Some(sweep_path) = &args.sweep else {
             return Err(CliError::usage(
                 "give a sweep file, or --merge with shard files",
             ));
         };
-        run_file(
-            sweep_path,
-            args.shard.unwrap_or(Shard::ALL),
-            args.out.clone(),
-            out,
-        )?
+        run_file(sweep_path, args, out)?
     } else {
         let table = merge(&args.merge).map_err(|e| CliError::usage(e.to_string()))?;
         writeln!(
@@ -61,22 +93,54 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
             .out
             .clone()
             .unwrap_or_else(|| PathBuf::from("out/merged_sweep.csv"));
-        (table, path)
+        let mut tally = Tally::new(&table.params, &table.metrics);
+        table.rows.iter().for_each(|r| tally.add(r));
+        write_file(&path, &|w| table.write_csv(w))?;
+        (tally, path)
     };
-    write_table(&table, &path, out)
+    let stats = tally.stats.columns();
+    let stats_path = path.with_file_name(format!(
+        "{}_stats.csv",
+        path.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
+    ));
+    write_file(&stats_path, &|w| write_statistics_csv(&stats, w))?;
+    writeln!(out, "wrote {}", path.display())?;
+    writeln!(out, "wrote {}", stats_path.display())?;
+    writeln!(out)?;
+    print_statistics(&stats, tally.rows - tally.failures, out)?;
+    match tally.first_failure {
+        Some((run, error)) if !args.allow_failures => Err(CliError::usage(format!(
+            "{} of {} runs failed; the first, run {run}: {error}. The rows are in {}; \
+             --allow-failures accepts failed runs",
+            tally.failures,
+            tally.rows,
+            path.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
-/// Runs the sweep file at `path` (its shard `shard`).
+/// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come.
 fn run_file(
     path: &Path,
-    shard: Shard,
-    out_path: Option<PathBuf>,
+    args: &SweepArgs,
     out: &mut dyn Write,
-) -> Result<(SweepTable, PathBuf), CliError> {
+) -> Result<(Tally, PathBuf), CliError> {
+    let shard = args.shard.unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(path).map_err(scenario_error)?;
     let base = base_dir(path);
     let scenario_path = base.join(&spec.scenario);
-    let scenario = Scenario::load(&scenario_path).map_err(scenario_error)?;
+    let mut scenario = Scenario::load(&scenario_path).map_err(scenario_error)?;
+    scenario.max_steps = args
+        .budgets
+        .max_steps
+        .or(spec.max_steps)
+        .or(scenario.max_steps);
+    scenario.max_wall_s = args
+        .budgets
+        .max_wall_s
+        .or(spec.max_wall_s)
+        .or(scenario.max_wall_s);
     let factory = factory(&scenario.model)?;
     let prepared = Prepared::new(
         &scenario,
@@ -86,7 +150,7 @@ fn run_file(
     )
     .map_err(scenario_error)?;
     let plan = spec.plan(&prepared).map_err(scenario_error)?;
-    let selected = (0..plan.runs.len()).filter(|&r| shard.contains(r)).count();
+    let selected = plan.shard_len(shard).map_err(scenario_error)?;
     let threads = thread_count();
     writeln!(
         out,
@@ -96,27 +160,8 @@ fn run_file(
         if shard == Shard::ALL {
             String::new()
         } else {
-            format!(", shard {shard} of {} runs", plan.runs.len())
+            format!(", shard {shard} of {} runs", plan.len())
         }
-    )?;
-    let start = Instant::now();
-    let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs", 0), 0usize));
-    let table = run_sweep(&prepared, &plan, shard, &|| {
-        if let Ok(mut guard) = bar.lock() {
-            let (bar, done) = &mut *guard;
-            *done += 1;
-            bar.update(*done as f64);
-        }
-    });
-    if let Ok(mut guard) = bar.lock() {
-        guard.0.finish();
-    }
-    writeln!(
-        out,
-        "{} runs in {:.2} s ({} failed)",
-        table.rows.len(),
-        start.elapsed().as_secs_f64(),
-        table.failures()
     )?;
     let default = if shard == Shard::ALL {
         format!("out/{}_sweep.csv", scenario.name)
@@ -126,41 +171,84 @@ fn run_file(
             scenario.name, shard.index, shard.count
         )
     };
-    Ok((table, out_path.unwrap_or_else(|| PathBuf::from(default))))
+    let rows_path = args.out.clone().unwrap_or_else(|| PathBuf::from(default));
+    let metrics = prepared.metric_names();
+    let fail = |source| CliError::Write {
+        path: rows_path.clone(),
+        source,
+    };
+    // Created before the first run, so an unwritable path is reported at once.
+    let mut w = create(&rows_path)?;
+    write_header(&mut w, &plan.names, &metrics).map_err(fail)?;
+    let mut tally = Tally::new(&plan.names, &metrics);
+    let start = Instant::now();
+    let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs", 0), 0usize));
+    run_sweep(
+        &prepared,
+        &plan,
+        shard,
+        &|| {
+            if let Ok(mut guard) = bar.lock() {
+                let (bar, done) = &mut *guard;
+                *done += 1;
+                bar.update(*done as f64);
+            }
+        },
+        &mut |row| {
+            write_row(&mut w, &row).map_err(fail)?;
+            tally.add(&row);
+            Ok::<_, CliError>(())
+        },
+    )?;
+    w.flush().map_err(fail)?;
+    if let Ok(mut guard) = bar.lock() {
+        guard.0.finish();
+    }
+    writeln!(
+        out,
+        "{} runs in {:.2} s ({} failed)",
+        tally.rows,
+        start.elapsed().as_secs_f64(),
+        tally.failures
+    )?;
+    Ok((tally, rows_path))
 }
 
-/// Writes the rows to `path`, the statistics beside it, and prints the statistics.
-fn write_table(table: &SweepTable, path: &Path, out: &mut dyn Write) -> Result<(), CliError> {
-    let stats_path = path.with_file_name(format!(
-        "{}_stats.csv",
-        path.file_stem().and_then(|s| s.to_str()).unwrap_or("sweep")
-    ));
-    let stats = table.statistics();
-    write_file(path, &|w| table.write_csv(w))?;
-    write_file(&stats_path, &|w| write_statistics_csv(&stats, w))?;
-    writeln!(out, "wrote {}", path.display())?;
-    writeln!(out, "wrote {}", stats_path.display())?;
-    writeln!(out)?;
+/// Prints the statistics; a value a column does not have (no finite values, or for the
+/// standard deviation fewer than two) is left blank, and without a successful run there are
+/// none to print.
+fn print_statistics(
+    stats: &[ColumnStats],
+    successful: usize,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    if successful == 0 {
+        writeln!(out, "no successful runs: no statistics")?;
+        return Ok(());
+    }
     writeln!(
         out,
         "{:<28} {:>6} {:>13} {:>13} {:>13} {:>13}",
         "column", "count", "mean", "std dev", "min", "max"
     )?;
-    for s in &stats {
+    let cell = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
+    for s in stats {
         writeln!(
             out,
-            "{:<28} {:>6} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e}",
-            s.name, s.count, s.mean, s.std_dev, s.min, s.max
+            "{:<28} {:>6} {:>13} {:>13} {:>13} {:>13}",
+            s.name,
+            s.count,
+            cell(s.mean),
+            cell(s.std_dev),
+            cell(s.min),
+            cell(s.max)
         )?;
     }
     Ok(())
 }
 
-/// Creates `path` (and its folder) and fills it with `write`.
-fn write_file(
-    path: &Path,
-    write: &dyn Fn(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<(), CliError> {
+/// Creates `path` and its folder for writing.
+fn create(path: &Path) -> Result<BufWriter<File>, CliError> {
     let fail = |source| CliError::Write {
         path: path.to_path_buf(),
         source,
@@ -168,6 +256,17 @@ fn write_file(
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(fail)?;
     }
-    let mut w = BufWriter::new(File::create(path).map_err(fail)?);
-    write(&mut w).map_err(fail)
+    Ok(BufWriter::new(File::create(path).map_err(fail)?))
+}
+
+/// Creates `path` (and its folder) and fills it with `write`.
+fn write_file(
+    path: &Path,
+    write: &dyn Fn(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let mut w = create(path)?;
+    write(&mut w).map_err(|source| CliError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }

@@ -66,8 +66,10 @@ fn budget_hint(e: &SimError) -> &'static str {
         | SimError::StiffStepFailed {
             reason: StiffFailure::TooManySteps { .. },
             ..
-        } => " (max_steps in the scenario or sweep file, or --max-steps)",
-        SimError::OverTime { .. } => " (max_wall_s in the scenario or sweep file, or --max-wall-s)",
+        } => "; max_steps in the scenario or sweep file, or --max-steps, raises the budget",
+        SimError::OverTime { .. } => {
+            "; max_wall_s in the scenario or sweep file, or --max-wall-s, raises the budget"
+        }
         _ => "",
     }
 }
