@@ -21,7 +21,7 @@ use gimbalgen_sim::scenario::{
     ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
 };
 use gimbalgen_sim::summary::compare;
-use gimbalgen_sim::sweep::{Shard, SweepSpec, run_sweep};
+use gimbalgen_sim::sweep::{Shard, SweepSpec, collect_sweep};
 use gimbalgen_sim::{PlotOptions, save_plot};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -339,9 +339,10 @@ fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
     let plan = sweep.plan(&prepared).unwrap();
     let done = AtomicUsize::new(0);
     let start = std::time::Instant::now();
-    let table = run_sweep(&prepared, &plan, Shard::ALL, &|| {
+    let table = collect_sweep(&prepared, &plan, Shard::ALL, &|| {
         done.fetch_add(1, Ordering::Relaxed);
-    });
+    })
+    .unwrap();
     let elapsed = start.elapsed();
     let mut csv = Vec::new();
     table.write_csv(&mut csv).unwrap();
@@ -353,7 +354,10 @@ fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
         .unwrap();
     println!(
         "{runs} Monte Carlo runs in {elapsed:.2?}: theta_2 overshoot {:.2}% ± {:.2}% [{:.2}, {:.2}]",
-        overshoot.mean, overshoot.std_dev, overshoot.min, overshoot.max
+        overshoot.mean.unwrap(),
+        overshoot.std_dev.unwrap(),
+        overshoot.min.unwrap(),
+        overshoot.max.unwrap()
     );
     (table.failures(), done.load(Ordering::Relaxed), elapsed)
 }

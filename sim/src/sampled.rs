@@ -62,7 +62,7 @@ impl Budget {
             return invalid_option("max_steps", 0.0, "must allow at least one step");
         }
         match self.max_wall_s {
-            Some(w) if !(w > 0.0) => {
+            Some(w) if w.is_nan() || w <= 0.0 => {
                 invalid_option("max_wall_s", w, "must be a positive number of seconds")
             }
             _ => Ok(()),

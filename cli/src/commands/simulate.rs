@@ -146,7 +146,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         ..SimOptions::new(0.0, args.duration, method).with_output_interval(args.output_interval)
     };
     opts.validate()?;
-    if let Some(w) = args.max_wall_s.filter(|w| !(*w > 0.0)) {
+    if let Some(w) = args.max_wall_s.filter(|w| w.is_nan() || *w <= 0.0) {
         return Err(CliError::usage(format!(
             "--max-wall-s {w}: give a positive number of seconds"
         )));
