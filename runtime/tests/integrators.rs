@@ -41,6 +41,30 @@ fn rk4_counts_four_evaluations_per_step() {
     assert_eq!(rk4.stats().rhs_evaluations, 28);
 }
 
+/// A day into a run, a 1 ms sample interval is known only to ~2e-8 of itself: it must still
+/// be one RK4 step of 1 ms, not two (the one-day run made 469 M rhs calls instead of 346 M).
+#[test]
+fn rk4_takes_one_step_per_interval_at_large_times() {
+    let model = Decay { rate: 1.0 };
+    let h = 0.001;
+    let t0 = 86_400.0;
+    let mut rk4 = Rk4::new(&model, t0, &[1.0], &zero_input, h).unwrap();
+    for k in 1..=1000 {
+        // As simulate drives it: the next sample time is the stop time, then steps up to it.
+        rk4.set_stop_time(t0 + k as f64 * h).unwrap();
+        while !rk4.is_finished() {
+            rk4.step().unwrap();
+        }
+    }
+    assert_eq!(rk4.stats().accepted, 1000);
+    let exact = (-1.0_f64).exp();
+    assert!(
+        (rk4.x()[0] - exact).abs() < 1e-12,
+        "{} vs {exact}",
+        rk4.x()[0]
+    );
+}
+
 #[test]
 fn rk4_rejects_a_step_that_does_not_move_forward() {
     let model = Decay { rate: 1.0 };

@@ -146,9 +146,10 @@ impl<M: Model + ?Sized> Stepper for Rk4<'_, M> {
         if self.is_finished() {
             return Err(SimError::Finished { t_end: self.t_stop });
         }
-        // Equal steps of at most `step` (up to rounding) from `from` to the stop time.
+        // Equal steps of at most `step`, up to rounding of the count and of the span (large t).
         let span = self.t_stop - self.from;
-        let n = (span / self.step - 1e-9).ceil().max(1.0);
+        let slack = 4.0 * f64::EPSILON * self.t_stop.abs().max(self.from.abs()) / self.step;
+        let n = (span / self.step - slack.max(1e-9)).ceil().max(1.0);
         let i = (self.taken + 1) as f64;
         let t_next = if i >= n {
             self.t_stop
