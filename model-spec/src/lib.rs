@@ -51,6 +51,7 @@ mod eval;
 mod formula;
 mod load;
 mod names;
+pub mod requirements;
 mod resolved;
 mod schema;
 mod suggest;
@@ -69,4 +70,5 @@ pub use resolved::{
 };
 pub use schema::json_schema;
 pub use types::*;
+pub use requirements::{Requirement, Rule, Violation};
 pub use validate::{parameter_values, validate};

@@ -7,6 +7,7 @@
 //! known and every index in range.
 
 use crate::names::{CoordinateInfo, Motion};
+use crate::requirements::Requirement;
 use crate::types::{Spec, Speed};
 
 /// A validated spec, resolved. Returned by [`crate::validate`].
@@ -28,6 +29,9 @@ pub struct Resolved<'a> {
     pub states: Vec<StateRef>,
     /// The body whose axes the base's acceleration and velocity are in; `None` for base axes.
     pub base_frame: Option<usize>,
+    /// The physical requirements on parameter values validation checked at the defaults,
+    /// for checking values from elsewhere.
+    pub requirements: Vec<Requirement>,
 }
 
 /// A joint coordinate with its axis resolved.
@@ -181,6 +185,7 @@ impl<'a> Resolved<'a> {
             auxiliary,
             states,
             base_frame,
+            requirements: Vec::new(),
         }
     }
 

@@ -293,7 +293,7 @@ fn negative_mass_at_default_values_is_rejected() {
     rejected(
         &with(&[("/bodies/1/mass", json!("1 - 2 * l"))]),
         "bodies[1].mass",
-        &["negative mass -3", "default parameter values"],
+        &["a mass must be >= 0", "got -3", "default parameter values"],
     );
 }
 
@@ -1143,7 +1143,7 @@ fn dahl_initial_torque_is_inside_the_breakaway_band() {
     rejected(
         &with(&[("/forces/5/initial", json!(0.5))]),
         "forces[5].initial",
-        &["0.5 is outside the breakaway band", "< breakaway = 0.5"],
+        &["0.5 is outside the breakaway band", "> |initial|", "got 0.5"],
     );
     rejected(
         &with(&[("/forces/5/initial", json!(-0.7))]),

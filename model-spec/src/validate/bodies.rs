@@ -2,11 +2,11 @@
 //! mass, centre of mass and inertia at the default parameter values.
 
 use super::formulas::Scope;
-use super::inertia::Tensor;
 use super::{Checker, short};
 use crate::names::{Motion, axis_path, coordinate_path};
+use crate::requirements::Rule;
 use crate::suggest::did_you_mean;
-use crate::types::{Axis, Body, Coordinate, Joint};
+use crate::types::{Axis, Body, Coordinate, Joint, Scalar};
 
 /// The axis names a joint accepts.
 const AXIS_NAMES: [&str; 6] = ["x", "y", "z", "-x", "-y", "-z"];
@@ -239,16 +239,15 @@ impl Checker<'_> {
     /// (`true` when that cannot be computed, so nothing more is reported for it).
     fn mass_properties(&mut self, i: usize, body: &Body) -> bool {
         let mass = self.value(&body.mass, &format!("bodies[{i}].mass"), Scope::Constant);
-        if let Some(m) = mass
-            && m < 0.0
-        {
-            self.report(
+        if mass.is_some() {
+            self.require(
                 format!("bodies[{i}].mass"),
-                format!(
-                    "negative mass {} at the default parameter values; a mass is >= 0 (0 makes a \
-                     massless link)",
-                    short(m)
-                ),
+                Rule::Bound {
+                    value: body.mass.clone(),
+                    bound: 0.0,
+                    strict: false,
+                    statement: "a mass must be >= 0 (0 makes a massless link)".into(),
+                },
             );
         }
         for (k, component) in body.com.iter().enumerate() {
@@ -276,22 +275,18 @@ impl Checker<'_> {
         let [Some(xx), Some(yy), Some(zz), Some(xy), Some(xz), Some(yz)] = values[..] else {
             return true;
         };
-        let tensor = Tensor {
-            xx,
-            yy,
-            zz,
-            xy,
-            xz,
-            yz,
-        };
-        if let Err((field, message)) = tensor.check() {
-            let path = if field.is_empty() {
-                format!("bodies[{i}].inertia")
-            } else {
-                format!("bodies[{i}].inertia.{field}")
-            };
-            self.report(path, format!("{message} (at the default parameter values)"));
-        }
+        let entries = [
+            &inertia.xx,
+            &inertia.yy,
+            &inertia.zz,
+            &inertia.xy,
+            &inertia.xz,
+            &inertia.yz,
+        ];
+        self.require(
+            format!("bodies[{i}].inertia"),
+            Rule::Inertia(entries.map(Scalar::clone)),
+        );
         let has_inertia = [xx, yy, zz, xy, xz, yz].iter().any(|v| *v != 0.0);
         mass.is_none_or(|m| m != 0.0) || has_inertia
     }

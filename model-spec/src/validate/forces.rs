@@ -4,6 +4,7 @@
 use super::formulas::Scope;
 use super::{Checker, short};
 use crate::names::{Motion, NameRef};
+use crate::requirements::Rule;
 use crate::suggest::did_you_mean;
 use crate::types::{DahlForm, Force, Scalar, Wheel};
 
@@ -98,29 +99,20 @@ impl Checker<'_> {
             coordinate,
         );
         let path = |field: &str| format!("forces[{i}].{field}");
-        if self
-            .value(torque, &path("torque"), Scope::State)
-            .is_some_and(|c| c < 0.0)
-        {
-            self.report(
-                path("torque"),
-                "a Coulomb friction torque cannot be negative (it would feed energy in)",
-            );
-        }
+        self.bound(
+            torque,
+            path("torque"),
+            (0.0, false),
+            "a Coulomb friction torque cannot be negative (it would feed energy in)",
+        );
         let Some(eps) = smoothing else { return };
-        if let Some(e) = self.value(eps, &path("smoothing"), Scope::State)
-            && e <= 0.0
-        {
-            self.report(
-                path("smoothing"),
-                format!(
-                    "the smoothing rate of a Coulomb friction must be > 0 at the default \
-                     parameter values, got {}: the law is -C tanh(rate / smoothing); leave it \
-                     out for the exact sgn law",
-                    short(e)
-                ),
-            );
-        }
+        self.bound(
+            eps,
+            path("smoothing"),
+            (0.0, true),
+            "the smoothing rate of a Coulomb friction must be > 0 (the law is -C tanh(rate / \
+             smoothing); leave it out for the exact sgn law)",
+        );
     }
 
     /// `forces[i]`, a wire drive: at least two wheels, each on a free coordinate with a
@@ -156,13 +148,12 @@ impl Checker<'_> {
                 "a wire-drive wheel",
                 &w.coordinate,
             );
-            let radius = self.value(&w.radius, &format!("{wp}.radius"), Scope::State);
-            if radius.is_some_and(|r| r <= 0.0) {
-                self.report(
-                    format!("{wp}.radius"),
-                    "a wheel radius must be positive; give the radius at the wire",
-                );
-            }
+            self.bound(
+                &w.radius,
+                format!("{wp}.radius"),
+                (0.0, true),
+                "a wheel radius must be positive (the radius at the wire)",
+            );
             if w.sense != 1.0 && w.sense != -1.0 {
                 self.report(
                     format!("{wp}.sense"),
@@ -171,10 +162,12 @@ impl Checker<'_> {
             }
         }
         for (k, s) in segments.iter().enumerate() {
-            let sp = path(&format!("segments[{k}]"));
-            if self.value(s, &sp, Scope::State).is_some_and(|v| v < 0.0) {
-                self.report(sp, "a segment stiffness (EA/S) cannot be negative");
-            }
+            self.bound(
+                s,
+                path(&format!("segments[{k}]")),
+                (0.0, false),
+                "a segment stiffness (EA/S) cannot be negative",
+            );
         }
         if !damping.is_empty() && damping.len() != segments.len() {
             self.report(
@@ -188,13 +181,12 @@ impl Checker<'_> {
             );
         }
         for (k, c) in damping.iter().enumerate() {
-            let cp = path(&format!("damping[{k}]"));
-            if self.value(c, &cp, Scope::State).is_some_and(|v| v < 0.0) {
-                self.report(
-                    cp,
-                    "a segment damping cannot be negative (it would feed energy in)",
-                );
-            }
+            self.bound(
+                c,
+                path(&format!("damping[{k}]")),
+                (0.0, false),
+                "a segment damping cannot be negative (it would feed energy in)",
+            );
         }
         self.value(pretension, &path("pretension"), Scope::State);
     }
@@ -205,47 +197,27 @@ impl Checker<'_> {
     fn dahl(&mut self, i: usize, numbers: [&Scalar; 3], form: DahlForm, initial: Option<f64>) {
         let path = |field: &str| format!("forces[{i}].{field}");
         let [stiffness, breakaway, exponent] = numbers;
-        let sigma = self.value(stiffness, &path("stiffness"), Scope::State);
-        let tc = self.value(breakaway, &path("breakaway"), Scope::State);
-        let n = self.value(exponent, &path("exponent"), Scope::State);
-        if let Some(sigma) = sigma
-            && sigma <= 0.0
-        {
-            self.report(
-                path("stiffness"),
-                format!(
-                    "the rest stiffness of a Dahl friction must be > 0 at the default parameter \
-                     values, got {}: it is the slope dT/dq of the friction torque at rest",
-                    short(sigma)
-                ),
-            );
-        }
-        if let Some(tc) = tc
-            && tc <= 0.0
-        {
-            self.report(
-                path("breakaway"),
-                format!(
-                    "the breakaway torque of a Dahl friction must be > 0 at the default \
-                     parameter values, got {}: it is the Coulomb torque the friction approaches \
-                     in steady sliding",
-                    short(tc)
-                ),
-            );
-        }
-        if let Some(n) = n
-            && n < 1.0
-        {
-            self.report(
-                path("exponent"),
-                format!(
-                    "the Dahl shape exponent must be >= 1 at the default parameter values, got \
-                     {}: below 1 the friction's rate is not differentiable at the breakaway \
-                     torque (use 1, or 2 for the square law)",
-                    short(n)
-                ),
-            );
-        }
+        self.bound(
+            stiffness,
+            path("stiffness"),
+            (0.0, true),
+            "the rest stiffness of a Dahl friction must be > 0 (it is the slope dT/dq of the \
+             friction torque at rest)",
+        );
+        let tc = self.bound(
+            breakaway,
+            path("breakaway"),
+            (0.0, true),
+            "the breakaway torque of a Dahl friction must be > 0 (it is the Coulomb torque the \
+             friction approaches in steady sliding)",
+        );
+        self.bound(
+            exponent,
+            path("exponent"),
+            (1.0, false),
+            "the Dahl shape exponent must be >= 1 (below 1 the friction's rate is not \
+             differentiable at the breakaway torque; use 1, or 2 for the square law)",
+        );
         let Some(t0) = initial else { return };
         if !t0.is_finite() {
             self.report(path("initial"), format!("{t0} is not a finite number"));
@@ -256,21 +228,44 @@ impl Checker<'_> {
                  friction torque is `stiffness * <coordinate>`); remove `initial` or use \
                  `\"form\": \"nonlinear\"`",
             );
-        } else if let Some(tc) = tc
-            && tc > 0.0
-            && t0.abs() >= tc
-        {
-            self.report(
+        } else if tc.is_some_and(|tc| tc > 0.0) {
+            let statement = format!(
+                "initial friction torque {} is outside the breakaway band unless the breakaway \
+                 torque is > |initial| (a Dahl friction torque never reaches the breakaway \
+                 torque)",
+                short(t0)
+            );
+            self.require(
                 path("initial"),
-                format!(
-                    "initial friction torque {} is outside the breakaway band: |initial| must be \
-                     < breakaway = {} (a Dahl friction torque never reaches the breakaway \
-                     torque)",
-                    short(t0),
-                    short(tc)
-                ),
+                Rule::Bound {
+                    value: breakaway.clone(),
+                    bound: t0.abs(),
+                    strict: true,
+                    statement,
+                },
             );
         }
+    }
+
+    /// Check `value` at `path` (a force's number, so in [`Scope::State`]) and, when it depends
+    /// only on parameters, require it to be at least `bound.0` (more when `bound.1`, strict);
+    /// `statement` is the rule for messages. Returns the default value when it has one.
+    fn bound(
+        &mut self,
+        value: &Scalar,
+        path: String,
+        bound: (f64, bool),
+        statement: &str,
+    ) -> Option<f64> {
+        let v = self.value(value, &path, Scope::State)?;
+        let rule = Rule::Bound {
+            value: value.clone(),
+            bound: bound.0,
+            strict: bound.1,
+            statement: statement.to_string(),
+        };
+        self.require(path, rule);
+        Some(v)
     }
 
     /// The coordinate a spring, damper, actuator, Dahl friction or generalized force acts on:

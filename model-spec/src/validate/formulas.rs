@@ -1,12 +1,13 @@
 //! Checking one formula where it stands: it parses, every name it uses is in scope there, it
 //! does not divide by a constant zero, and (when it uses only parameters) its default value is
-//! finite.
+//! finite, which other parameter values must keep it (a [`Rule::Finite`] requirement).
 
 use super::{Checker, short};
 use crate::ast::{Ast, BinOp};
 use crate::eval::eval_ast;
 use crate::formula::parse_formula;
 use crate::names::NameRef;
+use crate::requirements::{Requirement, Rule};
 use crate::suggest::did_you_mean;
 use crate::types::{Scalar, Spec};
 
@@ -121,6 +122,11 @@ impl Checker<'_> {
         let lookup = |name: &str| known.iter().find(|(n, _)| *n == name).map(|(_, v)| *v);
         let v = eval_ast(&ast, &lookup).ok()?;
         if v.is_finite() {
+            // Other parameter values could make it non-finite.
+            self.requirements.push(Requirement {
+                path: path.to_string(),
+                rule: Rule::Finite(value.clone()),
+            });
             return Some(v);
         }
         let with = if known.is_empty() {

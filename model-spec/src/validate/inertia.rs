@@ -8,7 +8,7 @@ const TOLERANCE: f64 = 1e-9;
 
 /// An inertia tensor's entries, as the spec names them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Tensor {
+pub(crate) struct Tensor {
     pub xx: f64,
     pub yy: f64,
     pub zz: f64,
@@ -18,7 +18,7 @@ pub(super) struct Tensor {
 }
 
 /// A problem with a tensor: the entry to blame (`""` for the tensor as a whole) and why.
-pub(super) type Problem = (&'static str, String);
+pub(crate) type Problem = (&'static str, String);
 
 impl Tensor {
     fn matrix(&self) -> [[f64; 3]; 3] {
@@ -30,7 +30,7 @@ impl Tensor {
     }
 
     /// Check that a rigid body can have this tensor about its centre of mass.
-    pub(super) fn check(&self) -> Result<(), Problem> {
+    pub(crate) fn check(&self) -> Result<(), Problem> {
         let entries = [self.xx, self.yy, self.zz, self.xy, self.xz, self.yz];
         let scale = entries.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if scale == 0.0 {

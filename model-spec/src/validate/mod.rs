@@ -11,10 +11,13 @@ mod inertia;
 mod speeds;
 mod states;
 
+pub(crate) use inertia::Tensor;
+
 use std::collections::HashMap;
 
 use crate::error::{Diagnostic, SpecError};
 use crate::names::{Declaration, NameRef};
+use crate::requirements::{Requirement, Rule};
 use crate::resolved::Resolved;
 use crate::suggest::did_you_mean;
 use crate::types::Spec;
@@ -29,7 +32,8 @@ use crate::types::Spec;
 /// each naming its field path.
 ///
 /// A spec that passes comes back [`Resolved`]: the coordinates, speeds and state order as
-/// validation established them, for the code generator to consume.
+/// validation established them, and the physical requirements on parameter values it checked
+/// at the defaults ([`Requirement`]), for the code generator to consume.
 pub fn validate<'a>(spec: &'a Spec, file: &str) -> Result<Resolved<'a>, SpecError> {
     let mut checker = Checker::new(spec);
     checker.model_name();
@@ -42,8 +46,11 @@ pub fn validate<'a>(spec: &'a Spec, file: &str) -> Result<Resolved<'a>, SpecErro
     checker.outputs();
     checker.speeds();
     checker.states();
+    let requirements = std::mem::take(&mut checker.requirements);
     checker.finish(file)?;
-    Ok(Resolved::of_valid(spec))
+    let mut resolved = Resolved::of_valid(spec);
+    resolved.requirements = requirements;
+    Ok(resolved)
 }
 
 /// Default values of all parameters in declaration order, formulas evaluated, with the gravity
@@ -72,6 +79,8 @@ pub(crate) struct Checker<'a> {
     /// Default values of `g` and the parameters checked so far; `None` for a parameter whose
     /// value could not be computed (already reported, so formulas using it stay quiet).
     values: HashMap<&'a str, Option<f64>>,
+    /// The physical requirements on parameter values found so far.
+    requirements: Vec<Requirement>,
 }
 
 impl<'a> Checker<'a> {
@@ -82,12 +91,28 @@ impl<'a> Checker<'a> {
             declarations: Vec::new(),
             first_declaration: HashMap::new(),
             values: HashMap::new(),
+            requirements: Vec::new(),
         }
     }
 
     /// Record a problem.
     fn report(&mut self, path: impl Into<String>, message: impl Into<String>) {
         self.diagnostics.push(Diagnostic::at(path, message));
+    }
+
+    /// Record the requirement `rule` on the quantity at `path` (whose formulas use only
+    /// parameters and `g`) and check it at the default parameter values.
+    fn require(&mut self, path: String, rule: Rule) {
+        let requirement = Requirement { path, rule };
+        let values = &self.values;
+        let lookup = |name: &str| values.get(name).copied().flatten();
+        if let Err(v) = requirement.check(&lookup) {
+            self.report(
+                v.path,
+                format!("{} (at the default parameter values)", v.message),
+            );
+        }
+        self.requirements.push(requirement);
     }
 
     fn finish(self, file: &str) -> Result<(), SpecError> {
@@ -225,7 +250,7 @@ impl<'a> Checker<'a> {
 }
 
 /// A number in a message: at most six significant digits.
-fn short(v: f64) -> String {
+pub(crate) fn short(v: f64) -> String {
     let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(v);
     if rounded == 0.0 || (1e-4..1e7).contains(&rounded.abs()) {
         format!("{rounded}")
