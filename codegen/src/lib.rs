@@ -36,6 +36,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod admissible;
 pub mod builder;
 pub mod emit;
 pub mod error;
@@ -50,7 +51,9 @@ pub mod lower;
 pub mod mechanics;
 pub mod model;
 pub mod report;
+pub mod requirements;
 
+pub use admissible::ParamViolation;
 pub use builder::{Builder, GeneratedModel};
 pub use emit::{EmitOptions, emit_module};
 pub use error::CodegenError;

@@ -57,7 +57,7 @@ pub fn linearize(
 ) -> Result<Linearization, CodegenError> {
     let m = &eval.model;
     let l = &m.layout;
-    let (ns, ni, no, nq) = (l.states.len(), l.inputs.len(), m.outputs.len(), l.n_speeds);
+    let (ns, ni, no) = (l.states.len(), l.inputs.len(), m.outputs.len());
     let err = |message: String| CodegenError::field("operating point".into(), message);
     if x.len() != ns || u.len() != ni {
         return Err(err(format!(
@@ -78,19 +78,9 @@ pub fn linearize(
             return Err(err(format!("input `{}` is {v}", inputs[i])));
         }
     }
+    eval.check_point(t, x, u, "at this operating point")
+        .map_err(err)?;
     let mut ws = eval.workspace();
-    let mut mass = vec![0.0; nq * nq];
-    eval.mass_matrix(t, x, u, &mut mass, &mut ws);
-    if let Some(k) = not_positive_definite(&mass, nq) {
-        let coord = l
-            .coordinate_states
-            .get(k)
-            .map_or("?", |&s| states[s].as_str());
-        return Err(err(format!(
-            "the mass matrix is singular (not positive definite) here, at the coordinate `{coord}`: a \
-             gimbal lock, or a free coordinate that moves no mass; choose another operating point"
-        )));
-    }
     let (mut a, mut b) = (vec![0.0; ns * ns], vec![0.0; ns * ni]);
     eval.jacobians(t, x, u, &mut a, &mut b, &mut ws);
     let (mut c, mut d) = (vec![0.0; no * ns], vec![0.0; no * ni]);
@@ -131,25 +121,6 @@ pub fn linearize(
         outputs,
         nonsmooth: m.nonsmooth.clone(),
     })
-}
-
-/// The first pivot at which a Cholesky factorization of the symmetric `n×n` matrix fails.
-fn not_positive_definite(m: &[f64], n: usize) -> Option<usize> {
-    let mut l = vec![0.0; n * n];
-    let scale = (0..n).map(|i| m[i * n + i].abs()).fold(0.0f64, f64::max);
-    for j in 0..n {
-        let d = m[j * n + j] - (0..j).map(|k| l[j * n + k] * l[j * n + k]).sum::<f64>();
-        if d.is_nan() || d <= 1e-12 * scale {
-            return Some(j);
-        }
-        let d = d.sqrt();
-        l[j * n + j] = d;
-        for i in j + 1..n {
-            let s = m[i * n + j] - (0..j).map(|k| l[i * n + k] * l[j * n + k]).sum::<f64>();
-            l[i * n + j] = s / d;
-        }
-    }
-    None
 }
 
 impl Linearization {

@@ -17,6 +17,7 @@ use crate::layout::Layout;
 use crate::mechanics::base;
 use crate::mechanics::spatial::{M3, Sv};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
+use crate::requirements::{self, ParamRequirement};
 
 /// Everything the derivation needs, as symbols.
 pub struct Lowered {
@@ -38,6 +39,8 @@ pub struct Lowered {
     pub qd_vars: Vec<u32>,
     /// Terms that are not differentiable everywhere (their derivative is taken as zero a.e.).
     pub nonsmooth: Vec<String>,
+    /// The physical requirements on parameter values, lowered.
+    pub requirements: Vec<ParamRequirement>,
 }
 
 /// How a generalized speed is defined.
@@ -245,6 +248,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
     for (oi, o) in spec.outputs.iter().enumerate() {
         outputs.push(cx.scalar(&o.value, &format!("outputs[{oi}].value"))?);
     }
+    let requirements = requirements::lower(&mut cx, &layout, &resolved.requirements)?;
     Ok(Lowered {
         graph: cx.graph,
         layout,
@@ -255,6 +259,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         aux,
         qd_vars,
         nonsmooth,
+        requirements,
     })
 }
 

@@ -13,6 +13,7 @@ use crate::lower::{Lowered, SpeedDef, lower};
 use crate::mechanics::spatial::{V3, v_add, v_const, v_cross, v_dot};
 use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
+use crate::requirements::ParamRequirement;
 
 /// A model with its equations derived.
 #[derive(Debug, Clone)]
@@ -60,6 +61,10 @@ pub struct DerivedModel {
     /// Each body's velocities, in the coordinates and the placeholder variables of their rates
     /// (variable `layout.n_vars() + k` is the rate of free coordinate `k`).
     pub kinematics: Vec<BodyKinematics>,
+    /// The physical requirements on parameter values (from the spec's validation), checked by
+    /// [`Evaluator::check_params`](crate::Evaluator::check_params) and by the generated
+    /// `check_parameters`.
+    pub requirements: Vec<ParamRequirement>,
 }
 
 /// A body's velocities relative to the base frame, in its axes.
@@ -230,6 +235,7 @@ impl DerivedModel {
             desc_c,
             nonsmooth: lowered.nonsmooth.clone(),
             kinematics,
+            requirements: lowered.requirements,
         })
     }
 
