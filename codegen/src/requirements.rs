@@ -15,9 +15,6 @@ use crate::expr::{Binary, Graph, Id, Node, Unary};
 use crate::formulas::Scope;
 use crate::layout::{Layout, VarKind};
 
-/// Relative tolerance of the inertia conditions, as the spec validator's.
-const INERTIA_TOLERANCE: f64 = 1e-9;
-
 /// A requirement with its quantities lowered.
 #[derive(Debug, Clone)]
 pub struct ParamRequirement {
@@ -44,7 +41,8 @@ pub struct Condition {
     pub statement: String,
 }
 
-/// Lowers each requirement in the scope where the parameters are defined.
+/// Lowers each requirement that parameter values can break, in the scope where the
+/// parameters are defined.
 pub fn lower(
     scope: &mut Scope,
     layout: &Layout,
@@ -59,6 +57,12 @@ pub fn lower(
             .collect::<Result<Vec<Id>, _>>()?;
         let g = &mut scope.graph;
         let params = params_of(g, layout, &values);
+        // Parameter values cannot break what does not depend on them, nor make a single
+        // parameter, a finite number, non-finite.
+        let bare = matches!(r.rule, Rule::Finite(_)) && matches!(g.node(values[0]), Node::Var(_));
+        if params.is_empty() || bare {
+            continue;
+        }
         let conditions = conditions(g, r, &values);
         out.push(ParamRequirement {
             requirement: r.clone(),
@@ -124,19 +128,21 @@ fn conditions(g: &mut Graph, r: &Requirement, values: &[Id]) -> Vec<Condition> {
 }
 
 /// The principal minors of `2S` for the tensor entries `xx, yy, zz, xy, xz, yz`, each with a
-/// tolerance of [`INERTIA_TOLERANCE`] relative to the largest entry (to its power).
+/// tolerance relative to the largest entry `s` (to its power: `4e-9 s`, `4e-8 s²`, `4e-7 s³`,
+/// the validator's `1e-9` relative to the entries of `2S`, up to `3 s`).
 fn inertia(g: &mut Graph, e: &[Id]) -> Vec<(Id, &'static str, String)> {
     let [xx, yy, zz, xy, xz, yz] = [e[0], e[1], e[2], e[3], e[4], e[5]];
-    let abs: Vec<Id> = e.iter().map(|&v| g.unary(Unary::Abs, v)).collect();
-    let scale = abs[1..]
+    let nonzero: Vec<Id> = e.iter().copied().filter(|&v| !g.is_const(v, 0.0)).collect();
+    let abs: Vec<Id> = nonzero.iter().map(|&v| g.unary(Unary::Abs, v)).collect();
+    let zero = g.zero();
+    let scale = abs
         .iter()
-        .fold(abs[0], |m, &a| g.binary(Binary::Max, m, a));
-    // Entries of 2S are sums of up to three tensor entries.
-    let three = g.constant(3.0);
-    let scale = g.mul(three, scale);
+        .fold(None, |m, &a| Some(m.map_or(a, |m| g.binary(Binary::Max, m, a))))
+        .unwrap_or(zero);
+    // Entries of 2S are sums of up to three tensor entries: 3e-9 relative, rounded up.
     let tolerance = |g: &mut Graph, power: i32| {
         let p = g.powi(scale, power);
-        let k = g.constant(INERTIA_TOLERANCE);
+        let k = g.constant(10f64.powi(power - 10) * 4.0);
         g.mul(k, p)
     };
     let diagonal = |g: &mut Graph, a: Id, b: Id, c: Id| {

@@ -81,6 +81,6 @@ pub use integrate::{
     MethodSettings, Rk4, Rosenbrock, RosenbrockOptions, RosenbrockSettings, StepStats, Stepper,
     zero_input,
 };
-pub use model::{Model, ModelFamily, ParamCount};
+pub use model::{InvalidParams, Model, ModelFamily, ParamCount, ParamError};
 pub use simulate::{Method, SimOptions, simulate};
 pub use trajectory::Trajectory;

@@ -1,6 +1,6 @@
 //! The [`Model`] trait: what a generated (or evaluated) model offers the runtime, and
 //! [`ModelFamily`]: a generated model before its parameters are bound, as the registry of a
-//! generated crate lists it.
+//! generated crate lists it, and [`ParamError`]: why it cannot bind given values.
 
 /// A dynamical model `xdot = f(t, x, u)` with outputs `y = h(t, x, u)`, its parameters bound.
 ///
@@ -97,8 +97,35 @@ pub trait ModelFamily: Sync {
     fn param_units(&self) -> &'static [&'static str];
     /// The spec's default parameter values, in the same order.
     fn default_params(&self) -> Vec<f64>;
-    /// The model with `params` bound (one value per parameter, in order).
-    fn instantiate(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, ParamCount>;
+    /// The model with `params` bound (one value per parameter, in order), once they meet the
+    /// spec's physical requirements (generated modules check them with `check_parameters`).
+    fn instantiate(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, ParamError>;
+}
+
+/// Why a family cannot bind parameter values.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// The wrong number of values.
+    #[error(transparent)]
+    Count(#[from] ParamCount),
+    /// A value breaks a physical requirement of the spec.
+    #[error(transparent)]
+    Invalid(#[from] InvalidParams),
+}
+
+/// Parameter values breaking a physical requirement the spec validator checks at the defaults
+/// (a negative mass, an inertia tensor no rigid body has, a smoothing rate that is not > 0).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{path}: {requirement} (model `{model}`)")]
+pub struct InvalidParams {
+    /// The model's name.
+    pub model: &'static str,
+    /// The field path in the spec of the quantity that breaks it (`bodies[1].inertia`).
+    pub path: &'static str,
+    /// What must hold.
+    pub requirement: &'static str,
+    /// The parameters the quantity depends on: one of them has a wrong value.
+    pub params: &'static [&'static str],
 }
 
 /// A family was given the wrong number of parameter values.

@@ -40,13 +40,7 @@ pub struct GeneratedPlants(pub &'static dyn ModelFamily);
 
 impl GeneratedPlants {
     fn model(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
-        self.0
-            .instantiate(params)
-            .map_err(|e| LinearPlantError::Size {
-                what: "parameters",
-                expected: e.expected,
-                got: e.got,
-            })
+        Ok(self.0.instantiate(params)?)
     }
 }
 

@@ -74,7 +74,7 @@ pub(super) fn runtime_impl(m: &DerivedModel, opts: &EmitOptions) -> TokenStream 
         }
 
         /// This model before its parameters are bound, as the crate's registry (`MODELS`)
-        /// lists it: parameter values in, a [`System`] out.
+        /// lists it: parameter values in, checked by [`check_parameters`], a [`System`] out.
         #[derive(Debug, Clone, Copy, Default)]
         pub struct Family;
 
@@ -88,14 +88,16 @@ pub(super) fn runtime_impl(m: &DerivedModel, opts: &EmitOptions) -> TokenStream 
             fn instantiate(
                 &self,
                 params: &[f64],
-            ) -> Result<Box<dyn gimbalgen_runtime::Model + Send + Sync>, gimbalgen_runtime::ParamCount> {
+            ) -> Result<Box<dyn gimbalgen_runtime::Model + Send + Sync>, gimbalgen_runtime::ParamError> {
                 let values: &[f64; N_PARAMS] =
                     params.try_into().map_err(|_| gimbalgen_runtime::ParamCount {
                         model: NAME,
                         expected: N_PARAMS,
                         got: params.len(),
                     })?;
-                Ok(Box::new(System { params: Params::from_array(values) }))
+                let params = Params::from_array(values);
+                check_parameters(&params)?;
+                Ok(Box::new(System { params }))
             }
         }
     }

@@ -1,9 +1,9 @@
 //! Printers from a derived model to target code, one per target over one schedule
 //! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
 //! named inputs in [`bindings`], Rust syntax in [`body`], its contract with the runtime and the
-//! registry in [`contract`]), and the equations report as Markdown
-//! ([`markdown`]) or LaTeX ([`latex`]). [`mod@print`] is the walk they share, [`section`] a report
-//! section's printing, [`number`] the report's numbers.
+//! registry in [`contract`], its parameter check in [`requirements`]), and the equations report
+//! as Markdown ([`markdown`]) or LaTeX ([`latex`]). [`mod@print`] is the walk they share,
+//! [`section`] a report section's printing, [`number`] the report's numbers.
 
 pub mod bindings;
 pub mod body;
@@ -13,6 +13,7 @@ pub mod latex;
 pub mod markdown;
 pub mod number;
 pub mod print;
+pub mod requirements;
 pub mod rust;
 pub mod section;
 

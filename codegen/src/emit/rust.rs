@@ -10,6 +10,7 @@ use super::bindings::Bindings;
 use super::body::{float, int, unsuffixed};
 use super::contract;
 use super::function::{FnSpec, dense_function, function};
+use super::requirements;
 use crate::error::CodegenError;
 use crate::expr::{Id, Node, OpCount, Unary};
 use crate::model::DerivedModel;
@@ -337,12 +338,19 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         }
     }
 
+    // The parameter check comes with the runtime implementation (it returns a runtime error).
+    let margins = if opts.runtime_impl {
+        requirements::margins(m)
+    } else {
+        Vec::new()
+    };
     let uses_sign = [
         &m.rhs[..],
         &mass_flat,
         &m.forcing,
         &m.output_exprs,
         &[m.energy],
+        &margins,
     ]
     .iter()
     .any(|roots| {
@@ -363,6 +371,11 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
 
     let provenance = contract::provenance(opts);
     let runtime = contract::runtime_impl(m, opts);
+    let parameter_check = if opts.runtime_impl {
+        requirements::check_parameters(m, &bindings)
+    } else {
+        quote! {}
+    };
 
     quote! {
             #(#![doc = #docs])*
@@ -452,6 +465,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             }
 
             #runtime
+            #parameter_check
         }
 }
 

@@ -103,6 +103,12 @@ impl<'a> Checker<'a> {
     /// Record the requirement `rule` on the quantity at `path` (whose formulas use only
     /// parameters and `g`) and check it at the default parameter values.
     fn require(&mut self, path: String, rule: Rule) {
+        // The rule requires finite values, so a finiteness requirement on the same quantity
+        // (or on an entry of it) adds nothing.
+        let entry = format!("{path}.");
+        self.requirements.retain(|r| {
+            !matches!(r.rule, Rule::Finite(_)) || (r.path != path && !r.path.starts_with(&entry))
+        });
         let requirement = Requirement { path, rule };
         let values = &self.values;
         let lookup = |name: &str| values.get(name).copied().flatten();

@@ -21,6 +21,9 @@ use crate::model::Model;
 /// Why a linear plant could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LinearPlantError {
+    /// The model cannot be built from the parameter values given.
+    #[error(transparent)]
+    Params(#[from] crate::ParamError),
     /// A vector or matrix has the wrong size.
     #[error("the linear plant's `{what}` has {got} entries but needs {expected}")]
     Size {
