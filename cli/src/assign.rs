@@ -1,5 +1,6 @@
 //! `name=value` settings from the command line (`--state theta=0.3`, `--param l=2*0.5`) and
-//! applying them to a model's named values, with errors that list the valid names.
+//! applying them to a model's named values, with errors that suggest the closest valid name and
+//! list them all.
 
 use crate::error::CliError;
 use std::str::FromStr;
@@ -170,10 +171,27 @@ fn unknown<S: AsRef<str>>(name: &str, names: &[S], target: Target<'_>) -> CliErr
         ));
     }
     let list: Vec<&str> = names.iter().map(AsRef::as_ref).collect();
+    let hint = gimbalgen_spec::did_you_mean(name, list.iter().copied());
     CliError::usage(format!(
-        "unknown {what} `{name}` in {option}; the {what}s of model `{model}` are: {}",
+        "unknown {what} `{name}` in {option}{hint}; the {what}s of model `{model}` are: {}",
         list.join(", ")
     ))
+}
+
+/// The settings among `settings` of the parameters `params` (which a broken requirement
+/// depends on), as the command line gave them: `--param I2 = -10`; "the parameter values"
+/// when none of them was set.
+pub fn blamed<S: AsRef<str>>(settings: &[Assignment], params: &[S]) -> String {
+    let set: Vec<String> = settings
+        .iter()
+        .filter(|a| params.iter().any(|p| p.as_ref() == a.name))
+        .map(|a| format!("--param {} = {}", a.name, a.value))
+        .collect();
+    if set.is_empty() {
+        "the parameter values".to_string()
+    } else {
+        set.join(", ")
+    }
 }
 
 #[cfg(test)]
@@ -233,8 +251,23 @@ mod tests {
         let e = apply(&settings, &["theta", "theta_dot"], &mut values, TARGET).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "unknown state `thta` in --state; the states of model `pendulum` are: theta, theta_dot"
+            "unknown state `thta` in --state (did you mean `theta`?); the states of model \
+             `pendulum` are: theta, theta_dot"
         );
+    }
+
+    #[test]
+    fn the_settings_to_blame_are_those_of_the_parameters_named() {
+        let settings: Vec<Assignment> = ["I2=-10", "m1=2", "l1=3"]
+            .iter()
+            .map(|s| s.parse().unwrap())
+            .collect();
+        assert_eq!(blamed(&settings, &["I2"]), "--param I2 = -10");
+        assert_eq!(
+            blamed(&settings, &["l1", "m1"]),
+            "--param m1 = 2, --param l1 = 3"
+        );
+        assert_eq!(blamed(&settings, &["m2"]), "the parameter values");
     }
 
     #[test]

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::assign::{self, Assignment, Target};
 use crate::error::CliError;
-use gimbalgen_runtime::{Model, ModelFamily};
+use gimbalgen_runtime::{Model, ModelFamily, ParamError};
 
 /// A compiled model with its parameters bound.
 pub struct Compiled {
@@ -30,7 +30,8 @@ pub fn family(name: &str) -> Result<&'static dyn ModelFamily, CliError> {
 
 /// The compiled model `name` with its default parameters changed by `settings`.
 ///
-/// Fails on an unknown model (listing the compiled ones) or parameter (listing the model's).
+/// Fails on an unknown model (listing the compiled ones) or parameter (listing the model's),
+/// and on values the model's `check_parameters` rejects (naming the setting).
 pub fn load(name: &str, settings: &[Assignment]) -> Result<Compiled, CliError> {
     let family = family(name)?;
     let mut values = family.default_params();
@@ -40,9 +41,12 @@ pub fn load(name: &str, settings: &[Assignment]) -> Result<Compiled, CliError> {
         model: family.name(),
     };
     assign::apply(settings, family.param_names(), &mut values, target)?;
-    let model = family
-        .instantiate(&values)
-        .map_err(|e| CliError::usage(e.to_string()))?;
+    let model = family.instantiate(&values).map_err(|e| match e {
+        ParamError::Invalid(v) => {
+            CliError::usage(format!("{}: {v}", assign::blamed(settings, v.params)))
+        }
+        ParamError::Count(e) => CliError::usage(e.to_string()),
+    })?;
     Ok(Compiled { model, family })
 }
 

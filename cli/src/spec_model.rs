@@ -93,7 +93,8 @@ impl Model for SpecModel {
     }
 }
 
-/// Sets the evaluator's numeric parameters from `--param` settings.
+/// Sets the evaluator's numeric parameters from `--param` settings, and checks them against
+/// the spec's physical requirements (the error names the setting and the spec field).
 ///
 /// A formula parameter of the spec is recomputed from the parameters it uses, so setting it
 /// is an error that says which formula to change instead.
@@ -130,7 +131,12 @@ pub fn set_params(
     let mut values = evaluator.params.clone();
     assign::apply(settings, &names, &mut values, target)?;
     evaluator.params = values;
-    Ok(())
+    evaluator.check_params().map_err(|v| {
+        CliError::usage(format!(
+            "{}: {v}",
+            assign::blamed(settings, &v.params)
+        ))
+    })
 }
 
 #[cfg(test)]

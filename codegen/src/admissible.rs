@@ -71,10 +71,10 @@ impl Evaluator {
             return Err(if mass[k * n + k].abs() <= 1e-12 * scale || scale == 0.0 {
                 format!(
                     "free coordinate `{name}` has no inertia about its axis {place}, so the mass \
-                     matrix is singular: everything it turns has its mass on that axis and no \
-                     moment of inertia about it (a point mass on its joint axis); move a centre \
-                     of mass off the axis (e.g. a nonzero arm length), give a body a moment of \
-                     inertia about the axis, or prescribe or lock `{name}`"
+                     matrix is singular: nothing it turns has mass off that axis or a moment of \
+                     inertia about it (a point mass on its joint axis, or no mass at all); move a \
+                     centre of mass off the axis (e.g. a nonzero arm length), give a body a \
+                     moment of inertia about the axis, or prescribe or lock `{name}`"
                 )
             } else {
                 format!(

@@ -127,7 +127,8 @@ fn conditions(g: &mut Graph, r: &Requirement, values: &[Id]) -> Vec<Condition> {
     }
 }
 
-/// The principal minors of `2S` for the tensor entries `xx, yy, zz, xy, xz, yz`, each with a
+/// The moments not negative, then the principal minors of `2S` for the tensor entries `xx, yy,
+/// zz, xy, xz, yz`, each with a
 /// tolerance relative to the largest entry `s` (to its power: `4e-9 s`, `4e-8 s²`, `4e-7 s³`,
 /// the validator's `1e-9` relative to the entries of `2S`, up to `3 s`).
 fn inertia(g: &mut Graph, e: &[Id]) -> Vec<(Id, &'static str, String)> {
@@ -158,6 +159,12 @@ fn inertia(g: &mut Graph, e: &[Id]) -> Vec<(Id, &'static str, String)> {
     let p = [xy, xz, yz].map(|v| g.mul(two, v)); // -(2S) off the diagonal
     let mut out = Vec::new();
     let t1 = tolerance(g, 1);
+    // Implied by the minors below, but the first thing to say about a negative moment.
+    for (field, v) in [("xx", xx), ("yy", yy), ("zz", zz)] {
+        let margin = g.add(v, t1);
+        let statement = "a moment of inertia must be >= 0".to_string();
+        out.push((margin, field, statement));
+    }
     for (k, (a, b, c)) in [("yy", "zz", "xx"), ("xx", "zz", "yy"), ("xx", "yy", "zz")]
         .into_iter()
         .enumerate()

@@ -69,6 +69,7 @@ pub use resolved::{
     AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
 };
 pub use schema::json_schema;
+pub use suggest::did_you_mean;
 pub use types::*;
 pub use requirements::{Requirement, Rule, Violation};
 pub use validate::{parameter_values, validate};

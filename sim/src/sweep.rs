@@ -306,7 +306,10 @@ pub fn run_sweep(
                     run.summary.metrics().into_iter().map(|(_, v)| v).collect(),
                     None,
                 ),
-                Err(e) => (vec![f64::NAN; metrics.len()], Some(e.to_string())),
+                Err(e) => (
+                    vec![f64::NAN; metrics.len()],
+                    Some(format!("run {r} of the sweep: {e}")),
+                ),
             };
             SweepRow {
                 run: r,

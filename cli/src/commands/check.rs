@@ -1,11 +1,13 @@
-//! `gimbalgen check SPEC`: validates a spec, derives it, and prints what it contains — bodies,
+//! `gimbalgen check SPEC`: validates a spec, derives it, checks that it can move at its initial
+//! state (a mass matrix that is not singular, finite derivatives and outputs), and prints what
+//! it contains — bodies,
 //! coordinates and how each moves, force elements, states, inputs, outputs, parameters — and
 //! the operation counts of every generated function.
 
-use super::derive;
+use super::{check_point, derive};
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_codegen::DerivedModel;
+use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_codegen::expr::OpCount;
 use gimbalgen_codegen::model::Signal;
 use gimbalgen_spec::{Axis, Force, Motion, Scalar, Spec, UnitSystem};
@@ -22,6 +24,13 @@ pub struct CheckArgs {
 /// Runs `check`.
 pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (spec, model) = derive(&args.spec)?;
+    // What simulate would meet first: the model must move at its initial state.
+    let eval = Evaluator::new(model);
+    let layout = &eval.model.layout;
+    let u = vec![0.0; layout.inputs.len()];
+    let place = "at the initial state (t = 0, inputs 0)";
+    check_point(&args.spec, &eval, (0.0, &layout.initial, &u), place, &[])?;
+    let model = &eval.model;
     let values = gimbalgen_spec::parameter_values(&spec)?;
     writeln!(
         out,
@@ -50,7 +59,7 @@ pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
     signals("inputs", &model.layout.inputs, out)?;
     signals("outputs", &model.outputs, out)?;
     parameters(&spec, &values, out)?;
-    op_counts(&model, out)
+    op_counts(model, out)
 }
 
 fn bodies(spec: &Spec, out: &mut dyn Write) -> Result<(), CliError> {

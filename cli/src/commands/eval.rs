@@ -1,8 +1,9 @@
 //! `gimbalgen eval SPEC`: evaluates the right-hand side, mass matrix, forcing, outputs and
 //! energy of a spec at one point (time, state, input and parameters, each set by name) through
-//! the tape evaluator, and prints them as JSON keyed by name.
+//! the tape evaluator, and prints them as JSON keyed by name. A point where the model cannot move
+//! (a singular mass matrix) or any value is not finite is an error naming it.
 
-use super::{check_time, evaluator};
+use super::{check_point, check_time, evaluator};
 use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::Args;
@@ -44,7 +45,7 @@ impl Serialize for Named {
     }
 }
 
-/// The printed report (non-finite numbers print as `null`).
+/// The printed report (every number in it finite: `run` fails on any other).
 #[derive(serde::Serialize)]
 struct Report<'a> {
     model: &'a str,
@@ -81,6 +82,14 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .into_iter()
         .filter(|c| matches!(c.motion, Motion::Free))
         .map(|c| c.name.to_string());
+    let place = format!("at this point (t = {})", args.t);
+    check_point(
+        &args.spec,
+        &eval,
+        (args.t, &x, &u),
+        &place,
+        &args.point.params,
+    )?;
     let mut ws = eval.workspace();
     let mut xdot = vec![0.0; x.len()];
     let mut mass = vec![0.0; nq * nq];
@@ -91,6 +100,20 @@ pub fn run(args: &EvalArgs, out: &mut dyn Write) -> Result<(), CliError> {
     eval.forcing(args.t, &x, &u, &mut forcing, &mut ws);
     eval.outputs(args.t, &x, &u, &mut y, &mut ws);
     let energy = eval.energy(args.t, &x, &u, &mut ws);
+    // `check_point` covered the derivatives and outputs; a JSON `null` hides a NaN.
+    let blocks: [(&str, &[f64]); 3] = [
+        ("the mass matrix", &mass),
+        ("the forcing", &forcing),
+        ("the energy", &[energy]),
+    ];
+    for (what, values) in blocks {
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(CliError::usage(format!(
+                "{}: {what} is {v} at this point; check the spec's formulas and parameter values",
+                args.spec.display()
+            )));
+        }
+    }
 
     let report = Report {
         model: &m.name,

@@ -91,6 +91,29 @@ fn evaluator(path: &Path, params: &[Assignment]) -> Result<(Spec, Evaluator), Cl
     Ok((spec, eval))
 }
 
+/// Fails unless the evaluator's model can move at `(t, x, u)` ([`Evaluator::check_point`]):
+/// the message names the spec file, the point (`place`) and the `--param` settings in force.
+fn check_point(
+    path: &Path,
+    eval: &Evaluator,
+    (t, x, u): (f64, &[f64], &[f64]),
+    place: &str,
+    params: &[Assignment],
+) -> Result<(), CliError> {
+    eval.check_point(t, x, u, place).map_err(|message| {
+        let with = if params.is_empty() {
+            String::new()
+        } else {
+            let set: Vec<String> = params
+                .iter()
+                .map(|a| format!("--param {} = {}", a.name, a.value))
+                .collect();
+            format!(" (with {})", set.join(", "))
+        };
+        CliError::usage(format!("{}: {message}{with}", path.display()))
+    })
+}
+
 /// Fails with a usage error if the `--t` time `t` is not finite.
 fn check_time(t: f64) -> Result<(), CliError> {
     if !t.is_finite() {

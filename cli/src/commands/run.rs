@@ -65,6 +65,11 @@ pub(super) fn scenario_error(e: ScenarioError) -> CliError {
     CliError::usage(e.to_string())
 }
 
+/// A scenario error in preparing the scenario file `path`, naming the file.
+pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
+    move |e| CliError::usage(format!("{}: {e}", path.display()))
+}
+
 /// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
 pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
     Ok(Box::new(GeneratedPlants(crate::compiled::family(name)?)))
@@ -93,7 +98,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let base = base_dir(&args.scenario);
     let kind = args.plant.map(PlantKind::from);
     let prepared =
-        Prepared::new(&scenario, &base, factory.as_ref(), kind).map_err(scenario_error)?;
+        Prepared::new(&scenario, &base, factory.as_ref(), kind).map_err(in_scenario(&args.scenario))?;
     let result = run_with_progress(&prepared, "run")?;
     let traj = &result.run.trajectory;
     let dir = args
@@ -129,7 +134,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             PlantKind::Linear => PlantKind::Nonlinear,
         };
         let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
-            .map_err(scenario_error)?;
+            .map_err(in_scenario(&args.scenario))?;
         let reference = run_with_progress(&prepared_other, "comparison run")?;
         print_comparison(&result, &reference, out)?;
     }

@@ -3,7 +3,7 @@
 //! run to a CSV file and the statistics of every column to a second one, and prints them;
 //! `--shard i/N` runs only every N-th run (from the i-th), and `--merge` joins the shard files.
 
-use super::run::{Progress, base_dir, factory, scenario_error};
+use super::run::{Progress, base_dir, factory, in_scenario, scenario_error};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
@@ -84,8 +84,8 @@ fn run_file(
         factory.as_ref(),
         spec.plant,
     )
-    .map_err(scenario_error)?;
-    let plan = spec.plan(&prepared).map_err(scenario_error)?;
+    .map_err(in_scenario(&scenario_path))?;
+    let plan = spec.plan(&prepared).map_err(in_scenario(path))?;
     let selected = (0..plan.runs.len()).filter(|&r| shard.contains(r)).count();
     let threads = thread_count();
     writeln!(

@@ -4,7 +4,7 @@ use crate::control::ControlError;
 use crate::output::OutputError;
 use crate::profile::ProfileError;
 use crate::summary::SummaryError;
-use gimbalgen_runtime::{LinearPlantError, SimError};
+use gimbalgen_runtime::{InvalidParams, LinearPlantError, ParamError, SimError};
 use std::path::PathBuf;
 
 /// Why a scenario could not be read, prepared or run.
@@ -45,6 +45,15 @@ pub enum ScenarioError {
     /// A controller block rejected its settings.
     #[error("controller: {0}")]
     Control(#[from] ControlError),
+    /// The parameter values break a physical requirement of the model's spec; `settings`
+    /// names the values to blame and where they came from (`parameters.LC = -350`).
+    #[error("{settings}: {source}")]
+    Params {
+        /// The values to blame.
+        settings: String,
+        /// The requirement they break.
+        source: InvalidParams,
+    },
     /// The plant could not be built.
     #[error("plant: {0}")]
     Plant(#[from] LinearPlantError),
@@ -57,6 +66,29 @@ pub enum ScenarioError {
     /// Writing a file failed.
     #[error("{0}")]
     Output(#[from] OutputError),
+}
+
+/// `e`, and when it is a requirement broken by the parameter values `params` (of the model
+/// whose parameters are `names`, with defaults `defaults`), [`ScenarioError::Params`] blaming
+/// the values that differ from the defaults, each named `<prefix><name>`.
+pub(super) fn plant_error(
+    e: LinearPlantError,
+    (names, defaults, params): (&[String], &[f64], &[f64]),
+    prefix: &str,
+) -> ScenarioError {
+    let LinearPlantError::Params(ParamError::Invalid(source)) = e else {
+        return ScenarioError::Plant(e);
+    };
+    let blamed: Vec<String> = (0..names.len())
+        .filter(|&i| source.params.contains(&names[i].as_str()) && params[i] != defaults[i])
+        .map(|i| format!("{prefix}{} = {}", names[i], params[i]))
+        .collect();
+    let settings = if blamed.is_empty() {
+        "the parameter values".to_string()
+    } else {
+        blamed.join(", ")
+    };
+    ScenarioError::Params { settings, source }
 }
 
 pub(super) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {

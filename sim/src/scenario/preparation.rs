@@ -4,7 +4,7 @@
 //! with other plant parameters for sweeps.
 
 use super::controllers::{ControllerProto, build_controller};
-use super::error::{ScenarioError, invalid};
+use super::error::{ScenarioError, invalid, plant_error};
 use super::format::{PlantKind, Scenario};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
@@ -67,10 +67,11 @@ impl ModelNames {
         field: &str,
     ) -> Result<usize, ScenarioError> {
         list.iter().position(|n| n == name).ok_or_else(|| {
+            let hint = gimbalgen_spec::did_you_mean(name, list.iter().map(String::as_str));
             invalid(
                 field,
                 format!(
-                    "model `{}` has no {kind} `{name}`; its {kind}s are: {}",
+                    "model `{}` has no {kind} `{name}`{hint}; its {kind}s are: {}",
                     self.model,
                     list.join(", ")
                 ),
@@ -151,7 +152,10 @@ impl<'f> Prepared<'f> {
             }
             nominal[i] = value;
         }
-        let model = factory.nonlinear(&nominal)?;
+        let defaults = factory.default_params();
+        let model = factory.nonlinear(&nominal).map_err(|e| {
+            plant_error(e, (&names.params, &defaults, &nominal), "parameters.")
+        })?;
         let mut x0 = model.initial_state();
         for (name, &value) in &scenario.initial_state {
             x0[names.state(name, &format!("initial_state.{name}"))?] = value;
@@ -306,14 +310,20 @@ impl<'f> Prepared<'f> {
         progress: Option<&mut dyn FnMut(f64)>,
     ) -> Result<ScenarioRun, ScenarioError> {
         let params = plant_params.unwrap_or(&self.nominal);
+        let defaults = self.factory.default_params();
+        let blame = |e| plant_error(e, (&self.names.params, &defaults, params), "");
         let plant: Box<dyn Model + Send + Sync> = match self.kind {
-            PlantKind::Nonlinear => self.factory.nonlinear(params)?,
-            PlantKind::Linear => Box::new(self.factory.linear(
-                params,
-                &self.operating_state,
-                &self.operating_inputs,
-                &self.scheduled,
-            )?),
+            PlantKind::Nonlinear => self.factory.nonlinear(params).map_err(blame)?,
+            PlantKind::Linear => Box::new(
+                self.factory
+                    .linear(
+                        params,
+                        &self.operating_state,
+                        &self.operating_inputs,
+                        &self.scheduled,
+                    )
+                    .map_err(blame)?,
+            ),
         };
         let profiles = &self.inputs;
         let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
