@@ -131,12 +131,9 @@ pub fn set_params(
     let mut values = evaluator.params.clone();
     assign::apply(settings, &names, &mut values, target)?;
     evaluator.params = values;
-    evaluator.check_params().map_err(|v| {
-        CliError::usage(format!(
-            "{}: {v}",
-            assign::blamed(settings, &v.params)
-        ))
-    })
+    evaluator
+        .check_params()
+        .map_err(|v| CliError::usage(format!("{}: {v}", assign::blamed(settings, &v.params))))
 }
 
 #[cfg(test)]

@@ -48,7 +48,10 @@ impl Evaluator {
                 return Err(ParamViolation {
                     path: v.path,
                     message: v.message,
-                    params: params.iter().map(|&i| layout.params[i].name.clone()).collect(),
+                    params: params
+                        .iter()
+                        .map(|&i| layout.params[i].name.clone())
+                        .collect(),
                 });
             }
         }
@@ -168,7 +171,10 @@ mod tests {
         // No inertia and no arm: the bob sits on the axis.
         eval.set_param("m", 0.0);
         let e = eval.check_point(0.0, &x, &[], "here").unwrap_err();
-        assert!(e.contains("`theta` has no inertia about its axis here"), "{e}");
+        assert!(
+            e.contains("`theta` has no inertia about its axis here"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -184,6 +190,9 @@ mod tests {
         assert_eq!(not_positive_definite(&[2.0, 1.0, 1.0, 2.0], 2), None);
         assert_eq!(not_positive_definite(&[1.0, 1.0, 1.0, 1.0], 2), Some(1));
         assert_eq!(not_positive_definite(&[0.0, 0.0, 0.0, 1.0], 2), Some(0));
-        assert_eq!(not_positive_definite(&[1.0, 0.0, 0.0, f64::NAN], 2), Some(1));
+        assert_eq!(
+            not_positive_definite(&[1.0, 0.0, 0.0, f64::NAN], 2),
+            Some(1)
+        );
     }
 }

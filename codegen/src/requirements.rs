@@ -138,7 +138,9 @@ fn inertia(g: &mut Graph, e: &[Id]) -> Vec<(Id, &'static str, String)> {
     let zero = g.zero();
     let scale = abs
         .iter()
-        .fold(None, |m, &a| Some(m.map_or(a, |m| g.binary(Binary::Max, m, a))))
+        .fold(None, |m, &a| {
+            Some(m.map_or(a, |m| g.binary(Binary::Max, m, a)))
+        })
         .unwrap_or(zero);
     // Entries of 2S are sums of up to three tensor entries: 3e-9 relative, rounded up.
     let tolerance = |g: &mut Graph, power: i32| {
@@ -276,7 +278,10 @@ mod tests {
                 rejected += 1;
             }
         }
-        assert!(accepted > 1000 && rejected > 1000, "{accepted} / {rejected}");
+        assert!(
+            accepted > 1000 && rejected > 1000,
+            "{accepted} / {rejected}"
+        );
     }
 
     #[test]

@@ -65,11 +65,11 @@ pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
 pub use load::{MAX_SPEC_BYTES, from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};
+pub use requirements::{Requirement, Rule, Violation};
 pub use resolved::{
     AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
 };
 pub use schema::json_schema;
 pub use suggest::did_you_mean;
 pub use types::*;
-pub use requirements::{Requirement, Rule, Violation};
 pub use validate::{parameter_values, validate};

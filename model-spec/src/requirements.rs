@@ -101,7 +101,10 @@ impl Requirement {
                     xz,
                     yz,
                 };
-                tensor.check().err().map(|(field, message)| self.at(field, message))
+                tensor
+                    .check()
+                    .err()
+                    .map(|(field, message)| self.at(field, message))
             }
         }
     }
@@ -199,8 +202,14 @@ mod tests {
     #[test]
     fn inertia_tensors_of_bodies_pass_and_others_name_the_entry() {
         // A rod along z (xx = yy, zz = 0) and a box are rigid bodies.
-        assert_eq!(inertia([1.0, 1.0, 0.0, 0.0, 0.0, 0.0]).check(&|_| None), Ok(()));
-        assert_eq!(inertia([2.0, 3.0, 4.0, 0.1, 0.0, 0.0]).check(&|_| None), Ok(()));
+        assert_eq!(
+            inertia([1.0, 1.0, 0.0, 0.0, 0.0, 0.0]).check(&|_| None),
+            Ok(())
+        );
+        assert_eq!(
+            inertia([2.0, 3.0, 4.0, 0.1, 0.0, 0.0]).check(&|_| None),
+            Ok(())
+        );
         let v = inertia([0.08, -10.0, 0.008, 0.0, 0.0, 0.0])
             .check(&|_| None)
             .unwrap_err();

@@ -29,10 +29,7 @@ pub(crate) fn closest<'a>(
 /// ` (did you mean `a` or `b`?)` for the closest candidates, or nothing: for messages about a
 /// misspelt name, in the spec or anywhere names of a model are given (the CLI's `--param`, a
 /// scenario's `parameters`).
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> String {
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
     let found = closest(name, candidates);
     match found.as_slice() {
         [] => String::new(),

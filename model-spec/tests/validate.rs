@@ -1143,7 +1143,11 @@ fn dahl_initial_torque_is_inside_the_breakaway_band() {
     rejected(
         &with(&[("/forces/5/initial", json!(0.5))]),
         "forces[5].initial",
-        &["0.5 is outside the breakaway band", "> |initial|", "got 0.5"],
+        &[
+            "0.5 is outside the breakaway band",
+            "> |initial|",
+            "got 0.5",
+        ],
     );
     rejected(
         &with(&[("/forces/5/initial", json!(-0.7))]),

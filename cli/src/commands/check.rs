@@ -7,9 +7,9 @@
 use super::{check_point, derive};
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_codegen::expr::OpCount;
 use gimbalgen_codegen::model::Signal;
+use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_spec::{Axis, Force, Motion, Scalar, Spec, UnitSystem};
 use std::io::Write;
 use std::path::PathBuf;

@@ -97,8 +97,8 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     let base = base_dir(&args.scenario);
     let kind = args.plant.map(PlantKind::from);
-    let prepared =
-        Prepared::new(&scenario, &base, factory.as_ref(), kind).map_err(in_scenario(&args.scenario))?;
+    let prepared = Prepared::new(&scenario, &base, factory.as_ref(), kind)
+        .map_err(in_scenario(&args.scenario))?;
     let result = run_with_progress(&prepared, "run")?;
     let traj = &result.run.trajectory;
     let dir = args

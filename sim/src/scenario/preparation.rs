@@ -153,9 +153,9 @@ impl<'f> Prepared<'f> {
             nominal[i] = value;
         }
         let defaults = factory.default_params();
-        let model = factory.nonlinear(&nominal).map_err(|e| {
-            plant_error(e, (&names.params, &defaults, &nominal), "parameters.")
-        })?;
+        let model = factory
+            .nonlinear(&nominal)
+            .map_err(|e| plant_error(e, (&names.params, &defaults, &nominal), "parameters."))?;
         let mut x0 = model.initial_state();
         for (name, &value) in &scenario.initial_state {
             x0[names.state(name, &format!("initial_state.{name}"))?] = value;
