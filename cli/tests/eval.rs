@@ -102,7 +102,8 @@ fn eval_unknown_state_is_an_error_naming_it_and_the_valid_ones() {
     .stderr;
     assert_eq!(
         err.trim_end(),
-        "error: unknown state `thta` in --state; the states of model `simple_pendulum` are: theta, theta_dot"
+        "error: unknown state `thta` in --state (did you mean `theta`?); the states of model \
+         `simple_pendulum` are: theta, theta_dot"
     );
 }
 

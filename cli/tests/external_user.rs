@@ -205,7 +205,9 @@ fn spec_mistakes_fail_the_build_with_the_line_or_field_as_cargo_prints_it() {
         ),
         (
             good.replacen("\"value\": 0.8,", "\"value\": -0.8,", 1),
-            vec![format!("{prefix}: bodies[1].mass: negative mass -0.8")],
+            vec![format!(
+                "{prefix}: bodies[1].mass: a mass must be >= 0 (0 makes a massless link), got -0.8"
+            )],
         ),
     ];
     let _one = NESTED.lock().unwrap_or_else(|e| e.into_inner());

@@ -241,9 +241,18 @@ fn linearize_with_a_non_finite_entry_is_an_error() {
   "outputs": [{ "name": "r", "value": "sqrt(theta)" }]
 }"#;
     std::fs::write(dir.join("root.json"), text).unwrap();
-    let run = gimbalgen(&dir, ["linearize", "root.json", "--at", "theta=-1"]).failed();
+    // sqrt is 0 at theta = 0, its slope infinite.
+    let run = gimbalgen(&dir, ["linearize", "root.json", "--at", "theta=0"]).failed();
     assert!(run.stderr.contains("C[0][0]"), "{}", run.stderr);
-    assert!(run.stderr.contains("NaN"), "{}", run.stderr);
+    assert!(run.stderr.contains("inf"), "{}", run.stderr);
+    // Below 0 the output itself is not a number: that is what the error names.
+    let run = gimbalgen(&dir, ["linearize", "root.json", "--at", "theta=-1"]).failed();
+    assert!(
+        run.stderr
+            .contains("output `r` is NaN at this operating point"),
+        "{}",
+        run.stderr
+    );
 }
 
 #[test]
