@@ -1312,6 +1312,17 @@ fn wire_drive_damping_is_one_per_segment_and_not_negative() {
 }
 
 #[test]
+fn a_damping_coefficient_cannot_be_negative() {
+    rejected(
+        &with_force(json!({ "type": "damper", "coordinate": "q1", "coefficient": "-2 * k" })),
+        "forces[7].coefficient",
+        &["damping coefficient cannot be negative", "got -6"],
+    );
+    let spec = with_force(json!({ "type": "damper", "coordinate": "q1", "coefficient": 0 }));
+    from_str(&spec.to_string(), "test.json").unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
 fn coulomb_smoothing_must_be_positive_and_torque_not_negative() {
     for eps in [-0.01, 0.0] {
         rejected(

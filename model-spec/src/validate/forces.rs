@@ -1,5 +1,7 @@
 //! Force elements (on a free coordinate, or a torque on a body), the numbers of a Dahl
-//! friction, and outputs.
+//! friction, and outputs. A number that depends only on parameters and has a physical bound
+//! (a damping coefficient, a friction torque, a wheel radius, ...) is a [`Rule::Bound`]
+//! requirement.
 
 use super::formulas::Scope;
 use super::{Checker, short};
@@ -27,7 +29,16 @@ impl Checker<'_> {
                 Force::Damper {
                     coordinate,
                     coefficient,
-                } => self.on_coordinate(i, "a damper", coordinate, &[("coefficient", coefficient)]),
+                } => {
+                    let path = format!("forces[{i}].coordinate");
+                    self.force_coordinate(&path, "a damper", coordinate);
+                    self.bound(
+                        coefficient,
+                        format!("forces[{i}].coefficient"),
+                        (0.0, false),
+                        "a damping coefficient cannot be negative (it would feed energy in)",
+                    );
+                }
                 Force::Actuator { coordinate, torque } => {
                     self.on_coordinate(i, "an actuator", coordinate, &[("torque", torque)])
                 }
