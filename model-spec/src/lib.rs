@@ -3,8 +3,9 @@
 //! including Dahl friction with its own state, gravity, base acceleration, user-chosen
 //! generalized speeds such as body rates, the state order, outputs), the parser for its
 //! formulas, validation with messages that name the place and say what to do, the
-//! [`Resolved`] view validation returns (what the code generator consumes), and its JSON
-//! Schema.
+//! [`Resolved`] view validation returns (what the code generator consumes) with the physical
+//! [`Requirement`]s on parameter values it checked at the defaults (for checking values from
+//! anywhere else by the same rules), and its JSON Schema.
 //!
 //! The format is documented in `model-spec/README.md`; the shipped models are in
 //! `model-spec/models/`.
