@@ -164,7 +164,10 @@ fn a_sweep_with_failed_runs_fails_unless_allowed_and_leaves_empty_statistics_bla
     );
     let run = gimbalgen(&dir, ["sweep", "starved.json", "-o", "rows.csv"]).failed();
     let e = &run.stderr;
-    assert!(e.contains("2 of 2 runs failed; the first, run 0: "), "{e}");
+    assert!(
+        e.contains("2 of 2 runs failed; the first: run 0 of the sweep: "),
+        "{e}"
+    );
     assert!(
         e.contains("maximum of 1 steps") && e.contains("max_steps"),
         "{e}"

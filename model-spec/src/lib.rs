@@ -3,8 +3,9 @@
 //! including Dahl and LuGre friction with their own states, gravity, base acceleration,
 //! user-chosen generalized speeds such as body rates, the state order, outputs), the parser for its
 //! formulas, validation with messages that name the place and say what to do, the
-//! [`Resolved`] view validation returns (what the code generator consumes), and its JSON
-//! Schema.
+//! [`Resolved`] view validation returns (what the code generator consumes) with the physical
+//! [`Requirement`]s on parameter values it checked at the defaults (for checking values from
+//! anywhere else by the same rules), and its JSON Schema.
 //!
 //! The format is documented in `model-spec/README.md`; the shipped models are in
 //! `model-spec/models/`.
@@ -51,6 +52,7 @@ mod eval;
 mod formula;
 mod load;
 mod names;
+pub mod requirements;
 mod resolved;
 mod schema;
 mod suggest;
@@ -64,9 +66,11 @@ pub use eval::eval_ast;
 pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
 pub use load::{MAX_SPEC_BYTES, from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};
+pub use requirements::{Requirement, Rule, Violation};
 pub use resolved::{
     AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
 };
 pub use schema::json_schema;
+pub use suggest::did_you_mean;
 pub use types::*;
 pub use validate::{parameter_values, validate};

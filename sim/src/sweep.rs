@@ -425,7 +425,7 @@ fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sy
         ),
         Err(e) => (
             vec![f64::NAN; prepared.metric_names().len()],
-            Some(e.to_string()),
+            Some(format!("run {r} of the sweep: {e}")),
         ),
     };
     SweepRow {

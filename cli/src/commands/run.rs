@@ -81,6 +81,11 @@ pub(super) fn scenario_error(e: ScenarioError) -> CliError {
     CliError::usage(e.to_string())
 }
 
+/// A scenario error in preparing the scenario file `path`, naming the file.
+pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
+    move |e| CliError::usage(format!("{}: {e}", path.display()))
+}
+
 /// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
 pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
     Ok(Box::new(GeneratedPlants(crate::compiled::family(name)?)))
@@ -110,8 +115,8 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     scenario.max_wall_s = args.budgets.max_wall_s.or(scenario.max_wall_s);
     let base = base_dir(&args.scenario);
     let kind = args.plant.map(PlantKind::from);
-    let prepared =
-        Prepared::new(&scenario, &base, factory.as_ref(), kind).map_err(scenario_error)?;
+    let prepared = Prepared::new(&scenario, &base, factory.as_ref(), kind)
+        .map_err(in_scenario(&args.scenario))?;
     let result = run_with_progress(&prepared, "run")?;
     let traj = &result.run.trajectory;
     let dir = args
@@ -147,7 +152,7 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
             PlantKind::Linear => PlantKind::Nonlinear,
         };
         let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
-            .map_err(scenario_error)?;
+            .map_err(in_scenario(&args.scenario))?;
         let reference = run_with_progress(&prepared_other, "comparison run")?;
         print_comparison(&result, &reference, out)?;
     }

@@ -5,7 +5,7 @@
 //! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
 //! with an error (after writing both files) unless `--allow-failures` is given.
 
-use super::run::{Budgets, Progress, base_dir, factory, scenario_error};
+use super::run::{Budgets, Progress, base_dir, factory, in_scenario, scenario_error};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
@@ -48,7 +48,7 @@ pub struct SweepArgs {
 struct Tally {
     rows: usize,
     failures: usize,
-    first_failure: Option<(usize, String)>,
+    first_failure: Option<String>,
     stats: Statistics,
 }
 
@@ -67,7 +67,7 @@ impl Tally {
         self.stats.add(row);
         if let Some(e) = &row.error {
             self.failures += 1;
-            self.first_failure.get_or_insert((row.run, e.clone()));
+            self.first_failure.get_or_insert_with(|| e.clone());
         }
     }
 }
@@ -109,8 +109,8 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     writeln!(out)?;
     print_statistics(&stats, tally.rows - tally.failures, out)?;
     match tally.first_failure {
-        Some((run, error)) if !args.allow_failures => Err(CliError::usage(format!(
-            "{} of {} runs failed; the first, run {run}: {error}. The rows are in {}; \
+        Some(error) if !args.allow_failures => Err(CliError::usage(format!(
+            "{} of {} runs failed; the first: {error}. The rows are in {}; \
              --allow-failures accepts failed runs",
             tally.failures,
             tally.rows,
@@ -148,9 +148,9 @@ fn run_file(
         factory.as_ref(),
         spec.plant,
     )
-    .map_err(scenario_error)?;
-    let plan = spec.plan(&prepared).map_err(scenario_error)?;
-    let selected = plan.shard_len(shard).map_err(scenario_error)?;
+    .map_err(in_scenario(&scenario_path))?;
+    let plan = spec.plan(&prepared).map_err(in_scenario(path))?;
+    let selected = plan.shard_len(shard).map_err(in_scenario(path))?;
     let threads = thread_count();
     writeln!(
         out,

@@ -79,14 +79,20 @@ impl Notation for RustSyntax<'_> {
                 };
                 r(t, Prec::Atom)
             }
-            Term::Binary(f, ..) => {
+            Term::Binary(f, ref first, _) => {
                 let (a, b) = (at(0, Prec::Atom), &o[1].text);
                 let m = match f {
                     Binary::Atan2 => format_ident!("atan2"),
                     Binary::Min => format_ident!("min"),
                     Binary::Max => format_ident!("max"),
                 };
-                r(quote! { #a.#m(#b) }, Prec::Atom)
+                if matches!(**first, Term::Num(_)) {
+                    // `0.5.max(x)` has no type for rustc: name it.
+                    let a = &o[0].text;
+                    r(quote! { f64::#m(#a, #b) }, Prec::Atom)
+                } else {
+                    r(quote! { #a.#m(#b) }, Prec::Atom)
+                }
             }
         }
     }

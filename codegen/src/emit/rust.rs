@@ -10,6 +10,7 @@ use super::bindings::Bindings;
 use super::body::{float, int, unsuffixed};
 use super::contract;
 use super::function::{FnSpec, dense_function, function};
+use super::requirements;
 use crate::error::CodegenError;
 use crate::expr::{Id, Node, OpCount, Unary};
 use crate::model::DerivedModel;
@@ -344,6 +345,12 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     .iter()
     .flat_map(|entries| DerivedModel::entry_exprs(entries))
     .collect();
+    // The parameter check comes with the runtime implementation (it returns a runtime error).
+    let margins = if opts.runtime_impl {
+        requirements::margins(m)
+    } else {
+        Vec::new()
+    };
     let uses_sign = [
         &m.rhs[..],
         &mass_flat,
@@ -351,6 +358,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         &m.output_exprs,
         &[m.energy],
         &jacobian_exprs,
+        &margins,
     ]
     .iter()
     .any(|roots| {
@@ -371,6 +379,11 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
 
     let provenance = contract::provenance(opts);
     let runtime = contract::runtime_impl(m, opts);
+    let parameter_check = if opts.runtime_impl {
+        requirements::check_parameters(m, &bindings)
+    } else {
+        quote! {}
+    };
 
     quote! {
             #(#![doc = #docs])*
@@ -461,6 +474,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             }
 
             #runtime
+            #parameter_check
         }
 }
 
