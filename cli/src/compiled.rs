@@ -59,7 +59,7 @@ pub fn check_current(family: &dyn ModelFamily, path: &Path) -> Result<(), CliErr
             family.name()
         )));
     }
-    let text = std::fs::read_to_string(path)
+    let text = gimbalgen_spec::read_text(path, gimbalgen_spec::MAX_SPEC_BYTES, "a spec file")
         .map_err(|e| CliError::usage(format!("{}: cannot read the spec: {e}", path.display())))?;
     let digest = gimbalgen_spec::digest(&text);
     if digest == family.spec_digest() {

@@ -212,9 +212,12 @@ impl Builder {
             }
             let spec = gimbalgen_spec::load(&path)?;
             // read again for its digest (`load` already reported any read error)
-            let text = std::fs::read_to_string(&path).map_err(|e| CodegenError::Io {
-                path: path.clone(),
-                source: e,
+            let limit = gimbalgen_spec::MAX_SPEC_BYTES;
+            let text = gimbalgen_spec::read_text(&path, limit, "a spec file").map_err(|e| {
+                CodegenError::Io {
+                    path: path.clone(),
+                    source: e,
+                }
             })?;
             let module = module.unwrap_or_else(|| spec.name.clone());
             let in_file = |message: String| CodegenError::InFile {

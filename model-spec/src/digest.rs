@@ -5,6 +5,7 @@
 ///
 /// Any change of the text changes it (whitespace too): it answers "is this the file the model
 /// was generated from?", not "are these the same equations?". It is not a cryptographic hash.
+/// A leading byte-order mark is not part of it ([`crate::load`] skips it too).
 ///
 /// ```
 /// let a = gimbalgen_spec::digest(r#"{"name": "pendulum"}"#);
@@ -16,7 +17,7 @@
 pub fn digest(text: &str) -> String {
     const OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
     const PRIME: u64 = 0x0000_0100_0000_01b3;
-    let hash = text
+    let hash = crate::strip_bom(text)
         .bytes()
         .fold(OFFSET_BASIS, |h, b| (h ^ u64::from(b)).wrapping_mul(PRIME));
     format!("fnv1a64:{hash:016x}")
@@ -31,5 +32,11 @@ mod tests {
         // From the FNV reference test suite (draft-eastlake-fnv): "a" and "foobar".
         assert_eq!(digest("a"), "fnv1a64:af63dc4c8601ec8c");
         assert_eq!(digest("foobar"), "fnv1a64:85944171f73967e8");
+    }
+
+    #[test]
+    fn a_byte_order_mark_does_not_change_it() {
+        assert_eq!(digest("\u{feff}foobar"), digest("foobar"));
+        assert_ne!(digest("foobar\u{feff}"), digest("foobar"));
     }
 }

@@ -1,10 +1,10 @@
 //! Reading a spec: file → text → JSON → [`Spec`] → validated, with JSON errors as
 //! `file:line:column: message`.
 
-use std::io::Read;
 use std::path::Path;
 
 use crate::error::{Diagnostic, SpecError};
+use crate::input::{describe_forbidden, is_forbidden, json_from_str, read_text, strip_bom};
 use crate::types::Spec;
 use crate::validate;
 
@@ -20,60 +20,53 @@ pub const MAX_SPEC_BYTES: u64 = 16 << 20;
 /// error, read no further.
 pub fn load(path: &Path) -> Result<Spec, SpecError> {
     let file = path.display().to_string();
-    let cannot = |message: String| SpecError {
-        file: file.clone(),
-        diagnostics: vec![Diagnostic::at("", message)],
-    };
-    let mut text = String::new();
-    let read = std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_SPEC_BYTES + 1).read_to_string(&mut text));
-    match read {
-        Err(e) => Err(cannot(format!("cannot read the spec file: {e}"))),
-        Ok(n) if n as u64 > MAX_SPEC_BYTES => Err(cannot(format!(
-            "the file is larger than {} MiB; a spec is a JSON text of a few kilobytes: is this \
-             the right file?",
-            MAX_SPEC_BYTES >> 20
-        ))),
-        Ok(_) => from_str(&text, &file),
+    match read_text(path, MAX_SPEC_BYTES, "a spec file") {
+        Err(e) => Err(SpecError {
+            file,
+            diagnostics: vec![Diagnostic::at(
+                "",
+                format!("cannot read the spec file: {e}"),
+            )],
+        }),
+        Ok(text) => from_str(&text, &file),
     }
 }
 
-/// Parse and validate a spec from JSON text; `file` is used only in messages.
+/// Parse and validate a spec from JSON text; `file` is used only in messages. A leading UTF-8
+/// byte-order mark is skipped; a key given twice in one object is an error.
 pub fn from_str(text: &str, file: &str) -> Result<Spec, SpecError> {
-    if let Some(e) = direction_control(text, file) {
+    let text = strip_bom(text);
+    if let Some(e) = forbidden_character(text, file) {
         return Err(e);
     }
-    let spec: Spec = serde_json::from_str(text).map_err(|e| json_error(&e, file))?;
+    let spec: Spec = json_from_str(text).map_err(|e| json_error(&e, file))?;
     validate(&spec, file)?;
     Ok(spec)
 }
 
-/// The first Unicode text-direction control (U+202A–U+202E, U+2066–U+2069) in `text`, as an
-/// error at its line and column: invisible, it makes text read differently from what it is,
-/// and rustc refuses it in the generated module's doc comments.
-fn direction_control(text: &str, file: &str) -> Option<SpecError> {
+/// The first character [`is_forbidden`] in `text` (a control character other than tab,
+/// newline and carriage return, or an invisible text-direction control), as an error at its
+/// line and column. Escaped ones (`\u202e`) are found by [`json_from_str`].
+fn forbidden_character(text: &str, file: &str) -> Option<SpecError> {
+    let forbidden = |c: &char| *c != '\r' && is_forbidden(*c);
     let (line, l) = text
-        .lines()
+        .split('\n')
         .enumerate()
-        .find(|(_, l)| l.chars().any(|c| is_direction_control(&c)))?;
-    let column = l.chars().take_while(|c| !is_direction_control(c)).count() + 1;
-    let c = l.chars().find(is_direction_control)?;
+        .find(|(_, l)| l.chars().any(|c| forbidden(&c)))?;
+    let column = l.chars().take_while(|c| !forbidden(c)).count() + 1;
+    let c = l.chars().find(forbidden)?;
     Some(SpecError {
         file: file.to_string(),
         diagnostics: vec![Diagnostic {
             path: String::new(),
             line_column: Some((line + 1, column)),
             message: format!(
-                "the invisible text-direction control U+{:04X} is not allowed (it makes the text \
+                "{} is not allowed (it is invisible or moves the cursor, and makes the text \
                  read differently from what it is); delete it",
-                c as u32
+                describe_forbidden(c)
             ),
         }],
     })
-}
-
-fn is_direction_control(c: &char) -> bool {
-    matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
 }
 
 /// A serde_json error as a diagnostic with its line and column split off the message.

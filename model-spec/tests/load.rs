@@ -262,14 +262,19 @@ fn a_file_past_the_size_bound_is_an_error_read_no_further() {
     std::fs::write(&path, " ".repeat(bytes)).unwrap();
     let e = gimbalgen_spec::load(&path).unwrap_err().to_string();
     assert!(
-        e.contains("huge.json") && e.contains("larger than 16 MiB"),
+        e.contains("huge.json")
+            && e.contains("16.0 MiB (16777217 bytes); a spec file may have at most 16 MiB"),
         "{e}"
     );
     let _ = std::fs::remove_dir_all(&dir);
     // an endless device stops at the bound too, instead of reading until memory runs out
     if std::path::Path::new("/dev/zero").exists() {
         let e = gimbalgen_spec::load(std::path::Path::new("/dev/zero")).unwrap_err();
-        assert!(e.to_string().contains("larger than 16 MiB"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("more than 16 MiB; a spec file may have at most 16 MiB"),
+            "{e}"
+        );
     }
 }
 
@@ -283,4 +288,40 @@ fn a_text_direction_control_is_an_error_at_its_line_and_column() {
         e.starts_with("p.json:3:14: the invisible text-direction control U+202E"),
         "{e}"
     );
+}
+
+#[test]
+fn an_escaped_control_character_is_an_error_naming_the_field_and_line() {
+    let base = include_str!("../models/simple_pendulum.json");
+    for (escape, code) in [
+        ("\\u202e", "U+202E"),
+        ("\\u0007", "U+0007"),
+        ("\\r", "U+000D"),
+    ] {
+        let text = base.replacen("\"unit\": \"kg\"", &format!("\"unit\": \"k{escape}g\""), 1);
+        assert_ne!(text, base);
+        let e = gimbalgen_spec::from_str(&text, "p.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("p.json:") && e.contains(code) && e.contains("`parameters[0].unit`"),
+            "{e}"
+        );
+    }
+    // a raw C1 control (NEL) is reported at its own line and column
+    let text = base.replacen("\"unit\": \"kg\"", "\"unit\": \"k\u{85}g\"", 1);
+    let e = gimbalgen_spec::from_str(&text, "p.json")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the invisible control character U+0085"), "{e}");
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped_and_a_key_twice_is_an_error() {
+    let base = include_str!("../models/simple_pendulum.json");
+    let spec = from_str(&format!("\u{feff}{base}"), "bom.json").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(spec, from_str(base, "p.json").unwrap());
+    let twice = base.replacen("\"unit\": \"kg\"", "\"unit\": \"kg\", \"unit\": \"g\"", 1);
+    let e = from_str(&twice, "p.json").unwrap_err().to_string();
+    assert!(e.contains("duplicate key `unit` in `parameters[0]`"), "{e}");
 }

@@ -3,7 +3,11 @@
 //! report's `UCALC`), piecewise-linear tables (read from CSV with [`Profile::from_csv`]), and
 //! sums, products, scalings and delays of these.
 
+use gimbalgen_spec::read_text;
 use std::path::Path;
+
+/// The largest profile table read: 64 MiB (a few million rows of measured data).
+pub const MAX_TABLE_BYTES: u64 = 64 << 20;
 
 /// A polynomial `c₀ + c₁t + c₂t² + …` in absolute time on `from ≤ t ≤ to`.
 ///
@@ -235,12 +239,14 @@ impl Profile {
 
     /// The piecewise-linear profile of column `column` against column `time` of the CSV file
     /// `path` (a header line of names, then rows of numbers separated by commas; times
-    /// strictly increasing).
+    /// strictly increasing; at most [`MAX_TABLE_BYTES`]; a byte-order mark is skipped).
     pub fn from_csv(path: &Path, time: &str, column: &str) -> Result<Self, ProfileError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ProfileError::Table {
-            file: file.clone(),
-            reason: format!("cannot read the table: {e}"),
+        let text = read_text(path, MAX_TABLE_BYTES, "a profile table").map_err(|e| {
+            ProfileError::Table {
+                file: file.clone(),
+                reason: format!("cannot read the table: {e}"),
+            }
         })?;
         let points = parse_csv_columns(&text, &file, time, column)?;
         Ok(Self::PiecewiseLinear(points))

@@ -9,7 +9,8 @@
 //! same rows. Draws perturb the *plant*; the controller keeps the nominal design.
 
 use crate::random::Rng;
-use crate::scenario::{PlantKind, Prepared, ScenarioError};
+use crate::scenario::{MAX_SCENARIO_BYTES, PlantKind, Prepared, ScenarioError};
+use gimbalgen_spec::{json_from_str, read_text};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -158,18 +159,16 @@ pub struct Plan {
 }
 
 impl SweepSpec {
-    /// Reads a sweep file.
+    /// Reads a sweep file (at most [`MAX_SCENARIO_BYTES`]; a byte-order mark skipped, a key
+    /// twice in one object an error).
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            path: path.to_path_buf(),
-            source,
+        let text = read_text(path, MAX_SCENARIO_BYTES, "a sweep file").map_err(|source| {
+            ScenarioError::Read {
+                path: path.to_path_buf(),
+                source,
+            }
         })?;
-        serde_json::from_str(&text).map_err(|e| ScenarioError::Json {
-            path: path.to_path_buf(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })
+        json_from_str(&text).map_err(|e| ScenarioError::json(path, &e))
     }
 
     /// Every run's parameter values for `prepared`'s model.

@@ -293,6 +293,29 @@ fn a_table_profile_reads_its_columns_from_csv() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+#[test]
+fn a_table_profile_skips_a_byte_order_mark_and_refuses_an_oversized_file() {
+    let dir = std::env::temp_dir().join(format!("gimbalgen-table-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("excel.csv");
+    std::fs::write(&path, "\u{feff}t,roll\n0,0\n2,4\n").unwrap();
+    let roll = Profile::from_csv(&path, "t", "roll").unwrap();
+    assert_eq!(roll.value(1.0), 2.0);
+    let big = dir.join("big.csv");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(gimbalgen_sim::profile::MAX_TABLE_BYTES + 1)
+        .unwrap();
+    let e = Profile::from_csv(&big, "t", "roll")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("big.csv")
+            && e.contains("(67108865 bytes); a profile table may have at most 64 MiB"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A pendulum on a vertically accelerated pivot, `θ̈ = −(g + a)/l sin θ + τ/(m l²)`; inputs
 /// `[τ, a]`, output `θ`.
 struct Pendulum {

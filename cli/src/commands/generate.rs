@@ -26,7 +26,8 @@ pub struct GenerateArgs {
 pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let (_, model) = derive(&args.spec)?;
     // `derive` has read it already: a read error here is a file changed underneath
-    let text = std::fs::read_to_string(&args.spec).map_err(|e| {
+    let limit = gimbalgen_spec::MAX_SPEC_BYTES;
+    let text = gimbalgen_spec::read_text(&args.spec, limit, "a spec file").map_err(|e| {
         CliError::usage(format!(
             "{}: cannot read the spec: {e}",
             args.spec.display()

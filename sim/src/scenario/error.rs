@@ -28,7 +28,7 @@ pub enum ScenarioError {
         line: usize,
         /// Column (1-based).
         column: usize,
-        /// serde_json's message.
+        /// serde_json's message, without the position.
         message: String,
     },
     /// A field is inconsistent with the model or out of range.
@@ -57,6 +57,21 @@ pub enum ScenarioError {
     /// Writing a file failed.
     #[error("{0}")]
     Output(#[from] OutputError),
+}
+
+impl ScenarioError {
+    /// A JSON error in the file `path`, with serde_json's " at line L column C" moved into
+    /// the place.
+    pub(crate) fn json(path: &std::path::Path, e: &serde_json::Error) -> Self {
+        let full = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        ScenarioError::Json {
+            path: path.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            message: full.strip_suffix(&suffix).unwrap_or(&full).to_string(),
+        }
+    }
 }
 
 pub(super) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {

@@ -6,9 +6,14 @@
 use super::ScenarioError;
 use crate::profile::{Interval, Profile, ProfileError};
 use gimbalgen_runtime::Method;
+use gimbalgen_spec::{json_from_str, read_text};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// The largest scenario (and sweep) file read: 1 MiB, where the shipped ones are about a
+/// kilobyte.
+pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
 /// A scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -480,24 +485,23 @@ pub struct PlotSpec {
 }
 
 impl Scenario {
-    /// Reads and parses the scenario file `path`.
+    /// Reads and parses the scenario file `path` (at most [`MAX_SCENARIO_BYTES`]).
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            path: path.to_path_buf(),
-            source,
+        let text = read_text(path, MAX_SCENARIO_BYTES, "a scenario file").map_err(|source| {
+            ScenarioError::Read {
+                path: path.to_path_buf(),
+                source,
+            }
         })?;
         Self::from_json(&text, path)
     }
 
-    /// Parses scenario JSON; `path` names it in errors. The names that become output files
-    /// (`name`, each `plots[i].file`) must stay inside the output folder.
+    /// Parses scenario JSON; `path` names it in errors. A leading byte-order mark is skipped;
+    /// a key twice in one object and control characters in strings are errors. The names
+    /// that become output files (`name`, each `plots[i].file`) must stay inside the output
+    /// folder.
     pub fn from_json(text: &str, path: &Path) -> Result<Self, ScenarioError> {
-        let scenario: Scenario = serde_json::from_str(text).map_err(|e| ScenarioError::Json {
-            path: path.to_path_buf(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
+        let scenario: Scenario = json_from_str(text).map_err(|e| ScenarioError::json(path, &e))?;
         inside_output_folder("name", &scenario.name)?;
         for (i, p) in scenario.plots.iter().enumerate() {
             inside_output_folder(&format!("plots[{i}].file"), &p.file)?;

@@ -21,7 +21,8 @@ pub mod preparation;
 
 pub use error::ScenarioError;
 pub use format::{
-    ControllerSpec, IntegratorSpec, IntervalSpec, PidLoopSpec, PlantKind, PlantSpec, PlotSpec,
-    PointingLawSpec, ProfileSpec, Scenario, SummarySignalSpec, SummarySpec, ValueSpec,
+    ControllerSpec, IntegratorSpec, IntervalSpec, MAX_SCENARIO_BYTES, PidLoopSpec, PlantKind,
+    PlantSpec, PlotSpec, PointingLawSpec, ProfileSpec, Scenario, SummarySignalSpec, SummarySpec,
+    ValueSpec,
 };
 pub use preparation::{Prepared, ScenarioRun};
