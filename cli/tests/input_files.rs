@@ -135,3 +135,20 @@ fn a_byte_order_mark_is_skipped() {
     let run = gimbalgen(&dir, ["run", &file]).failed();
     assert!(run.stderr.contains("duration"), "{}", run.stderr);
 }
+
+#[test]
+fn an_escaped_control_character_in_a_spec_doc_fails_check_at_its_line() {
+    let dir = temp_dir("control-doc");
+    let text = std::fs::read_to_string(spec("simple_pendulum")).unwrap();
+    let bad = text.replacen("\"bob mass\"", "\"bob \\u202e mass\"", 1);
+    assert_ne!(bad, text);
+    std::fs::write(dir.join("p.json"), bad).unwrap();
+    let run = gimbalgen(&dir, ["check", "p.json"]).failed();
+    assert!(
+        run.stderr.starts_with("error: p.json:8:")
+            && run.stderr.contains("U+202E")
+            && run.stderr.contains("`parameters[0].doc`"),
+        "{}",
+        run.stderr
+    );
+}
