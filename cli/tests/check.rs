@@ -99,3 +99,24 @@ fn check_tells_free_from_prescribed_coordinates() {
         "{out}"
     );
 }
+
+#[test]
+fn a_long_flat_sum_passes_and_a_too_long_formula_is_quoted_briefly() {
+    let dir = temp_dir("long-formula");
+    let text = std::fs::read_to_string(spec("simple_pendulum")).unwrap();
+    let with_output = |value: &str| text.replace("\"-l*sin(theta)\"", &format!("\"{value}\""));
+    let sum = vec!["theta"; 201].join(" + ");
+    std::fs::write(dir.join("sum.json"), with_output(&sum)).unwrap();
+    gimbalgen(&dir, ["check", "sum.json"]).ok();
+    let huge = vec!["theta"; 200_000].join(" + ");
+    std::fs::write(dir.join("huge.json"), with_output(&huge)).unwrap();
+    let run = gimbalgen(&dir, ["check", "huge.json"]).failed();
+    assert!(
+        run.stderr.starts_with(
+            "error: huge.json: outputs[0].value: formula has 199999 operators, more than the \
+             10000 a formula may have"
+        ) && run.stderr.len() < 400,
+        "{}",
+        &run.stderr[..run.stderr.len().min(1000)]
+    );
+}

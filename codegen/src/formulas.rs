@@ -51,8 +51,29 @@ impl Scope {
         ])
     }
 
+    /// `a op b` in the graph.
+    fn binary(&mut self, op: BinOp, a: Id, b: Id) -> Id {
+        let g = &mut self.graph;
+        match op {
+            BinOp::Add => g.add(a, b),
+            BinOp::Sub => g.sub(a, b),
+            BinOp::Mul => g.mul(a, b),
+            BinOp::Div => g.div(a, b),
+            BinOp::Pow => g.pow(a, b),
+        }
+    }
+
     /// A parsed formula as an expression.
     fn ast(&mut self, ast: &Ast) -> Result<Id, String> {
+        // A flat sum or product in a loop, so its length costs no stack.
+        if let Some((first, rest)) = ast.chain() {
+            let mut lhs = self.ast(first)?;
+            for (op, b) in rest {
+                let rhs = self.ast(b)?;
+                lhs = self.binary(op, lhs, rhs);
+            }
+            return Ok(lhs);
+        }
         let g = &mut self.graph;
         Ok(match ast {
             Ast::Num(v) => g.constant(*v),
@@ -66,14 +87,7 @@ impl Scope {
             }
             Ast::Binary(op, a, b) => {
                 let (a, b) = (self.ast(a)?, self.ast(b)?);
-                let g = &mut self.graph;
-                match op {
-                    BinOp::Add => g.add(a, b),
-                    BinOp::Sub => g.sub(a, b),
-                    BinOp::Mul => g.mul(a, b),
-                    BinOp::Div => g.div(a, b),
-                    BinOp::Pow => g.pow(a, b),
-                }
+                self.binary(*op, a, b)
             }
             Ast::Call(f, args) => {
                 let args = args

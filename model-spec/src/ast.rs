@@ -105,7 +105,53 @@ impl Func {
     }
 }
 
+impl BinOp {
+    /// The precedence level of a left-associative operator: 1 for `+ -`, 2 for `* /`; `None`
+    /// for `^`.
+    fn chain_level(self) -> Option<u8> {
+        match self {
+            BinOp::Add | BinOp::Sub => Some(1),
+            BinOp::Mul | BinOp::Div => Some(2),
+            BinOp::Pow => None,
+        }
+    }
+}
+
 impl Ast {
+    /// A sum or product `a ∘ b ∘ c …` (left-associative operators of one precedence level) as
+    /// its first operand and the operators and operands after it, in order; `None` for
+    /// anything else. Found without recursion, so walkers that iterate over it use no stack
+    /// for the length of a flat sum, only for real nesting ([`crate::MAX_DEPTH`]).
+    ///
+    /// ```
+    /// use gimbalgen_spec::{Ast, BinOp, parse_formula};
+    /// let ast = parse_formula("a - b * c + d").unwrap();
+    /// let (first, rest) = ast.chain().unwrap();
+    /// assert_eq!(first, &Ast::Name("a".into()));
+    /// let ops: Vec<BinOp> = rest.iter().map(|(op, _)| *op).collect();
+    /// assert_eq!(ops, [BinOp::Sub, BinOp::Add]);
+    /// assert_eq!(rest[0].1.to_string(), "b * c");
+    /// ```
+    pub fn chain(&self) -> Option<(&Ast, Vec<(BinOp, &Ast)>)> {
+        let Ast::Binary(op, ..) = self else {
+            return None;
+        };
+        let level = op.chain_level()?;
+        let mut rest = Vec::new();
+        let mut node = self;
+        loop {
+            match node {
+                Ast::Binary(op, a, b) if op.chain_level() == Some(level) => {
+                    rest.push((*op, &**b));
+                    node = a;
+                }
+                _ => break,
+            }
+        }
+        rest.reverse();
+        Some((node, rest))
+    }
+
     /// Every name the formula uses, in first-use order, each once.
     pub fn names(&self) -> Vec<&str> {
         let mut out = Vec::new();
@@ -114,6 +160,11 @@ impl Ast {
     }
 
     fn collect_names<'a>(&'a self, out: &mut Vec<&'a str>) {
+        if let Some((first, rest)) = self.chain() {
+            first.collect_names(out);
+            rest.iter().for_each(|(_, b)| b.collect_names(out));
+            return;
+        }
         match self {
             Ast::Num(_) => {}
             Ast::Name(n) => {
@@ -171,6 +222,22 @@ fn write_operand(f: &mut std::fmt::Formatter<'_>, ast: &Ast, min: u8) -> std::fm
 /// (`parse_formula(&ast.to_string()) == ast` for every tree the parser makes).
 impl std::fmt::Display for Ast {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some((first, rest)) = self.chain() {
+            // Left-associative: an equal-precedence right operand needs parentheses.
+            let p = precedence(self);
+            write_operand(f, first, p)?;
+            for (op, b) in rest {
+                let symbol = match op {
+                    BinOp::Add => " + ",
+                    BinOp::Sub => " - ",
+                    BinOp::Mul => " * ",
+                    _ => " / ",
+                };
+                write!(f, "{symbol}")?;
+                write_operand(f, b, p + 1)?;
+            }
+            return Ok(());
+        }
         match self {
             Ast::Num(v) if v.is_sign_negative() => write!(f, "-{}", Number(-v)),
             Ast::Num(v) => write!(f, "{}", Number(*v)),
@@ -179,25 +246,11 @@ impl std::fmt::Display for Ast {
                 write!(f, "-")?;
                 write_operand(f, a, 3)
             }
-            Ast::Binary(op, a, b) => {
-                let (symbol, p) = match op {
-                    BinOp::Add => (" + ", 1),
-                    BinOp::Sub => (" - ", 1),
-                    BinOp::Mul => (" * ", 2),
-                    BinOp::Div => (" / ", 2),
-                    BinOp::Pow => ("^", 4),
-                };
-                if *op == BinOp::Pow {
-                    // Right-associative; the exponent is parsed as a unary operand.
-                    write_operand(f, a, 5)?;
-                    write!(f, "{symbol}")?;
-                    write_operand(f, b, 3)
-                } else {
-                    // Left-associative: an equal-precedence right operand needs parentheses.
-                    write_operand(f, a, p)?;
-                    write!(f, "{symbol}")?;
-                    write_operand(f, b, p + 1)
-                }
+            Ast::Binary(_, a, b) => {
+                // `^`, right-associative; the exponent is parsed as a unary operand.
+                write_operand(f, a, 5)?;
+                write!(f, "^")?;
+                write_operand(f, b, 3)
             }
             Ast::Call(func, args) => {
                 write!(f, "{}(", func.name())?;

@@ -18,20 +18,18 @@ use crate::ast::{Ast, BinOp, Func};
 /// assert_eq!(value, Ok(-2.0));
 /// ```
 pub fn eval_ast(ast: &Ast, lookup: &dyn Fn(&str) -> Option<f64>) -> Result<f64, String> {
+    if let Some((first, rest)) = ast.chain() {
+        let mut value = eval_ast(first, lookup)?;
+        for (op, b) in rest {
+            value = apply(op, value, eval_ast(b, lookup)?);
+        }
+        return Ok(value);
+    }
     match ast {
         Ast::Num(v) => Ok(*v),
         Ast::Name(name) => lookup(name).ok_or_else(|| format!("unknown name `{name}`")),
         Ast::Neg(a) => Ok(-eval_ast(a, lookup)?),
-        Ast::Binary(op, a, b) => {
-            let (a, b) = (eval_ast(a, lookup)?, eval_ast(b, lookup)?);
-            Ok(match op {
-                BinOp::Add => a + b,
-                BinOp::Sub => a - b,
-                BinOp::Mul => a * b,
-                BinOp::Div => a / b,
-                BinOp::Pow => a.powf(b),
-            })
-        }
+        Ast::Binary(op, a, b) => Ok(apply(*op, eval_ast(a, lookup)?, eval_ast(b, lookup)?)),
         Ast::Call(func, args) => {
             if args.len() != func.arity() {
                 return Err(format!(
@@ -63,6 +61,16 @@ pub fn eval_ast(ast: &Ast, lookup: &dyn Fn(&str) -> Option<f64>) -> Result<f64, 
                 Func::Max => x.max(y),
             })
         }
+    }
+}
+
+fn apply(op: BinOp, a: f64, b: f64) -> f64 {
+    match op {
+        BinOp::Add => a + b,
+        BinOp::Sub => a - b,
+        BinOp::Mul => a * b,
+        BinOp::Div => a / b,
+        BinOp::Pow => a.powf(b),
     }
 }
 

@@ -16,10 +16,45 @@ use std::fmt;
 use crate::ast::{Ast, BinOp, Func};
 use crate::suggest::closest;
 
-/// Deepest nesting (parentheses, unary minus, operator chains) a formula may have. It bounds the
-/// recursion of the parser and of everything that walks an [`Ast`], so no input overflows the
-/// stack.
+/// Deepest nesting (parentheses, unary minus, function calls, exponents) a formula may have.
+/// A flat sum or product (`a + b + c + …`) is one level however many terms it has: what walks
+/// an [`Ast`] iterates over such chains ([`Ast::chain`]), so this bounds the recursion of the
+/// parser and of every walker, and no input overflows the stack.
 pub const MAX_DEPTH: usize = 200;
+
+/// The most operators (`+ - * / ^`) a formula may have. It bounds the work a formula makes
+/// downstream (its expression graph, the generated code) and the height of its [`Ast`].
+pub const MAX_OPERATORS: usize = 10_000;
+
+/// How many characters of a formula a message quotes around the place it points at.
+const EXCERPT_CHARS: usize = 80;
+
+/// At most about 80 characters of `text` around the character position `at`, with `…` where
+/// text was left out, for quoting a long formula in a message.
+pub(crate) fn excerpt(text: &str, at: usize) -> String {
+    let count = text.chars().count();
+    if count <= EXCERPT_CHARS {
+        return text.to_string();
+    }
+    let start = at
+        .saturating_sub(EXCERPT_CHARS / 2)
+        .min(count - EXCERPT_CHARS);
+    let end = start + EXCERPT_CHARS;
+    let middle: String = text.chars().skip(start).take(EXCERPT_CHARS).collect();
+    format!(
+        "{}{middle}{}",
+        if start > 0 { "…" } else { "" },
+        if end < count { "…" } else { "" }
+    )
+}
+
+/// The 1-based line and column of the character position `at` in `text`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let before: Vec<char> = text.chars().take(at).collect();
+    let line = before.iter().filter(|&&c| c == '\n').count() + 1;
+    let column = before.iter().rev().take_while(|&&c| c != '\n').count() + 1;
+    (line, column)
+}
 
 /// A formula that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -32,14 +67,19 @@ pub struct FormulaError {
     pub formula: String,
 }
 
+/// The message, the place (`column C`, or `line L column C` in a formula of several lines) and
+/// the formula, quoted at most about 80 characters around the place.
 impl fmt::Display for FormulaError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let place = match line_column(&self.formula, self.position) {
+            (1, column) => format!("column {column}"),
+            (line, column) => format!("line {line} column {column}"),
+        };
         write!(
             f,
-            "{} at column {} of formula `{}`",
+            "{} at {place} of formula `{}`",
             self.message,
-            self.position + 1,
-            self.formula
+            excerpt(&self.formula, self.position)
         )
     }
 }
@@ -53,18 +93,36 @@ impl std::error::Error for FormulaError {}
 /// arguments, an empty formula, or text left over after a complete expression.
 pub fn parse_formula(text: &str) -> Result<Ast, FormulaError> {
     let tokens = lex(text)?;
+    let operators = tokens
+        .iter()
+        .filter(|t| {
+            matches!(
+                t.kind,
+                Tok::Plus | Tok::Minus | Tok::Star | Tok::Slash | Tok::Caret
+            )
+        })
+        .count();
     let mut parser = Parser {
         text,
         tokens,
         next: 0,
     };
+    if operators > MAX_OPERATORS {
+        return Err(parser.error(
+            0,
+            &format!(
+                "formula has {operators} operators, more than the {MAX_OPERATORS} a formula may \
+                 have; shorten it (a long constant part can be a parameter of its own)"
+            ),
+        ));
+    }
     if parser.peek().kind == Tok::End {
         return Err(parser.error(
             0,
             "empty formula; write a number or an expression such as `0.5 * l`",
         ));
     }
-    let (ast, _) = parser.sum(0)?;
+    let ast = parser.sum(0)?;
     let token = parser.peek().clone();
     match token.kind {
         Tok::End => Ok(ast),
@@ -222,15 +280,12 @@ fn lex(text: &str) -> Result<Vec<Token>, FormulaError> {
     Ok(tokens)
 }
 
-/// A recursive-descent parser over the tokens. Each rule returns the tree and its height.
+/// A recursive-descent parser over the tokens. Each rule takes the nesting depth it is at.
 struct Parser<'a> {
     text: &'a str,
     tokens: Vec<Token>,
     next: usize,
 }
-
-/// A parsed subtree and its height (a leaf is 1).
-type Parsed = (Ast, usize);
 
 impl Parser<'_> {
     fn peek(&self) -> &Token {
@@ -254,13 +309,14 @@ impl Parser<'_> {
         }
     }
 
-    /// Fail when the recursion depth or the tree height passes [`MAX_DEPTH`].
+    /// Fail when the nesting depth passes [`MAX_DEPTH`].
     fn check_depth(&self, depth: usize, pos: usize) -> Result<(), FormulaError> {
         if depth > MAX_DEPTH {
             Err(self.error(
                 pos,
                 &format!(
-                    "formula nested more than {MAX_DEPTH} levels deep; split it into parameters"
+                    "formula nested more than {MAX_DEPTH} levels deep (parentheses, unary \
+                     minus, function calls, exponents); split it into parameters"
                 ),
             ))
         } else {
@@ -268,19 +324,11 @@ impl Parser<'_> {
         }
     }
 
-    fn binary(
-        &self,
-        op: BinOp,
-        (lhs, lh): Parsed,
-        (rhs, rh): Parsed,
-        pos: usize,
-    ) -> Result<Parsed, FormulaError> {
-        let height = lh.max(rh) + 1;
-        self.check_depth(height, pos)?;
-        Ok((Ast::Binary(op, Box::new(lhs), Box::new(rhs)), height))
+    fn binary(op: BinOp, lhs: Ast, rhs: Ast) -> Ast {
+        Ast::Binary(op, Box::new(lhs), Box::new(rhs))
     }
 
-    fn sum(&mut self, depth: usize) -> Result<Parsed, FormulaError> {
+    fn sum(&mut self, depth: usize) -> Result<Ast, FormulaError> {
         let mut lhs = self.product(depth)?;
         loop {
             let op = match self.peek().kind {
@@ -288,13 +336,13 @@ impl Parser<'_> {
                 Tok::Minus => BinOp::Sub,
                 _ => return Ok(lhs),
             };
-            let pos = self.advance().pos;
+            self.advance();
             let rhs = self.product(depth)?;
-            lhs = self.binary(op, lhs, rhs, pos)?;
+            lhs = Self::binary(op, lhs, rhs);
         }
     }
 
-    fn product(&mut self, depth: usize) -> Result<Parsed, FormulaError> {
+    fn product(&mut self, depth: usize) -> Result<Ast, FormulaError> {
         let mut lhs = self.unary(depth)?;
         loop {
             let op = match self.peek().kind {
@@ -302,21 +350,20 @@ impl Parser<'_> {
                 Tok::Slash => BinOp::Div,
                 _ => return Ok(lhs),
             };
-            let pos = self.advance().pos;
+            self.advance();
             let rhs = self.unary(depth)?;
-            lhs = self.binary(op, lhs, rhs, pos)?;
+            lhs = Self::binary(op, lhs, rhs);
         }
     }
 
-    fn unary(&mut self, depth: usize) -> Result<Parsed, FormulaError> {
+    fn unary(&mut self, depth: usize) -> Result<Ast, FormulaError> {
         let token = self.peek().clone();
         self.check_depth(depth, token.pos)?;
         match token.kind {
             Tok::Minus => {
                 self.advance();
-                let (operand, height) = self.unary(depth + 1)?;
-                self.check_depth(height + 1, token.pos)?;
-                Ok((Ast::Neg(Box::new(operand)), height + 1))
+                let operand = self.unary(depth + 1)?;
+                Ok(Ast::Neg(Box::new(operand)))
             }
             Tok::Plus => {
                 self.advance();
@@ -326,20 +373,20 @@ impl Parser<'_> {
         }
     }
 
-    fn power(&mut self, depth: usize) -> Result<Parsed, FormulaError> {
+    fn power(&mut self, depth: usize) -> Result<Ast, FormulaError> {
         let base = self.primary(depth)?;
         if self.peek().kind != Tok::Caret {
             return Ok(base);
         }
-        let pos = self.advance().pos;
+        self.advance();
         let exponent = self.unary(depth + 1)?;
-        self.binary(BinOp::Pow, base, exponent, pos)
+        Ok(Self::binary(BinOp::Pow, base, exponent))
     }
 
-    fn primary(&mut self, depth: usize) -> Result<Parsed, FormulaError> {
+    fn primary(&mut self, depth: usize) -> Result<Ast, FormulaError> {
         let token = self.advance();
         match token.kind {
-            Tok::Num(v) => Ok((Ast::Num(v), 1)),
+            Tok::Num(v) => Ok(Ast::Num(v)),
             Tok::LParen => {
                 let inner = self.sum(depth + 1)?;
                 self.expect_close(token.pos, "`)`")?;
@@ -354,8 +401,8 @@ impl Parser<'_> {
                         &format!("`{name}` is a function; call it as `{}`", usage(func)),
                     )),
                     (None, true) => Err(self.error(token.pos, &unknown_function(&name))),
-                    (None, false) if name == "pi" => Ok((Ast::Num(std::f64::consts::PI), 1)),
-                    (None, false) => Ok((Ast::Name(name), 1)),
+                    (None, false) if name == "pi" => Ok(Ast::Num(std::f64::consts::PI)),
+                    (None, false) => Ok(Ast::Name(name)),
                 }
             }
             other => Err(self.error(
@@ -369,14 +416,12 @@ impl Parser<'_> {
     }
 
     /// The arguments of a call, after its name; the next token is `(`.
-    fn call(&mut self, func: Func, name_pos: usize, depth: usize) -> Result<Parsed, FormulaError> {
+    fn call(&mut self, func: Func, name_pos: usize, depth: usize) -> Result<Ast, FormulaError> {
         let open = self.advance().pos;
         let mut args = Vec::new();
-        let mut height = 1;
         loop {
-            let (arg, h) = self.sum(depth + 1)?;
+            let arg = self.sum(depth + 1)?;
             args.push(arg);
-            height = height.max(h + 1);
             if self.peek().kind == Tok::Comma {
                 self.advance();
             } else {
@@ -397,8 +442,7 @@ impl Parser<'_> {
                 ),
             ));
         }
-        self.check_depth(height, name_pos)?;
-        Ok((Ast::Call(func, args), height))
+        Ok(Ast::Call(func, args))
     }
 
     /// Consume the `)` that closes the `(` at `open`.
@@ -619,11 +663,68 @@ mod tests {
     fn deep_nesting_is_rejected_not_overflowing_the_stack() {
         let deep = format!("{}x{}", "(".repeat(10_000), ")".repeat(10_000));
         assert!(error(&deep).message.contains("nested more than"));
-        let long_sum = vec!["x"; 10_000].join(" + ");
-        assert!(error(&long_sum).message.contains("nested more than"));
         let minus = format!("{}x", "-".repeat(10_000));
         assert!(error(&minus).message.contains("nested more than"));
-        let fine = vec!["x"; MAX_DEPTH].join(" + ");
+        let calls = format!(
+            "{}x{}",
+            "sin(".repeat(MAX_DEPTH + 1),
+            ")".repeat(MAX_DEPTH + 1)
+        );
+        assert!(error(&calls).message.contains("nested more than"));
+        let fine = format!(
+            "{}x{}",
+            "sin(".repeat(MAX_DEPTH - 1),
+            ")".repeat(MAX_DEPTH - 1)
+        );
         parse(&fine);
+    }
+
+    #[test]
+    fn a_flat_sum_or_product_is_one_level_however_long() {
+        let sum = vec!["x"; 201].join(" + ");
+        parse(&sum);
+        let long = vec!["x * y"; MAX_OPERATORS / 2].join(" - ");
+        assert_eq!(parse(&long).to_string(), long);
+        let too_long = vec!["x"; MAX_OPERATORS + 2].join(" + ");
+        let e = error(&too_long);
+        assert!(
+            e.message.starts_with(&format!(
+                "formula has {} operators, more than the {MAX_OPERATORS}",
+                MAX_OPERATORS + 1
+            )),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_long_formula_is_quoted_around_the_error_only() {
+        let text = format!("{} + (y * 2 + {}", vec!["x"; 5_000].join(" + "), "z");
+        let e = error(&text).to_string();
+        assert!(e.len() < 300, "{e}");
+        assert!(
+            e.starts_with(
+                "expected `)` to close the `(` at column 20001, found the end of the \
+                 formula at column 20011 of formula `…"
+            ),
+            "{e}"
+        );
+        assert!(e.ends_with("+ x + x + (y * 2 + z`"), "{e}");
+        let lines = "a +\n b +\n (c";
+        assert!(
+            error(lines)
+                .to_string()
+                .contains("at line 3 column 4 of formula `a +")
+        );
+    }
+
+    #[test]
+    fn excerpts_keep_short_text_and_mark_what_they_leave_out() {
+        assert_eq!(excerpt("short", 3), "short");
+        let long: String = ('a'..='z').cycle().take(200).collect();
+        let middle = excerpt(&long, 100);
+        assert!(middle.starts_with('…') && middle.ends_with('…'));
+        assert_eq!(middle.chars().count(), EXCERPT_CHARS + 2);
+        assert!(!excerpt(&long, 0).starts_with('…'));
+        assert!(!excerpt(&long, 199).ends_with('…'));
     }
 }

@@ -62,7 +62,7 @@ pub use ast::{Ast, BinOp, Func};
 pub use digest::digest;
 pub use error::{Diagnostic, SpecError};
 pub use eval::eval_ast;
-pub use formula::{FormulaError, MAX_DEPTH, parse_formula};
+pub use formula::{FormulaError, MAX_DEPTH, MAX_OPERATORS, parse_formula};
 pub use input::{json_from_str, read_text, strip_bom};
 pub use load::{MAX_SPEC_BYTES, from_str, load};
 pub use names::{CoordinateInfo, Declaration, Motion, NameRef, RATE_SUFFIX, RESERVED_NAMES};

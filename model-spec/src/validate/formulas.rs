@@ -5,6 +5,7 @@
 use super::{Checker, short};
 use crate::ast::{Ast, BinOp};
 use crate::eval::eval_ast;
+use crate::formula::excerpt;
 use crate::formula::parse_formula;
 use crate::names::NameRef;
 use crate::suggest::did_you_mean;
@@ -103,7 +104,11 @@ impl Checker<'_> {
         if let Some(divisor) = zero_divisor(&ast) {
             self.report(
                 path,
-                format!("formula `{text}` divides by zero: the divisor `{divisor}` is always 0"),
+                format!(
+                    "formula `{}` divides by zero: the divisor `{}` is always 0",
+                    excerpt(text, 0),
+                    excerpt(&divisor.to_string(), 0)
+                ),
             );
             return None;
         }
@@ -135,8 +140,9 @@ impl Checker<'_> {
         self.report(
             path,
             format!(
-                "formula `{text}` evaluates to {v} at the default parameter values{with}; \
-                 check the formula and the values it uses"
+                "formula `{}` evaluates to {v} at the default parameter values{with}; check the \
+                 formula and the values it uses",
+                excerpt(text, 0)
             ),
         );
         None
@@ -144,6 +150,11 @@ impl Checker<'_> {
 
     /// Whether `name` may be used at `path`; reports why not.
     fn check_name(&mut self, name: &str, text: &str, path: &str, scope: Scope) -> bool {
+        // a long formula is quoted around the name's first use
+        let near = text
+            .find(name)
+            .map_or(0, |byte| text[..byte].chars().count());
+        let text = &excerpt(text, near);
         let Some((what, declared_at)) = self.resolve(name) else {
             let candidates = self.names_in_scope(scope);
             let hint = did_you_mean(name, candidates.iter().map(String::as_str));
@@ -225,15 +236,20 @@ pub(super) fn kind_of(what: NameRef) -> &'static str {
 
 /// The first divisor in `ast` that uses no names and evaluates to zero.
 fn zero_divisor(ast: &Ast) -> Option<&Ast> {
+    let always_zero = |b: &Ast| b.names().is_empty() && eval_ast(b, &|_| None) == Ok(0.0);
+    if let Some((first, rest)) = ast.chain() {
+        if let Some((_, b)) = rest
+            .iter()
+            .find(|(op, b)| *op == BinOp::Div && always_zero(b))
+        {
+            return Some(b);
+        }
+        return zero_divisor(first).or_else(|| rest.iter().find_map(|(_, b)| zero_divisor(b)));
+    }
     match ast {
         Ast::Num(_) | Ast::Name(_) => None,
         Ast::Neg(a) => zero_divisor(a),
-        Ast::Binary(op, a, b) => {
-            if *op == BinOp::Div && b.names().is_empty() && eval_ast(b, &|_| None) == Ok(0.0) {
-                return Some(b);
-            }
-            zero_divisor(a).or_else(|| zero_divisor(b))
-        }
+        Ast::Binary(_, a, b) => zero_divisor(a).or_else(|| zero_divisor(b)),
         Ast::Call(_, args) => args.iter().find_map(zero_divisor),
     }
 }
