@@ -74,3 +74,51 @@ fn generate_to_an_unwritable_place_is_an_error_naming_it() {
     .stderr;
     assert!(err.contains("cannot write `file"), "{err}");
 }
+
+/// Runs `gimbalgen ARGS` in `dir` under a 2 GB address-space limit (`ulimit -v`): status and
+/// stderr.
+fn gimbalgen_in_2_gb(dir: &std::path::Path, args: &str) -> (Option<i32>, String) {
+    let out = std::process::Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 2000000 && exec '{}' {args}",
+            env!("CARGO_BIN_EXE_gimbalgen")
+        ))
+        .output()
+        .unwrap();
+    (out.status.code(), String::from_utf8(out.stderr).unwrap())
+}
+
+#[test]
+fn a_model_too_large_to_generate_stops_early_naming_its_size_and_what_to_do() {
+    use gimbalgen_benches::chain::chain_spec_json;
+    let dir = temp_dir("generate-too-large");
+    // 40 links: some 730,000 operations with the linearization (about 1.5 GB to emit)
+    std::fs::write(dir.join("chain_40.json"), chain_spec_json(40)).unwrap();
+    let started = std::time::Instant::now();
+    let (code, stderr) = gimbalgen_in_2_gb(&dir, "generate chain_40.json -o chain_40.rs");
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr
+            .starts_with("error: chain_40.json: model `chain_40`: the generated code would have ")
+            && stderr.contains("of them the linearization), more than the limit of 500000")
+            && stderr.contains("--no-linearization")
+            && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+    assert!(!dir.join("chain_40.rs").exists());
+    assert!(started.elapsed().as_secs() < 120, "{:?}", started.elapsed());
+    // a lower limit refuses a smaller model, and without its linearization it fits again
+    std::fs::write(dir.join("chain_4.json"), chain_spec_json(4)).unwrap();
+    let (code, stderr) = gimbalgen_in_2_gb(&dir, "generate chain_4.json -o c.rs --max-ops 1000");
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(stderr.contains("more than the limit of 1000"), "{stderr}");
+    let (code, stderr) = gimbalgen_in_2_gb(
+        &dir,
+        "generate chain_4.json -o c.rs --max-ops 1000 --no-linearization",
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    let code = std::fs::read_to_string(dir.join("c.rs")).unwrap();
+    assert!(code.contains("pub fn rhs(") && !code.contains("pub fn jacobians("));
+}

@@ -76,6 +76,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     runtime_impl: bool,
     linearization: bool,
+    max_ops: usize,
     cargo_output: bool,
 }
 
@@ -111,6 +112,7 @@ impl Builder {
             out_dir: None,
             runtime_impl: true,
             linearization: true,
+            max_ops: crate::emit::MAX_EMIT_OPS,
             cargo_output: true,
         }
     }
@@ -155,6 +157,14 @@ impl Builder {
     /// and its companions are emitted.
     pub fn linearization(mut self, yes: bool) -> Builder {
         self.linearization = yes;
+        self
+    }
+
+    /// The most operations one module may have (default [`crate::emit::MAX_EMIT_OPS`]); a
+    /// larger model fails the build with its size before any code is built
+    /// ([`CodegenError::TooLarge`]).
+    pub fn max_ops(mut self, ops: usize) -> Builder {
+        self.max_ops = ops;
         self
     }
 
@@ -251,8 +261,12 @@ impl Builder {
                 spec_digest: gimbalgen_spec::digest(&text),
                 runtime_impl: self.runtime_impl,
                 linearization: self.linearization,
+                max_ops: self.max_ops,
             };
-            let code = emit_module(&model, &opts)?;
+            let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
+                file: path.clone(),
+                source: Box::new(e),
+            })?;
             if self.linearization {
                 // The numeric linearization at the spec's operating point (its initial state,
                 // zero inputs, default parameters), for tools that read JSON.

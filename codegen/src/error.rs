@@ -34,6 +34,27 @@ pub enum CodegenError {
         /// The I/O error.
         source: std::io::Error,
     },
+    /// The module would be larger than [`crate::EmitOptions::max_ops`] allows: stopped
+    /// before emitting, since emission takes about 2 KB of memory per operation.
+    #[error(
+        "model `{model}`: the generated code would have {ops} operations ({linearization} of \
+         them the linearization), more than the limit of {limit} (about 2 KB of memory each \
+         while generating, so about {memory_mb} MB); leave the linearization out \
+         (`gimbalgen generate --no-linearization`, `Builder::linearization(false)`), or raise \
+         the limit (`--max-ops`, `Builder::max_ops`) if the memory is there"
+    )]
+    TooLarge {
+        /// The model.
+        model: String,
+        /// The operations the module would have.
+        ops: usize,
+        /// How many of them are the linearization's.
+        linearization: usize,
+        /// The limit.
+        limit: usize,
+        /// The memory emission would take, in megabytes (estimated).
+        memory_mb: usize,
+    },
     /// The emitted code did not parse (a bug in the emitter).
     #[error("internal error: emitted code for `{model}` does not parse: {message}")]
     Emit {

@@ -52,7 +52,7 @@ pub mod model;
 pub mod report;
 
 pub use builder::{Builder, GeneratedModel};
-pub use emit::{EmitOptions, emit_module};
+pub use emit::{EmitOptions, MAX_EMIT_OPS, emit_module};
 pub use error::CodegenError;
 pub use evaluator::{Evaluator, Workspace};
 pub use linearize::{Linearization, linearize};

@@ -35,7 +35,7 @@ fn hostile_docs_and_units_give_a_module_that_parses_and_compiles() {
         spec_file: "C:\\specs\\hostile \"x\".json".into(),
         spec_digest: gimbalgen_spec::digest("x"),
         runtime_impl: false,
-        linearization: true,
+        ..EmitOptions::default()
     };
     let code = emit_module(&model, &opts).unwrap();
     syn::parse_file(&code).unwrap_or_else(|e| panic!("{e}\n{code}"));

@@ -1,10 +1,12 @@
 //! `gimbalgen generate SPEC -o FILE.rs`: writes the Rust module a spec generates — what
-//! `gimbalgen-models` compiles, with the linearization — for use in another crate.
+//! `gimbalgen-models` compiles, with the linearization unless `--no-linearization` — for use in
+//! another crate. A module of more than `--max-ops` operations is an error before any code is
+//! built.
 
 use super::derive;
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_codegen::{EmitOptions, emit_module};
+use gimbalgen_codegen::{CodegenError, EmitOptions, emit_module};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -20,6 +22,14 @@ pub struct GenerateArgs {
     /// nothing.
     #[arg(long)]
     pub no_runtime: bool,
+    /// Leave out the linearization (`jacobians`, `output_jacobians`, `descriptor` and the
+    /// sparsity patterns): of a long chain it is most of the code.
+    #[arg(long)]
+    pub no_linearization: bool,
+    /// The most operations the module may have; a larger model is an error before any code
+    /// is built (generating takes about 2 KB of memory per operation).
+    #[arg(long, value_name = "N", default_value_t = gimbalgen_codegen::MAX_EMIT_OPS)]
+    pub max_ops: usize,
 }
 
 /// Runs `generate`.
@@ -38,9 +48,13 @@ pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         spec_file: args.spec.display().to_string(),
         spec_digest: gimbalgen_spec::digest(&text),
         runtime_impl: !args.no_runtime,
-        ..EmitOptions::default()
+        linearization: !args.no_linearization,
+        max_ops: args.max_ops,
     };
-    let code = emit_module(&model, &opts)?;
+    let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
+        file: args.spec.clone(),
+        source: Box::new(e),
+    })?;
     let write_error = |source| CliError::Write {
         path: args.output.clone(),
         source,

@@ -16,4 +16,4 @@ pub mod print;
 pub mod rust;
 pub mod section;
 
-pub use rust::{EmitOptions, emit_module};
+pub use rust::{EmitOptions, MAX_EMIT_OPS, emit_module};

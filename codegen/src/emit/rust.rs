@@ -11,7 +11,7 @@ use super::body::{float, int, unsuffixed};
 use super::contract;
 use super::function::{FnSpec, dense_function, function};
 use crate::error::CodegenError;
-use crate::expr::{Id, Node, OpCount, Unary};
+use crate::expr::{Entry, Id, Node, OpCount, Unary};
 use crate::model::DerivedModel;
 
 /// Options of the printer.
@@ -27,7 +27,17 @@ pub struct EmitOptions {
     pub runtime_impl: bool,
     /// Emit the linearization: `jacobians`, `output_jacobians` and the sparsity patterns.
     pub linearization: bool,
+    /// The most operations the module's functions may have together (default
+    /// [`MAX_EMIT_OPS`]); a larger model is an error ([`CodegenError::TooLarge`]) before any
+    /// code is built.
+    pub max_ops: usize,
 }
+
+/// The default limit of [`EmitOptions::max_ops`]: 500,000 operations, about 1 GB of memory
+/// while emitting (some 2 KB an operation) and some 15 MB of Rust. The 16-link benchmark
+/// chain with its linearization has about 110,000; the linearization of an n-link chain grows
+/// about as n², past the limit at about 40 links.
+pub const MAX_EMIT_OPS: usize = 500_000;
 
 impl Default for EmitOptions {
     fn default() -> Self {
@@ -37,6 +47,7 @@ impl Default for EmitOptions {
             spec_digest: String::new(),
             runtime_impl: true,
             linearization: true,
+            max_ops: MAX_EMIT_OPS,
         }
     }
 }
@@ -60,13 +71,50 @@ pub fn ident(name: &str) -> Ident {
 }
 
 /// Emits the module of a model as formatted Rust source.
+///
+/// Fails before building any code when the module would have more than
+/// [`EmitOptions::max_ops`] operations.
 pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
+    check_size(model, opts)?;
     let tokens = unsuffixed(module_tokens(model, opts));
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Emit {
         model: model.name.clone(),
         message: e.to_string(),
     })?;
     Ok(prettyplease::unparse(&file))
+}
+
+/// Fails when the functions `emit_module` would write have more than `opts.max_ops`
+/// operations together (counted per function, as their docs state them).
+fn check_size(m: &DerivedModel, opts: &EmitOptions) -> Result<(), CodegenError> {
+    let g = &m.graph;
+    let ops = |roots: &[Id]| OpCount::of(g, roots).total();
+    let entries = |lists: &[&Vec<Entry>]| -> Vec<Id> {
+        lists.iter().flat_map(|e| e.iter().map(|x| x.2)).collect()
+    };
+    let base = ops(&m.rhs)
+        + ops(&m.mass_matrix_flat())
+        + ops(&m.forcing)
+        + ops(&m.output_exprs)
+        + ops(&[m.energy]);
+    let linearization = if opts.linearization {
+        ops(&entries(&[&m.jac_a, &m.jac_b]))
+            + ops(&entries(&[&m.jac_c, &m.jac_d]))
+            + ops(&entries(&[&m.desc_m]))
+    } else {
+        0
+    };
+    let total = base + linearization;
+    if total <= opts.max_ops {
+        return Ok(());
+    }
+    Err(CodegenError::TooLarge {
+        model: m.name.clone(),
+        ops: total,
+        linearization,
+        limit: opts.max_ops,
+        memory_mb: total * 2 / 1000,
+    })
 }
 
 fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
