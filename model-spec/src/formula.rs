@@ -14,6 +14,7 @@
 use std::fmt;
 
 use crate::ast::{Ast, BinOp, Func};
+use crate::excerpt::{excerpt, line_column};
 use crate::suggest::closest;
 
 /// Deepest nesting (parentheses, unary minus, function calls, exponents) a formula may have.
@@ -25,36 +26,6 @@ pub const MAX_DEPTH: usize = 200;
 /// The most operators (`+ - * / ^`) a formula may have. It bounds the work a formula makes
 /// downstream (its expression graph, the generated code) and the height of its [`Ast`].
 pub const MAX_OPERATORS: usize = 10_000;
-
-/// How many characters of a formula a message quotes around the place it points at.
-const EXCERPT_CHARS: usize = 80;
-
-/// At most about 80 characters of `text` around the character position `at`, with `…` where
-/// text was left out, for quoting a long formula in a message.
-pub(crate) fn excerpt(text: &str, at: usize) -> String {
-    let count = text.chars().count();
-    if count <= EXCERPT_CHARS {
-        return text.to_string();
-    }
-    let start = at
-        .saturating_sub(EXCERPT_CHARS / 2)
-        .min(count - EXCERPT_CHARS);
-    let end = start + EXCERPT_CHARS;
-    let middle: String = text.chars().skip(start).take(EXCERPT_CHARS).collect();
-    format!(
-        "{}{middle}{}",
-        if start > 0 { "…" } else { "" },
-        if end < count { "…" } else { "" }
-    )
-}
-
-/// The 1-based line and column of the character position `at` in `text`.
-fn line_column(text: &str, at: usize) -> (usize, usize) {
-    let before: Vec<char> = text.chars().take(at).collect();
-    let line = before.iter().filter(|&&c| c == '\n').count() + 1;
-    let column = before.iter().rev().take_while(|&&c| c != '\n').count() + 1;
-    (line, column)
-}
 
 /// A formula that does not parse.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -715,16 +686,5 @@ mod tests {
                 .to_string()
                 .contains("at line 3 column 4 of formula `a +")
         );
-    }
-
-    #[test]
-    fn excerpts_keep_short_text_and_mark_what_they_leave_out() {
-        assert_eq!(excerpt("short", 3), "short");
-        let long: String = ('a'..='z').cycle().take(200).collect();
-        let middle = excerpt(&long, 100);
-        assert!(middle.starts_with('…') && middle.ends_with('…'));
-        assert_eq!(middle.chars().count(), EXCERPT_CHARS + 2);
-        assert!(!excerpt(&long, 0).starts_with('…'));
-        assert!(!excerpt(&long, 199).ends_with('…'));
     }
 }

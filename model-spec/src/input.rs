@@ -116,8 +116,9 @@ impl fmt::Display for Bytes {
 
 /// Parse JSON `text` as a `T`, after skipping a leading byte-order mark and refusing any
 /// object with a key twice (the error names the key and the field path and has the line and
-/// column of the second occurrence) and any string with a character [`is_forbidden`], such as
-/// an escaped `\u0007` or `\u202e` (line and column of the string's end).
+/// column of the second occurrence) and any string with a control character other than tab
+/// and newline or an invisible text-direction control, such as an escaped `\u0007` or
+/// `\u202e` (line and column of the string's end).
 ///
 /// ```
 /// use std::collections::BTreeMap;

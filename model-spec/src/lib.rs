@@ -48,6 +48,7 @@ mod de;
 mod digest;
 mod error;
 mod eval;
+mod excerpt;
 mod formula;
 mod input;
 mod load;

@@ -5,7 +5,7 @@
 use super::{Checker, short};
 use crate::ast::{Ast, BinOp};
 use crate::eval::eval_ast;
-use crate::formula::excerpt;
+use crate::excerpt::excerpt;
 use crate::formula::parse_formula;
 use crate::names::NameRef;
 use crate::suggest::did_you_mean;
