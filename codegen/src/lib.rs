@@ -55,7 +55,7 @@ pub mod requirements;
 
 pub use admissible::ParamViolation;
 pub use builder::{Builder, GeneratedModel};
-pub use emit::{EmitOptions, emit_module};
+pub use emit::{EmitOptions, MAX_EMIT_OPS, emit_module};
 pub use error::CodegenError;
 pub use evaluator::{Evaluator, Workspace};
 pub use linearize::{Linearization, linearize};

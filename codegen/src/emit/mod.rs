@@ -17,4 +17,4 @@ pub mod requirements;
 pub mod rust;
 pub mod section;
 
-pub use rust::{EmitOptions, emit_module};
+pub use rust::{EmitOptions, MAX_EMIT_OPS, emit_module};

@@ -28,7 +28,7 @@ pub enum ScenarioError {
         line: usize,
         /// Column (1-based).
         column: usize,
-        /// serde_json's message.
+        /// serde_json's message, without the position.
         message: String,
     },
     /// A field is inconsistent with the model or out of range.
@@ -104,6 +104,21 @@ pub(super) fn plant_error(
         blamed.join(", ")
     };
     ScenarioError::Params { settings, source }
+}
+
+impl ScenarioError {
+    /// A JSON error in the file `path`, with serde_json's " at line L column C" moved into
+    /// the place.
+    pub(crate) fn json(path: &std::path::Path, e: &serde_json::Error) -> Self {
+        let full = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        ScenarioError::Json {
+            path: path.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            message: full.strip_suffix(&suffix).unwrap_or(&full).to_string(),
+        }
+    }
 }
 
 pub(super) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
