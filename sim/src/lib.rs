@@ -11,6 +11,9 @@
 //!   one as [`GeneratedPlants`](plant_factory::GeneratedPlants)); sweeps and Monte Carlo runs with shards and merging
 //!   ([`sweep`](mod@sweep)), in parallel with the default feature `parallel`, drawing from
 //!   [`Rng`] ([`random`]).
+//! * Trim and linear analysis ([`analysis`]): equilibria by Newton on the exact Jacobians,
+//!   poles and modes, controllability, transmission zeros, frequency responses, margins, step
+//!   and impulse responses of a linearization.
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
 //!   (`save_plot`).
 //! * The reports' studies ([`reports`]): the balloon report's pointing law and the MICOM
@@ -19,6 +22,7 @@
 
 pub use gimbalgen_runtime as runtime;
 
+pub mod analysis;
 pub mod control;
 pub mod output;
 pub mod plant_factory;

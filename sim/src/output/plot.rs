@@ -14,10 +14,10 @@ use std::sync::OnceLock;
 
 /// The bundled font (DejaVu Sans 2.37, subset; see `assets/README.md`).
 const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans-subset.ttf");
-const FONT_FAMILY: &str = "sans-serif";
+pub(crate) const FONT_FAMILY: &str = "sans-serif";
 
 /// Line colours, cycled through within a panel (Tableau 10).
-const COLORS: [RGBColor; 10] = [
+pub(crate) const COLORS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -179,7 +179,7 @@ where
 }
 
 /// Registers the bundled font with plotters, once per process.
-fn register_font() -> Result<(), String> {
+pub(crate) fn register_font() -> Result<(), String> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
