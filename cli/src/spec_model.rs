@@ -22,6 +22,8 @@ struct Scratch {
     workspace: Workspace,
     /// `∂f/∂u`, which [`Evaluator::jacobians`] writes beside `∂f/∂x`.
     jacobian_b: Vec<f64>,
+    /// `∂f/∂x`, for [`Model::input_jacobian`].
+    jacobian_a: Vec<f64>,
 }
 
 impl SpecModel {
@@ -31,6 +33,7 @@ impl SpecModel {
         let scratch = Scratch {
             workspace: evaluator.workspace(),
             jacobian_b: vec![0.0; layout.states.len() * layout.inputs.len()],
+            jacobian_a: vec![0.0; layout.states.len() * layout.states.len()],
         };
         SpecModel {
             evaluator,
@@ -86,6 +89,17 @@ impl Model for SpecModel {
         let s = &mut *self.scratch.borrow_mut();
         self.evaluator
             .jacobians(t, x, u, a, &mut s.jacobian_b, &mut s.workspace);
+        true
+    }
+    fn input_jacobian(&self, t: f64, x: &[f64], u: &[f64], b: &mut [f64]) -> bool {
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator
+            .jacobians(t, x, u, &mut s.jacobian_a, b, &mut s.workspace);
+        true
+    }
+    fn jacobians(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator.jacobians(t, x, u, a, b, &mut s.workspace);
         true
     }
     fn initial_state(&self) -> Vec<f64> {

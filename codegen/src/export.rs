@@ -84,7 +84,7 @@ fn point(lin: &Linearization) -> String {
 
 impl Linearization {
     /// A MATLAB/Octave script defining `A`, `B`, `C`, `D`, the descriptor form `M`, `K`, `Cu`,
-    /// the operating point `x0`, `u0`, and the cell arrays `state_names`, `input_names`,
+    /// the operating point `x0`, `u0`, the state derivative there `f0`, and the cell arrays `state_names`, `input_names`,
     /// `output_names`. Run it (or `run('file.m')`), then e.g. `sys = ss(A, B, C, D,
     /// 'StateName', state_names, 'InputName', input_names, 'OutputName', output_names)`.
     pub fn to_matlab(&self) -> String {
@@ -112,6 +112,8 @@ impl Linearization {
         let row = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
         out += &format!("x0 = [{}]';\n", row(&self.x));
         out += &format!("u0 = [{}]';\n", row(&self.u));
+        out += "% f0 = f(x0, u0), the state derivative at the point (0 at an equilibrium)\n";
+        out += &format!("f0 = [{}]';\n", row(&self.f0));
         for (name, m, rows, cols) in blocks(self) {
             out += &format!("% {name} = {}\n", meaning(name));
             if rows.is_empty() || cols.is_empty() {
@@ -127,7 +129,7 @@ impl Linearization {
     }
 
     /// A Python snippet for python-control: numpy arrays `A`, `B`, `C`, `D`, `M`, `K`, `Cu`,
-    /// `x0`, `u0`, the name lists, and `sys = control.ss(A, B, C, D, states=..., inputs=...,
+    /// `x0`, `u0`, `f0 = f(x0, u0)`, the name lists, and `sys = control.ss(A, B, C, D, states=..., inputs=...,
     /// outputs=..., name=...)`.
     pub fn to_python(&self) -> String {
         let mut out = format!(
@@ -152,6 +154,8 @@ impl Linearization {
         let row = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
         out += &format!("x0 = np.array([{}])\n", row(&self.x));
         out += &format!("u0 = np.array([{}])\n", row(&self.u));
+        out += "# f0 = f(x0, u0), the state derivative at the point (0 at an equilibrium)\n";
+        out += &format!("f0 = np.array([{}])\n", row(&self.f0));
         for (name, m, rows, cols) in blocks(self) {
             out += &format!("# {name} = {}\n", meaning(name));
             if rows.is_empty() || cols.is_empty() {
@@ -172,11 +176,14 @@ impl Linearization {
     /// CSV: one block per matrix (`A`, `B`, `C`, `D`, `M`, `K`, `Cu`), blocks separated by an
     /// empty line. A block's header row is the matrix name followed by its column names; each
     /// row after it starts with the row name. The operating point comes first as the blocks
-    /// `x0` and `u0` (header of names, one row `value`).
+    /// `x0`, `u0` and `f0 = f(x0, u0)` (header of names, one row `value`).
     pub fn to_csv(&self) -> String {
         let mut blocks_out = Vec::new();
-        for (name, names, values) in [("x0", &self.states, &self.x), ("u0", &self.inputs, &self.u)]
-        {
+        for (name, names, values) in [
+            ("x0", &self.states, &self.x),
+            ("u0", &self.inputs, &self.u),
+            ("f0", &self.states, &self.f0),
+        ] {
             let mut b = csv_row(name, names.iter().map(|n| csv_field(n)));
             b += &csv_row("value", values.iter().map(|&v| num(v)));
             blocks_out.push(b);
@@ -201,6 +208,7 @@ impl Linearization {
                 self.nonsmooth.join(", ")
             );
         }
+        out += &equilibrium_line(self);
         let shown = if self.outputs.is_empty() { 2 } else { 4 };
         for (name, m, rows, cols) in blocks(self).into_iter().take(shown) {
             out += &format!("\n{name} = {}\n", meaning(name));
@@ -208,6 +216,31 @@ impl Linearization {
         }
         out
     }
+}
+
+/// The table's line on `f0`: an equilibrium, or the largest derivatives that do not vanish.
+fn equilibrium_line(lin: &Linearization) -> String {
+    let mut set: Vec<(usize, f64)> = lin
+        .f0
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(_, v)| *v != 0.0)
+        .collect();
+    if set.is_empty() {
+        return "f0 = f(x0, u0): every state derivative 0 (an equilibrium)\n".into();
+    }
+    set.sort_by(|p, q| q.1.abs().total_cmp(&p.1.abs()));
+    let shown: Vec<String> = set
+        .iter()
+        .take(3)
+        .map(|&(i, v)| format!("d/dt {} = {}", lin.states[i], short(v)))
+        .collect();
+    let more = match set.len() {
+        n if n > 3 => format!(" and {} more", n - 3),
+        _ => String::new(),
+    };
+    format!("f0 = f(x0, u0): {}{more}\n", shown.join(", "))
 }
 
 /// A Python string literal (JSON's escapes are Python's).

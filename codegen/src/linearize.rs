@@ -18,6 +18,8 @@ pub struct Linearization {
     pub x: Vec<f64>,
     /// Operating input.
     pub u: Vec<f64>,
+    /// `f0 = f(t, x, u)`, the state derivative at the point: all zero at an equilibrium.
+    pub f0: Vec<f64>,
     /// State names.
     pub states: Vec<String>,
     /// Input names.
@@ -91,6 +93,8 @@ pub fn linearize(
              gimbal lock, or a free coordinate that moves no mass; choose another operating point"
         )));
     }
+    let mut f0 = vec![0.0; ns];
+    eval.rhs(t, x, u, &mut f0, &mut ws);
     let (mut a, mut b) = (vec![0.0; ns * ns], vec![0.0; ns * ni]);
     eval.jacobians(t, x, u, &mut a, &mut b, &mut ws);
     let (mut c, mut d) = (vec![0.0; no * ns], vec![0.0; no * ni]);
@@ -119,6 +123,7 @@ pub fn linearize(
         t,
         x: x.to_vec(),
         u: u.to_vec(),
+        f0,
         a: rows(&a, ns, ns),
         b: rows(&b, ni, ns),
         c: rows(&c, ns, no),
@@ -173,6 +178,7 @@ impl Linearization {
             row(&self.x),
             row(&self.u)
         );
+        out += &format!("  \"f0\": {},\n", row(&self.f0));
         for (key, names) in [
             ("states", &self.states),
             ("inputs", &self.inputs),

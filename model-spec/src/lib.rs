@@ -68,5 +68,6 @@ pub use resolved::{
     AuxiliaryState, Resolved, ResolvedCoordinate, ResolvedSpeed, SpeedKind, StateRef,
 };
 pub use schema::json_schema;
+pub use suggest::did_you_mean;
 pub use types::*;
 pub use validate::{parameter_values, validate};

@@ -27,10 +27,7 @@ pub(crate) fn closest<'a>(
 }
 
 /// ` (did you mean `a` or `b`?)` for the closest candidates, or nothing.
-pub(crate) fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> String {
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
     let found = closest(name, candidates);
     match found.as_slice() {
         [] => String::new(),

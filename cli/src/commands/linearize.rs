@@ -2,10 +2,12 @@
 //! `B = ∂f/∂u`, `C = ∂h/∂x`, `D = ∂h/∂u` and the descriptor form, with the state, input and
 //! output names — through the evaluator, so any spec and point work without a rebuild. It
 //! prints a table by default and writes JSON, CSV, a MATLAB/Octave script or a python-control
-//! snippet on request. A singular mass matrix or a non-finite entry at the point is an error
+//! snippet on request, each with `f0 = f(x0, u0)`; it warns when the point is not an
+//! equilibrium, and `--trim` finds one first. A singular mass matrix or a non-finite entry at the point is an error
 //! that says so.
 
-use super::{check_time, evaluator};
+use super::check_time;
+use super::trim::{self, TrimChoice, operating_point};
 use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
@@ -24,6 +26,10 @@ pub struct LinearizeArgs {
     /// The time of the operating point (s).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub t: f64,
+    /// Trim first (every state free from the point, inputs held; see `gimbalgen trim`), then
+    /// linearize at the equilibrium found.
+    #[arg(long)]
+    pub trim: bool,
     /// The format [default: by the extension of --output (.json, .csv, .m, .py), else table].
     #[arg(long, value_enum)]
     pub format: Option<Format>,
@@ -73,21 +79,24 @@ impl Format {
 /// Runs `linearize`.
 pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (_, eval) = evaluator(&args.spec, &args.point.params)?;
-    let m = &eval.model;
-    let layout = &m.layout;
-    let state_names: Vec<&str> = layout.states.iter().map(|s| s.name.as_str()).collect();
-    let input_names: Vec<&str> = layout.inputs.iter().map(|s| s.name.as_str()).collect();
-    let mut x = layout.initial.clone();
-    let mut u = vec![0.0; input_names.len()];
-    args.point
-        .point(&m.name)
-        .apply(&state_names, &mut x, &input_names, &mut u)?;
+    let (eval, mut x, mut u) = operating_point(&args.spec, &args.point)?;
+    if args.trim {
+        let point = trim::solve(
+            &eval,
+            args.t,
+            &x,
+            &u,
+            &TrimChoice::default_choice(),
+            "--trim",
+        )?;
+        (x, u) = (point.x, point.u);
+    }
     let lin =
         linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
             file: args.spec.clone(),
             source: Box::new(e),
         })?;
+    warn_if_not_equilibrium(&lin);
     let format = args
         .format
         .or_else(|| args.output.as_deref().map(Format::of_path))
@@ -112,6 +121,25 @@ pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// Warns on standard error, in one line, when the point is not an equilibrium: the largest
+/// `|f0|` and its state.
+pub fn warn_if_not_equilibrium(lin: &Linearization) {
+    let largest = lin
+        .f0
+        .iter()
+        .enumerate()
+        .max_by(|p, q| p.1.abs().total_cmp(&q.1.abs()));
+    if let Some((i, v)) = largest.filter(|(_, v)| v.abs() > TrimChoice::default_choice().tolerance)
+    {
+        eprintln!(
+            "warning: the point is not an equilibrium: f(x0, u0) is largest at d/dt {} = {} \
+             (--trim linearizes at an equilibrium instead)",
+            lin.states[i],
+            trim::sig(*v)
+        );
+    }
 }
 
 /// Writes `text` to `path`, creating its folder.

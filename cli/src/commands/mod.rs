@@ -1,13 +1,16 @@
 //! The command line ([`Cli`]) and its subcommands, one module each; [`run()`] dispatches.
 
+mod analyze;
 mod check;
 mod equations;
 mod eval;
 mod generate;
 mod linearize;
+mod lookup;
 mod run;
 mod simulate;
 mod sweep;
+mod trim;
 
 use crate::assign::Assignment;
 use crate::error::CliError;
@@ -44,6 +47,13 @@ pub enum Command {
     /// Print A, B, C, D at an operating point with names, through the evaluator (no
     /// rebuild): a table, or JSON, CSV, a MATLAB/Octave script, a python-control snippet.
     Linearize(linearize::LinearizeArgs),
+    /// Find an equilibrium f(x, u) = 0 with named free and fixed states and inputs (Newton on
+    /// the exact Jacobians), through the evaluator; "no equilibrium" when there is none.
+    Trim(trim::TrimArgs),
+    /// Linear analysis at an operating point: poles with damping and dominant states,
+    /// controllability and observability, and for a channel (--from, --to) its zeros, margins,
+    /// Bode plot and CSV, step and impulse responses.
+    Analyze(analyze::AnalyzeArgs),
     /// Write the derived equations for a reviewer (kinematics, mass matrix, forcing, rhs,
     /// outputs, linearized matrices in the parameters) as Markdown or LaTeX.
     Equations(equations::EquationsArgs),
@@ -63,6 +73,8 @@ pub fn run(command: Command, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Simulate(args) => simulate::run(&args, out),
         Command::Generate(args) => generate::run(&args, out),
         Command::Linearize(args) => linearize::run(&args, out),
+        Command::Trim(args) => trim::run(&args, out),
+        Command::Analyze(args) => analyze::run(&args, out),
         Command::Equations(args) => equations::run(&args, out),
         Command::Run(args) => run::run(&args, out),
         Command::Sweep(args) => sweep::run(&args, out),

@@ -2,74 +2,87 @@
 //! Rosenbrock matrix `[[sI − A, −b], [c, d]]` loses rank, i.e. the zeros of
 //! `c adj(sI − A) b + d det(sI − A)`.
 //!
-//! nalgebra has no QZ, so the pencil is reduced by hand:
+//! nalgebra has no QZ, so the pencil is deflated by orthogonal steps (the single-input case
+//! of Emami-Naeini and Van Dooren, "Computation of zeros of linear multivariable systems",
+//! Automatica 18, 1982), never by powers of `A`, which a stiff model makes meaningless:
 //! * `d ≠ 0`: the zeros are the eigenvalues of `A − b c / d`;
-//! * `d = 0`: with the relative degree `r` (the first `k` with `c Aᵏ⁻¹ b ≠ 0`, relative to
-//!   `‖c‖ ‖A‖ᵏ⁻¹ ‖b‖`), the zeros are the eigenvalues of the zero dynamics: `P A` with
-//!   `P = I − b (c Aʳ⁻¹ b)⁻¹ c Aʳ⁻¹`, restricted to its invariant subspace
-//!   `ker [c; c A; …; c Aʳ⁻¹]` (an orthonormal basis of it from an SVD). There are `n − r`.
+//! * `d = 0`: a Householder reflection `H` maps `b` onto the last coordinate, `β e_n`; in those
+//!   coordinates `A = [[A₁₁, a₁₂], [a₂₁, a₂₂]]`, `c = [c₁, c₂]`. If `c₂ ≠ 0` (relative to
+//!   `‖c‖`, [`TOLERANCE`]), the output pins `x₂ = −c₁ x₁ / c₂` and the zeros are the eigenvalues
+//!   of `A₁₁ − a₁₂ c₁ / c₂`. If `c₂ = 0`, `u` reaches `y` only through `x₂`, which it sets
+//!   freely: the zeros are those of the smaller system `(A₁₁, a₁₂, c₁, 0)`, deflated again.
 //!
-//! A channel whose `c Aᵏ b` all vanish has no input-output path and no zeros to speak of: an
-//! error.
+//! A channel where the input never reaches the output (`c₁` or `a₁₂` vanishes first) has no
+//! transfer function to take zeros of: an error.
 
 use super::poles::eigenvalues;
 use super::{AnalysisError, Siso};
-use nalgebra::{Complex, DMatrix, RowDVector};
+use nalgebra::{Complex, DMatrix, DVector};
 
-/// The relative size below which `c Aᵏ⁻¹ b` counts as zero.
-pub const DEGREE_TOLERANCE: f64 = 1e-10;
+/// The relative size below which an entry counts as zero.
+pub const TOLERANCE: f64 = 1e-12;
 
 /// The finite transmission zeros of `sys`, sorted by real part.
 pub fn zeros(sys: &Siso) -> Result<Vec<Complex<f64>>, AnalysisError> {
-    let n = sys.a.nrows();
     let scale_d = sys.c.norm() * sys.b.norm();
-    if sys.d != 0.0 && sys.d.abs() > DEGREE_TOLERANCE * scale_d {
+    if sys.d != 0.0 && sys.d.abs() > TOLERANCE * scale_d {
         let m = &sys.a - (&sys.b * &sys.c) / sys.d;
         return Ok(eigenvalues(&m));
     }
-    let a_norm = sys.a.norm();
-    let mut rows: Vec<RowDVector<f64>> = Vec::new();
-    let mut row = sys.c.clone();
-    for k in 0..n {
-        let markov = (&row * &sys.b)[0];
-        let scale = scale_d * a_norm.powi(k as i32);
-        if markov.abs() > DEGREE_TOLERANCE * scale {
-            let p = DMatrix::identity(n, n) - (&sys.b * &row) / markov;
-            let pa = p * &sys.a;
-            let o = DMatrix::from_fn(rows.len() + 1, n, |i, j| {
-                if i < rows.len() { rows[i][j] } else { row[j] }
-            });
-            let basis = null_space(&o);
-            let reduced = basis.transpose() * pa * &basis;
-            return Ok(eigenvalues(&reduced));
+    let c_scale = sys.c.norm();
+    let a_scale = sys.a.norm().max(f64::MIN_POSITIVE);
+    let no_path = || {
+        AnalysisError::Argument(
+            "the input does not reach the output (the deflated input or output vanishes): the \
+             channel has no transfer function to take zeros of"
+                .into(),
+        )
+    };
+    let (mut a, mut b, mut c) = (sys.a.clone(), sys.b.clone(), sys.c.clone());
+    let mut b_scale = b.norm();
+    loop {
+        let n = a.nrows();
+        if n == 0 || b.norm() <= TOLERANCE * b_scale || c.norm() <= TOLERANCE * c_scale {
+            return Err(no_path());
         }
-        rows.push(row.clone());
-        row = &row * &sys.a;
+        let h = householder_to_last(&b);
+        let a2 = &h * &a * &h;
+        let c2 = &c * &h;
+        let k = n - 1;
+        let a11 = a2.view((0, 0), (k, k)).into_owned();
+        let a12 = a2.view((0, k), (k, 1)).column(0).into_owned();
+        let c1 = c2.columns(0, k).into_owned();
+        let c_last = c2[k];
+        if c_last.abs() > TOLERANCE * c_scale {
+            return Ok(eigenvalues(&(a11 - &a12 * &c1 / c_last)));
+        }
+        if k == 0 {
+            return Err(no_path());
+        }
+        (a, b, c) = (a11, a12, c1);
+        b_scale = a_scale;
     }
-    Err(AnalysisError::Argument(
-        "the input does not reach the output (every Markov parameter c Aᵏ b is zero): the \
-         channel has no transfer function to take zeros of"
-            .into(),
-    ))
 }
 
-/// An orthonormal basis (columns) of the null space of the full-row-rank `o`.
-fn null_space(o: &DMatrix<f64>) -> DMatrix<f64> {
-    let (r, n) = o.shape();
-    // The SVD of oᵀ (n × r, n ≥ r) with the full U: its last n − r columns span ker o.
-    let t = o.transpose();
-    let square = DMatrix::from_fn(n, n, |i, j| if j < r { t[(i, j)] } else { 0.0 });
-    let svd = square.svd(true, false);
-    let u = svd.u.expect("the SVD was asked for U");
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&p, &q| svd.singular_values[q].total_cmp(&svd.singular_values[p]));
-    DMatrix::from_fn(n, n - r, |i, j| u[(i, order[r + j])])
+/// The symmetric orthogonal reflection `H = I − 2 v vᵀ / vᵀv` with `H b = ±‖b‖ e_n`.
+fn householder_to_last(b: &DVector<f64>) -> DMatrix<f64> {
+    let n = b.len();
+    let norm = b.norm();
+    let mut v = b.clone();
+    // The sign that avoids cancellation.
+    v[n - 1] += if b[n - 1] >= 0.0 { norm } else { -norm };
+    let vv = v.dot(&v);
+    let mut h = DMatrix::identity(n, n);
+    if vv > 0.0 {
+        h -= &v * v.transpose() * (2.0 / vv);
+    }
+    h
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::DVector;
+    use nalgebra::RowDVector;
 
     #[test]
     fn the_zeros_of_a_known_transfer_function_are_found() {
