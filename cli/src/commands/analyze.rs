@@ -11,7 +11,7 @@ use super::{check_time, linearize::warn_if_not_equilibrium};
 use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_codegen::{Linearization, linearize};
+use gimbalgen_codegen::{Evaluator, Linearization, linearize};
 use gimbalgen_sim::analysis::controllability::{Reachability, controllability, observability};
 use gimbalgen_sim::analysis::frequency::{self, frequency_response, log_grid};
 use gimbalgen_sim::analysis::margins::margins;
@@ -44,7 +44,7 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "OUTPUT", requires = "from")]
     pub to: Option<String>,
     /// The lowest frequency of the response (rad/s) [default: a hundredth of the smallest
-    /// nonzero pole magnitude].
+    /// nonzero pole magnitude, poles below 1e-9 of the largest counting as zero].
     #[arg(long, value_name = "RAD_S")]
     pub w_min: Option<f64>,
     /// The highest frequency (rad/s) [default: a hundred times the largest pole magnitude].
@@ -69,6 +69,7 @@ pub struct AnalyzeArgs {
 pub fn run(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
     let (eval, mut x, mut u) = operating_point(&args.spec, &args.point)?;
+    let picked = pick_channel(args, &eval)?;
     if args.trim {
         let point = trim::solve(
             &eval,
@@ -131,8 +132,8 @@ pub fn run(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<(), CliError> {
         &controllability(&sys.a, &sys.b),
     );
     text += &reach_line("observability", "outputs", &observability(&sys.a, &sys.c));
-    if let (Some(from), Some(to)) = (&args.from, &args.to) {
-        text += &channel(args, &lin, &sys, from, to)?;
+    if let (Some((input, target)), Some(from), Some(to)) = (picked, &args.from, &args.to) {
+        text += &channel(args, &lin, &sys, (input, target), (from, to))?;
     }
     out.write_all(text.as_bytes())?;
     Ok(())
@@ -231,28 +232,49 @@ fn complex(l: Complex<f64>) -> String {
     }
 }
 
+/// The input index and the output (or state) of `--from` and `--to`, when given.
+fn pick_channel(
+    args: &AnalyzeArgs,
+    eval: &Evaluator,
+) -> Result<Option<(usize, Channel)>, CliError> {
+    let (Some(from), Some(to)) = (&args.from, &args.to) else {
+        return Ok(None);
+    };
+    let model = &eval.model;
+    let inputs: Vec<&str> = model
+        .layout
+        .inputs
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect();
+    let input = find(from, &inputs, ("input", "inputs"), "--from", &model.name)?;
+    let outputs = model.outputs.iter().map(|s| s.name.as_str());
+    let targets: Vec<&str> = outputs
+        .chain(model.layout.states.iter().map(|s| s.name.as_str()))
+        .collect();
+    let what = ("output or state", "outputs and states");
+    let k = find(to, &targets, what, "--to", &model.name)?;
+    let n_outputs = model.outputs.len();
+    let target = if k < n_outputs {
+        Channel::Output(k)
+    } else {
+        Channel::State(k - n_outputs)
+    };
+    Ok(Some((input, target)))
+}
+
 /// The channel's zeros, margins and files.
 fn channel(
     args: &AnalyzeArgs,
     lin: &Linearization,
     sys: &LinearSystem,
-    from: &str,
-    to: &str,
+    picked: (usize, Channel),
+    (from, to): (&str, &str),
 ) -> Result<String, CliError> {
-    let inputs: Vec<&str> = lin.inputs.iter().map(String::as_str).collect();
-    let input = find(from, &inputs, "input", "--from", &lin.model)?;
-    let targets: Vec<&str> = lin
-        .outputs
-        .iter()
-        .chain(&lin.states)
-        .map(String::as_str)
-        .collect();
-    let k = find(to, &targets, "output or state", "--to", &lin.model)?;
-    let (target, unit) = if k < lin.outputs.len() {
-        (Channel::Output(k), &sys.outputs[k].unit)
-    } else {
-        let i = k - lin.outputs.len();
-        (Channel::State(i), &sys.states[i].unit)
+    let (input, target) = picked;
+    let unit = match target {
+        Channel::Output(k) => &sys.outputs[k].unit,
+        Channel::State(i) => &sys.states[i].unit,
     };
     let siso = sys.siso(input, target);
     let in_unit = &sys.inputs[input].unit;
@@ -298,14 +320,18 @@ fn channel(
         }
         None => text += "    phase margin: none (|L| never crosses 1)\n",
     }
+    // Poles below 1e-9 of the fastest are taken as zero (rounding), not as the band's start.
     let magnitudes: Vec<f64> = poles(sys)
         .map_err(analysis_error)?
         .iter()
         .map(|p| p.omega_n)
-        .filter(|w| *w > 0.0)
         .collect();
-    let slowest = magnitudes.iter().copied().fold(f64::INFINITY, f64::min);
     let fastest = magnitudes.iter().copied().fold(0.0, f64::max);
+    let slowest = magnitudes
+        .iter()
+        .copied()
+        .filter(|w| *w > 1e-9 * fastest)
+        .fold(f64::INFINITY, f64::min);
     let (w0, w1) = if slowest.is_finite() {
         (slowest / 100.0, fastest * 100.0)
     } else {

@@ -4,11 +4,11 @@
 use crate::error::CliError;
 
 /// The index of `name` in `names`; otherwise a usage error naming the option, the closest
-/// names and all of them.
+/// names and all of them. `what` is the kind of name, singular and plural.
 pub fn find(
     name: &str,
     names: &[&str],
-    what: &str,
+    (what, whats): (&str, &str),
     option: &str,
     model: &str,
 ) -> Result<usize, CliError> {
@@ -17,10 +17,10 @@ pub fn find(
     }
     let hint = gimbalgen_spec::did_you_mean(name, names.iter().copied());
     Err(CliError::usage(if names.is_empty() {
-        format!("unknown {what} `{name}` in {option}: model `{model}` has no {what}s")
+        format!("unknown {what} `{name}` in {option}: model `{model}` has no {whats}")
     } else {
         format!(
-            "unknown {what} `{name}` in {option}{hint}; the {what}s of model `{model}` are: {}",
+            "unknown {what} `{name}` in {option}{hint}; the {whats} of model `{model}` are: {}",
             names.join(", ")
         )
     }))
@@ -37,7 +37,7 @@ pub fn flags(
 ) -> Result<Vec<bool>, CliError> {
     let mut out = vec![false; names.len()];
     for name in chosen {
-        let i = find(name, names, what, option, model)?;
+        let i = find(name, names, (what, &format!("{what}s")), option, model)?;
         if out[i] {
             return Err(CliError::usage(format!(
                 "{what} `{name}` is given twice in {option}; give each name once"

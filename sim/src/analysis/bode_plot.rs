@@ -152,7 +152,11 @@ fn engineering(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return "0".into();
     }
-    let exp3 = ((v.abs().log10() / 3.0).floor() as i32).clamp(-4, 3);
+    let mut exp3 = ((v.abs().log10() / 3.0).floor() as i32).clamp(-4, 3);
+    // 0.9999999 is "1", not "1000m".
+    if (v / 10f64.powi(3 * exp3)).abs() >= 999.995 && exp3 < 3 {
+        exp3 += 1;
+    }
     let prefix = ["p", "n", "µ", "m", "", "k", "M", "G"][(exp3 + 4) as usize];
     let mantissa = v / 10f64.powi(3 * exp3);
     let text = format!("{mantissa:.2}");
@@ -171,5 +175,6 @@ mod tests {
         assert_eq!(engineering(2500.0), "2.5k");
         assert_eq!(engineering(1e6), "1M");
         assert_eq!(engineering(0.002), "2m");
+        assert_eq!(engineering(0.9999999999), "1");
     }
 }
