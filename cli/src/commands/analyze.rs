@@ -44,10 +44,12 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "OUTPUT", requires = "from")]
     pub to: Option<String>,
     /// The lowest frequency of the response (rad/s) [default: a hundredth of the smallest
-    /// nonzero pole magnitude, poles below 1e-9 of the largest counting as zero].
+    /// nonzero pole magnitude, poles below 1e-9 of the largest counting as zero, or a tenth of
+    /// the lowest crossover].
     #[arg(long, value_name = "RAD_S")]
     pub w_min: Option<f64>,
-    /// The highest frequency (rad/s) [default: a hundred times the largest pole magnitude].
+    /// The highest frequency (rad/s) [default: a hundred times the largest pole magnitude, or
+    /// ten times the highest crossover].
     #[arg(long, value_name = "RAD_S")]
     pub w_max: Option<f64>,
     /// Frequencies of the response, log spaced.
@@ -337,6 +339,11 @@ fn channel(
     } else {
         (1e-2, 1e2)
     };
+    // The band holds every crossover, with a decade to spare.
+    let crossovers = m.gain_crossovers.iter().chain(&m.phase_crossovers);
+    let (w0, w1) = crossovers.fold((w0, w1), |(lo, hi), c| {
+        (lo.min(c.omega / 10.0), hi.max(c.omega * 10.0))
+    });
     let grid = log_grid(
         args.w_min.unwrap_or(w0),
         args.w_max.unwrap_or(w1),

@@ -192,10 +192,11 @@ pub fn run(args: &TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let max = point.residual.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     writeln!(
         out,
-        "equilibrium of `{}` at t = {} after {} Newton iterations: max |f(x, u)| = {}",
+        "equilibrium of `{}` at t = {} after {} Newton step{}: max |f(x, u)| = {}",
         eval.model.name,
         args.t,
         point.iterations,
+        if point.iterations == 1 { "" } else { "s" },
         sig(max)
     )?;
     let lead = layout
