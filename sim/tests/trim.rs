@@ -50,8 +50,8 @@ fn the_double_pendulum_trims_to_each_of_its_four_equilibria() {
     ] {
         let x = vec![start[0], start[1], 0.1, -0.1];
         let point = trim(&model, &TrimProblem::new(0.0, x, vec![0.0, 0.0])).unwrap();
-        for k in 0..2 {
-            assert!((point.x[k] - want[k]).abs() < 1e-10, "{start:?}: {point:?}");
+        for (k, w) in want.iter().enumerate() {
+            assert!((point.x[k] - w).abs() < 1e-10, "{start:?}: {point:?}");
             assert!(point.x[k + 2].abs() < 1e-10);
         }
     }

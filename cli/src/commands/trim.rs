@@ -280,7 +280,7 @@ mod tests {
 
     #[test]
     fn numbers_keep_the_asked_significant_digits() {
-        assert_eq!(digits(3.141592653589793, 6), "3.14159");
+        assert_eq!(digits(std::f64::consts::PI, 6), "3.14159");
         assert_eq!(digits(-0.000123456789, 3), "-0.000123");
         assert_eq!(digits(1.5e-17, 6), "1.5e-17");
         assert_eq!(digits(2.0, 12), "2");

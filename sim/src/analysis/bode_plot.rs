@@ -69,11 +69,11 @@ fn draw<DB: DrawingBackend>(
         .map_err(fail)?;
     let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
     let (w0, w1) = (points[0].omega, points[points.len() - 1].omega);
-    let panels: [(&DrawingArea<DB, Shift>, &str, Vec<f64>, f64); 2] = [
+    let panels = [
         (
             &top,
             "magnitude [dB]",
-            points.iter().map(|p| p.magnitude_db).collect(),
+            points.iter().map(|p| p.magnitude_db).collect::<Vec<f64>>(),
             0.0,
         ),
         (

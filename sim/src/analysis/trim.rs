@@ -197,7 +197,7 @@ pub fn trim(model: &dyn Model, problem: &TrimProblem) -> Result<TrimPoint, TrimF
         iterations,
     };
     let nonzero: Vec<usize> = (0..n)
-        .filter(|&i| !(point.residual[i].abs() <= p.tolerance))
+        .filter(|&i| point.residual[i].abs() > p.tolerance || point.residual[i].is_nan())
         .collect();
     if nonzero.is_empty() {
         Ok(point)
