@@ -1,8 +1,11 @@
 //! The linear analysis against python-control: for the balloon and MICOM linearizations (as
 //! `gimbalgen linearize --trim` writes them), the poles, one channel's transmission zeros, its
-//! gain and phase margins and its frequency response at 20 frequencies, from gimbalgen-sim's
+//! gain and phase margins, its frequency response at 20 frequencies and its step and impulse
+//! responses at 201 samples, from gimbalgen-sim's
 //! analysis and from python-control/numpy (`tests/python/analysis_reference.py`), agree to
-//! 1e-8 relative.
+//! 1e-8 relative. A pole or zero below 1e-6 ‖A‖ is compared absolutely, to 1e-14 ‖A‖ (about
+//! 50 ε‖A‖, what a backward-stable eigensolver guarantees): the MICOM matrix has ‖A‖ ≈ 2e6, and
+//! its exact zero eigenvalues come out as ±1e-11 in both codes.
 //!
 //! Python comes from `$GIMBALGEN_PYTHON` (`.ci/run` creates a venv with pinned numpy, scipy and
 //! python-control and sets it); without it the test prints that it is skipped and passes.
@@ -13,6 +16,7 @@ use common::{gimbalgen, spec, temp_dir};
 use gimbalgen_sim::analysis::frequency::{evaluate, log_grid};
 use gimbalgen_sim::analysis::margins::margins;
 use gimbalgen_sim::analysis::poles::eigenvalues;
+use gimbalgen_sim::analysis::time_response::{Excitation, time_response};
 use gimbalgen_sim::analysis::zeros::zeros;
 use gimbalgen_sim::analysis::{Channel, LinearSystem, Signal};
 use nalgebra::Complex;
@@ -30,6 +34,8 @@ struct Case {
     to: &'static str,
     /// Whether the loop's margins are well-conditioned enough to compare.
     margins: bool,
+    /// The sample step of the step and impulse responses (s), 200 of them.
+    step: f64,
 }
 
 /// The channels, chosen where the numbers are well-conditioned:
@@ -47,6 +53,7 @@ const CASES: [Case; 2] = [
         from: "T_E",
         to: "theta_2",
         margins: false,
+        step: 0.5,
     },
     Case {
         model: "micom_mirror",
@@ -54,6 +61,7 @@ const CASES: [Case; 2] = [
         from: "T_mP",
         to: "platform_elevation",
         margins: true,
+        step: 0.05,
     },
 ];
 
@@ -163,6 +171,7 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
             "c": siso.c.iter().collect::<Vec<_>>(),
             "d": siso.d,
             "omega": omega,
+            "t": (0..=200).map(|k| k as f64 * case.step).collect::<Vec<_>>(),
             "check_omega": ours_margins.gain_crossovers.iter().map(|c| c.omega).collect::<Vec<_>>(),
         });
         let mut child = Command::new(&python)
@@ -193,8 +202,29 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
             let got = evaluate(&siso, Complex::new(0.0, *w)).unwrap();
             response_error = response_error.max((got - want).norm() / want.norm());
         }
+        // Step and impulse responses, relative to their largest value.
+        let mut time_error = 0.0f64;
+        for (excitation, key) in [(Excitation::Step, "step"), (Excitation::Impulse, "impulse")] {
+            let ours = time_response(&siso, excitation, case.step, 200).unwrap();
+            let theirs: Vec<f64> = reference[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
+            assert_eq!(ours.y.len(), theirs.len());
+            let scale = theirs.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (p, q) in ours.y.iter().zip(&theirs) {
+                time_error = time_error.max((p - q).abs() / scale);
+            }
+        }
+        assert!(
+            time_error < 1e-8,
+            "{}: time responses differ by {time_error:e}",
+            case.model
+        );
         println!(
-            "{}: {} -> {}: poles {pole_error:e}, zeros {zero_error:e}, response {response_error:e}",
+            "{}: {} -> {}: step/impulse {time_error:e}, poles {pole_error:e}, zeros {zero_error:e}, response {response_error:e}",
             case.model, case.from, case.to
         );
         if case.margins {

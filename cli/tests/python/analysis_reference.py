@@ -2,7 +2,8 @@
 
 Reads a JSON case on stdin: A, B, C, D (rows), the channel (input index, output row `c`, `d`),
 frequencies and the crossovers gimbalgen found; prints JSON: poles, the channel's zeros, all
-its stability margins (returnall) and its frequency response at both sets of frequencies. No gimbalgen code is involved.
+its stability margins (returnall), its frequency response at both sets of frequencies, and
+its step and impulse responses at the times `t`. No gimbalgen code is involved.
 """
 
 import json
@@ -33,6 +34,10 @@ check = np.atleast_1d(np.asarray(
     control.frequency_response(siso, np.array(case["check_omega"], dtype=float)).complex
 ).reshape(-1)) if case["check_omega"] else []
 
+t = np.array(case["t"], dtype=float)
+step = control.step_response(siso, T=t).outputs.reshape(-1)
+impulse = control.impulse_response(siso, T=t).outputs.reshape(-1)
+
 pairs = lambda v: [[float(np.real(x)), float(np.imag(x))] for x in v]
 json.dump({
     "poles": pairs(poles),
@@ -41,5 +46,7 @@ json.dump({
     "phase_margins": [[float(w), float(p)] for w, p in zip(np.atleast_1d(wgc), np.atleast_1d(pm))],
     "response": pairs(h),
     "check_response": pairs(check),
+    "step": [float(v) for v in step],
+    "impulse": [float(v) for v in impulse],
     "versions": {"control": control.__version__, "numpy": np.__version__},
 }, sys.stdout)
