@@ -144,9 +144,7 @@ impl Layout {
                 }
                 StateRef::Auxiliary(k) => {
                     let a = &resolved.auxiliary[k];
-                    // a torque: the unit system's force times its length, as `N m` or `lb ft`
-                    let (length, _, force, _) = spec.units.names();
-                    let unit = format!("{force} {length}");
+                    let unit = torque_unit(spec);
                     (signal(a.name, &unit, "Dahl friction torque"), a.initial)
                 }
             };
@@ -161,6 +159,10 @@ impl Layout {
                 .inputs
                 .iter()
                 .map(|i| signal(&i.name, &i.unit, &i.doc))
+                .chain(crate::forces::hybrid_inputs(
+                    &spec.forces,
+                    &torque_unit(spec),
+                ))
                 .collect(),
             params: spec
                 .parameters
@@ -205,6 +207,12 @@ fn joint_angle(resolved: &Resolved, c: &ResolvedCoordinate) -> String {
         let k = c.info.index_in_joint + 1;
         format!("rotation {k} of the joint of `{body}` on `{parent}`, about {axis}")
     }
+}
+
+/// A torque's unit: the unit system's force times its length, as `N m` or `lb ft`.
+pub fn torque_unit(spec: &gimbalgen_spec::Spec) -> String {
+    let (length, _, force, _) = spec.units.names();
+    format!("{force} {length}")
 }
 
 fn signal(name: &str, unit: &str, doc: &str) -> Signal {

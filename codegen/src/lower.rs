@@ -13,7 +13,7 @@ use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
 use crate::forces::{self, LowerCx};
 use crate::formulas::Scope;
-use crate::layout::Layout;
+use crate::layout::{Layout, Signal};
 use crate::mechanics::base;
 use crate::mechanics::spatial::{M3, Sv};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
@@ -38,6 +38,8 @@ pub struct Lowered {
     pub qd_vars: Vec<u32>,
     /// Terms that are not differentiable everywhere (their derivative is taken as zero a.e.).
     pub nonsmooth: Vec<String>,
+    /// The outputs the force elements add, after the spec's (their expressions end `outputs`).
+    pub element_outputs: Vec<Signal>,
 }
 
 /// How a generalized speed is defined.
@@ -120,7 +122,8 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         };
         cx.define(p.name.clone(), id);
     }
-    for (i, input) in spec.inputs.iter().enumerate() {
+    // The spec's inputs, then the hybrid elements' internal ones.
+    for (i, input) in layout.inputs.iter().enumerate() {
         let v = cx.graph.var(layout.input_var(i));
         cx.define(input.name.clone(), v);
     }
@@ -228,6 +231,8 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         spring_energy: z,
         aux: Vec::new(),
         nonsmooth: Vec::new(),
+        outputs: Vec::new(),
+        torque_unit: crate::layout::torque_unit(spec),
     };
     for (fi, force) in spec.forces.iter().enumerate() {
         forces::lower(&mut loads, &format!("forces[{fi}]"), force)?;
@@ -238,13 +243,16 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         spring_energy,
         aux,
         nonsmooth,
+        outputs: element_outputs,
         ..
     } = loads;
 
-    let mut outputs = Vec::with_capacity(spec.outputs.len());
+    let mut outputs = Vec::with_capacity(spec.outputs.len() + element_outputs.len());
     for (oi, o) in spec.outputs.iter().enumerate() {
         outputs.push(cx.scalar(&o.value, &format!("outputs[{oi}].value"))?);
     }
+    let (element_signals, element_exprs): (Vec<_>, Vec<_>) = element_outputs.into_iter().unzip();
+    outputs.extend(element_exprs);
     Ok(Lowered {
         graph: cx.graph,
         layout,
@@ -255,6 +263,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         aux,
         qd_vars,
         nonsmooth,
+        element_outputs: element_signals,
     })
 }
 

@@ -188,6 +188,7 @@ impl DerivedModel {
                 unit: o.unit.clone(),
                 doc: o.doc.clone(),
             })
+            .chain(lowered.element_outputs.iter().cloned())
             .collect();
         // Last, so that the expressions above keep their place in the graph.
         let mut kinematics = Vec::with_capacity(spec.bodies.len());

@@ -459,6 +459,50 @@ pub enum Force {
         #[serde(default)]
         smoothing: Option<Scalar>,
     },
+    /// Exact stick–slip Coulomb friction on a joint, a hybrid element: stuck (the rate held at
+    /// exactly zero by whatever torque does it, up to the breakaway torque `static`), or sliding
+    /// forward or backward against `kinetic + (static − kinetic) exp(−(q̇/v_s)²)` (the Stribeck
+    /// drop, with `stribeck_velocity` v_s; without it, `kinetic` at any nonzero rate) plus the
+    /// viscous `viscous·q̇`. The model gets the inputs `<coordinate>_slip` (the sliding
+    /// direction, 0 while stuck) and `<coordinate>_stick_torque` (the holding torque) and the
+    /// output `<coordinate>_breakaway`, which the runtime's `StickSlip` adapter drives and
+    /// hides, switching modes at events.
+    StickSlip {
+        /// The coordinate it acts on (its speed must be its rate, `<coordinate>_dot`).
+        coordinate: String,
+        /// Breakaway (static) torque, ≥ `kinetic`.
+        #[serde(rename = "static")]
+        static_torque: Scalar,
+        /// Kinetic (sliding) Coulomb torque, ≥ 0.
+        kinetic: Scalar,
+        /// Viscous coefficient (torque per rad/s, default 0).
+        #[serde(default = "zero")]
+        viscous: Scalar,
+        /// Stribeck velocity (rad/s, > 0); omitted: the torque drops to `kinetic` at once.
+        #[serde(default)]
+        stribeck_velocity: Option<Scalar>,
+    },
+    /// Mechanical end stops at `limits` = `[lower, upper]` on a joint coordinate: with
+    /// `restitution` e, an impact at an event that turns the rate `q̇` into `−e q̇` (and a rest
+    /// against the stop, held by the input `<coordinate>_stop_torque`, once the rebound is
+    /// slower than `rest_rate`), run by the runtime's `EndStops` adapter; with `stiffness` (and
+    /// `damping`) instead, a stiff spring–damper contact `−k·δ − c·δ̇` while the stop is
+    /// penetrated by δ.
+    EndStop {
+        /// The coordinate it limits.
+        coordinate: String,
+        /// `[lower, upper]` (rad), lower < upper.
+        limits: [f64; 2],
+        /// Coefficient of restitution in [0, 1]: the impact model.
+        #[serde(default)]
+        restitution: Option<f64>,
+        /// Contact stiffness (torque per radian of penetration, > 0): the contact model.
+        #[serde(default)]
+        stiffness: Option<Scalar>,
+        /// Contact damping (torque per rad/s of penetration rate, ≥ 0; default 0).
+        #[serde(default)]
+        damping: Option<Scalar>,
+    },
     /// A linear-elastic wire (belt) drive over wheels on joint coordinates: wheel `i` moves the
     /// wire by `x_i = sense_i r_i q_i`; segment `k` runs from wheel `k` to wheel `k + 1` (the last
     /// back to the first) with stiffness `K_k` (EA/S) and stretch `e_k = x_k - x_(k+1)`; tension

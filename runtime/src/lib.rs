@@ -68,6 +68,8 @@
 
 pub mod adapters;
 pub mod error;
+pub mod event_run;
+pub mod events;
 pub mod integrate;
 pub mod model;
 mod sample_grid;
@@ -76,6 +78,8 @@ pub mod trajectory;
 
 pub use adapters::{Feedforward, LinearPlant, LinearPlantError, StateFeedback, no_feedforward};
 pub use error::{SimError, StiffFailure, invalid_option};
+pub use event_run::{EventRun, EventTrajectory, Progress, Span, integrate_events, simulate_events};
+pub use events::{Chain, Direction, EventOptions, Events, Fired, NoEvents, Response};
 pub use integrate::{
     AdaptiveOptions, Dopri5, Dopri5Options, Dopri5Settings, InputFn, JacobianSource,
     MethodSettings, Rk4, Rosenbrock, RosenbrockOptions, RosenbrockSettings, StepStats, Stepper,

@@ -298,16 +298,16 @@ pub fn simulate<M: Model + ?Sized>(
 }
 
 /// Builds the trajectory: evaluates the input and the outputs at each sample.
-struct Recorder<'a, M: Model + ?Sized> {
+pub(crate) struct Recorder<'a, M: Model + ?Sized> {
     model: &'a M,
     input: &'a InputFn<'a>,
     u: Vec<f64>,
     y: Vec<f64>,
-    trajectory: Trajectory,
+    pub(crate) trajectory: Trajectory,
 }
 
 impl<'a, M: Model + ?Sized> Recorder<'a, M> {
-    fn new(model: &'a M, input: &'a InputFn<'a>) -> Self {
+    pub(crate) fn new(model: &'a M, input: &'a InputFn<'a>) -> Self {
         Self {
             model,
             input,
@@ -317,7 +317,7 @@ impl<'a, M: Model + ?Sized> Recorder<'a, M> {
         }
     }
 
-    fn record(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+    pub(crate) fn record(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
         (self.input)(t, x, &mut self.u);
         check_inputs(self.model, t, &self.u)?;
         self.model.outputs(t, x, &self.u, &mut self.y);

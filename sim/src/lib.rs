@@ -11,6 +11,8 @@
 //!   one as [`GeneratedPlants`](plant_factory::GeneratedPlants)); sweeps and Monte Carlo runs with shards and merging
 //!   ([`sweep`](mod@sweep)), in parallel with the default feature `parallel`, drawing from
 //!   [`Rng`] ([`random`]).
+//! * Hybrid elements ([`hybrid`]): exact stick–slip friction ([`StickSlip`](hybrid::StickSlip))
+//!   and impact end stops ([`EndStops`](hybrid::EndStops)) run with the runtime's events.
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
 //!   (`save_plot`).
 //! * The reports' studies ([`reports`]): the balloon report's pointing law and the MICOM
@@ -20,6 +22,7 @@
 pub use gimbalgen_runtime as runtime;
 
 pub mod control;
+pub mod hybrid;
 pub mod output;
 pub mod plant_factory;
 pub mod profile;

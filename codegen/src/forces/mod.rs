@@ -6,8 +6,10 @@ pub mod body_torque;
 pub mod coulomb;
 pub mod dahl;
 pub mod damper;
+pub mod end_stop;
 pub mod joint_torque;
 pub mod spring;
+pub mod stick_slip;
 pub mod wire_drive;
 
 use std::collections::HashMap;
@@ -17,6 +19,7 @@ use gimbalgen_spec::{Force, Scalar};
 use crate::error::CodegenError;
 use crate::expr::Id;
 use crate::formulas::Scope;
+use crate::layout::Signal;
 use crate::mechanics::spatial::V3;
 use crate::mechanics::tree::Tree;
 
@@ -37,6 +40,10 @@ pub struct LowerCx<'a> {
     pub aux: Vec<(usize, Id)>,
     /// Terms that are not differentiable everywhere.
     pub nonsmooth: Vec<String>,
+    /// Outputs the elements add (a stick–slip friction's breakaway torque), after the spec's.
+    pub outputs: Vec<(Signal, Id)>,
+    /// The unit of a torque (`N m`).
+    pub torque_unit: String,
 }
 
 impl LowerCx<'_> {
@@ -78,6 +85,26 @@ impl LowerCx<'_> {
     }
 }
 
+/// The internal inputs of the hybrid elements among `forces`, after the spec's inputs, with the
+/// torque unit `torque`: two per stick–slip friction, one per impact end stop.
+pub fn hybrid_inputs(forces: &[Force], torque: &str) -> Vec<Signal> {
+    let mut inputs = Vec::new();
+    for force in forces {
+        match force {
+            Force::StickSlip { coordinate, .. } => {
+                inputs.extend(stick_slip::inputs(coordinate, torque));
+            }
+            Force::EndStop {
+                coordinate,
+                stiffness: None,
+                ..
+            } => inputs.push(end_stop::input(coordinate, torque)),
+            _ => {}
+        }
+    }
+    inputs
+}
+
 /// Lowers `forces[i]` (at `path`) into `cx`: one arm per element, each its file's `lower`.
 pub fn lower(cx: &mut LowerCx, path: &str, force: &Force) -> Result<(), CodegenError> {
     match force {
@@ -117,6 +144,37 @@ pub fn lower(cx: &mut LowerCx, path: &str, force: &Force) -> Result<(), CodegenE
             torque,
             smoothing,
         } => coulomb::lower(cx, path, coordinate, torque, smoothing.as_ref()),
+        Force::StickSlip {
+            coordinate,
+            static_torque,
+            kinetic,
+            viscous,
+            stribeck_velocity,
+        } => stick_slip::lower(
+            cx,
+            path,
+            coordinate,
+            stick_slip::Law {
+                static_torque,
+                kinetic,
+                viscous,
+                stribeck_velocity: stribeck_velocity.as_ref(),
+            },
+        ),
+        Force::EndStop {
+            coordinate,
+            limits,
+            restitution,
+            stiffness,
+            damping,
+        } => end_stop::lower(
+            cx,
+            path,
+            coordinate,
+            *limits,
+            *restitution,
+            stiffness.as_ref().map(|k| (k, damping.as_ref())),
+        ),
         Force::WireDrive {
             wheels,
             segments,

@@ -48,6 +48,31 @@ impl Checker<'_> {
                     torque,
                     smoothing,
                 } => self.coulomb(i, coordinate, torque, smoothing.as_ref()),
+                Force::StickSlip {
+                    coordinate,
+                    static_torque,
+                    kinetic,
+                    viscous,
+                    stribeck_velocity,
+                } => self.stick_slip(
+                    i,
+                    coordinate,
+                    [static_torque, kinetic, viscous],
+                    stribeck_velocity.as_ref(),
+                ),
+                Force::EndStop {
+                    coordinate,
+                    limits,
+                    restitution,
+                    stiffness,
+                    damping,
+                } => self.end_stop(
+                    i,
+                    coordinate,
+                    *limits,
+                    *restitution,
+                    [stiffness.as_ref(), damping.as_ref()],
+                ),
                 Force::WireDrive {
                     wheels,
                     segments,
@@ -120,6 +145,139 @@ impl Checker<'_> {
                     short(e)
                 ),
             );
+        }
+    }
+
+    /// `forces[i]`, a stick–slip friction: its coordinate and formulas, and at the default
+    /// parameter values `static ≥ kinetic ≥ 0`, a viscous coefficient ≥ 0 and a Stribeck
+    /// velocity > 0.
+    fn stick_slip(
+        &mut self,
+        i: usize,
+        coordinate: &str,
+        [fs, fk, viscous]: [&Scalar; 3],
+        stribeck: Option<&Scalar>,
+    ) {
+        let path = |field: &str| format!("forces[{i}].{field}");
+        self.force_coordinate(&path("coordinate"), "stick–slip friction", coordinate);
+        let fs = self.value(fs, &path("static"), Scope::State);
+        let fk = self.value(fk, &path("kinetic"), Scope::State);
+        if let Some(k) = fk.filter(|k| *k < 0.0) {
+            self.report(
+                path("kinetic"),
+                format!(
+                    "the kinetic friction torque cannot be negative, got {} (it would feed \
+                     energy in)",
+                    short(k)
+                ),
+            );
+        }
+        if let (Some(s), Some(k)) = (fs, fk)
+            && s < k
+        {
+            self.report(
+                path("static"),
+                format!(
+                    "the static (breakaway) torque {} is below the kinetic torque {}: a \
+                     friction holds at least as much as it drags, so give static >= kinetic \
+                     (equal for plain Coulomb friction)",
+                    short(s),
+                    short(k)
+                ),
+            );
+        }
+        if let Some(c) = self.value(viscous, &path("viscous"), Scope::State)
+            && c < 0.0
+        {
+            self.report(
+                path("viscous"),
+                format!(
+                    "the viscous coefficient cannot be negative, got {}",
+                    short(c)
+                ),
+            );
+        }
+        if let Some(v) =
+            stribeck.and_then(|v| self.value(v, &path("stribeck_velocity"), Scope::State))
+            && v <= 0.0
+        {
+            self.report(
+                path("stribeck_velocity"),
+                format!(
+                    "the Stribeck velocity must be > 0 rad/s, got {}; leave it out for a drop \
+                     to the kinetic torque at any nonzero rate",
+                    short(v)
+                ),
+            );
+        }
+    }
+
+    /// `forces[i]`, end stops: the coordinate, finite limits `lower < upper`, and exactly one
+    /// model: a restitution in [0, 1] (impact), or a positive stiffness with a damping ≥ 0
+    /// (contact).
+    fn end_stop(
+        &mut self,
+        i: usize,
+        coordinate: &str,
+        [lo, hi]: [f64; 2],
+        restitution: Option<f64>,
+        [stiffness, damping]: [Option<&Scalar>; 2],
+    ) {
+        let path = |field: &str| format!("forces[{i}].{field}");
+        self.force_coordinate(&path("coordinate"), "an end stop", coordinate);
+        if !(lo.is_finite() && hi.is_finite()) {
+            self.report(
+                path("limits"),
+                "the limits must be finite numbers [lower, upper]",
+            );
+        } else if lo >= hi {
+            self.report(
+                path("limits"),
+                format!(
+                    "the lower limit {} must be below the upper limit {}: give [lower, upper]",
+                    short(lo),
+                    short(hi)
+                ),
+            );
+        }
+        match (restitution, stiffness) {
+            (Some(e), None) if !(0.0..=1.0).contains(&e) => self.report(
+                path("restitution"),
+                format!(
+                    "a coefficient of restitution is in [0, 1] (0: the coordinate stays at the \
+                     stop, 1: it rebounds at the speed it hit), got {}",
+                    short(e)
+                ),
+            ),
+            (Some(_), None) if damping.is_some() => self.report(
+                path("damping"),
+                "`damping` belongs to the contact model (with `stiffness`); an impact with \
+                 `restitution` has none",
+            ),
+            (Some(_), None) => {}
+            (None, Some(k)) => {
+                if let Some(k) = self.value(k, &path("stiffness"), Scope::State)
+                    && k <= 0.0
+                {
+                    self.report(
+                        path("stiffness"),
+                        format!("the contact stiffness must be > 0, got {}", short(k)),
+                    );
+                }
+                if let Some(c) = damping.and_then(|c| self.value(c, &path("damping"), Scope::State))
+                    && c < 0.0
+                {
+                    self.report(
+                        path("damping"),
+                        format!("the contact damping cannot be negative, got {}", short(c)),
+                    );
+                }
+            }
+            _ => self.report(
+                path("restitution"),
+                "give an end stop either `restitution` (an impact at an event) or `stiffness` \
+                 (a spring–damper contact), not both or neither",
+            ),
         }
     }
 
