@@ -466,7 +466,7 @@ pub enum Force {
     /// viscous `viscous·q̇`. The model gets the inputs `<coordinate>_slip` (the sliding
     /// direction, 0 while stuck) and `<coordinate>_stick_torque` (the holding torque) and the
     /// output `<coordinate>_breakaway`, which the runtime's `StickSlip` adapter drives and
-    /// hides, switching modes at events.
+    /// hides (`gimbalgen-sim`'s `hybrid::StickSlip`), switching modes at events.
     StickSlip {
         /// The coordinate it acts on (its speed must be its rate, `<coordinate>_dot`).
         coordinate: String,
@@ -485,7 +485,7 @@ pub enum Force {
     /// Mechanical end stops at `limits` = `[lower, upper]` on a joint coordinate: with
     /// `restitution` e, an impact at an event that turns the rate `q̇` into `−e q̇` (and a rest
     /// against the stop, held by the input `<coordinate>_stop_torque`, once the rebound is
-    /// slower than `rest_rate`), run by the runtime's `EndStops` adapter; with `stiffness` (and
+    /// slower than the adapter's rest rate), run by `gimbalgen-sim`'s `EndStops` adapter; with `stiffness` (and
     /// `damping`) instead, a stiff spring–damper contact `−k·δ − c·δ̇` while the stop is
     /// penetrated by δ.
     EndStop {

@@ -6,10 +6,12 @@
 //! Both hold coordinates at rest (a stuck bearing, a coordinate resting against a stop) by an
 //! internal torque input that the generated right-hand side is affine in: one extra evaluation
 //! per held coordinate gives how the held accelerations depend on the torques, and a small
-//! linear solve ([`Held`]) the torques that keep them at zero.
+//! linear solve the torques that keep them at zero.
 
+pub mod end_stops;
 mod held;
 pub mod stick_slip;
 
+pub use end_stops::{EndStops, Impact, Stop, StopTime, end_stop_coordinates};
 pub(crate) use held::Held;
 pub use stick_slip::{Mode, StickSlip, stick_slip_coordinates};
