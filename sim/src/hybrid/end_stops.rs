@@ -152,8 +152,8 @@ impl<'a, M: Model + ?Sized> EndStops<'a, M> {
         };
         // The stops' numbers are constant outputs: read them once.
         let x0 = model.initial_state();
-        let (mut u, mut y) = (vec![0.0; model.n_inputs()], vec![0.0; model.n_outputs()]);
-        model.outputs(0.0, &x0, &mut u, &mut y);
+        let (u, mut y) = (vec![0.0; model.n_inputs()], vec![0.0; model.n_outputs()]);
+        model.outputs(0.0, &x0, &u, &mut y);
         let mut limited = Vec::new();
         for c in coordinates {
             let output = |name: &str| find("output", &outputs, format!("{c}_{name}")).map(|i| y[i]);
@@ -173,7 +173,6 @@ impl<'a, M: Model + ?Sized> EndStops<'a, M> {
             .filter(|i| limited.iter().all(|l| l.hold.input != *i))
             .collect();
         let k = limited.len();
-        u.fill(0.0);
         Ok(Self {
             model,
             outer,
