@@ -195,3 +195,47 @@ fn the_stick_slip_oscillator_runs_into_its_closed_form_limit_cycle() {
         );
     }
 }
+
+#[test]
+fn with_equal_static_and_kinetic_friction_the_tanh_law_approaches_the_hybrid_one_as_eps() {
+    // the wheel's spring dragged to and fro, 0.5 sin t: it sticks while the spring torque is
+    // below F and slips otherwise; `−F tanh(θ̇/ε)` creeps through the stick phases at O(ε)
+    let (j, k, f) = (0.01, 1.0, 0.3);
+    let input = |t: f64, _: &[f64], u: &mut [f64]| {
+        u[0] = 0.0;
+        u[1] = 0.5 * t.sin();
+    };
+    let t_end = 12.0;
+    let method = Method::rosenbrock(1e-9, 1e-12);
+    let exact = r#"{ "type": "stick_slip", "coordinate": "theta", "static": 0.3, "kinetic": 0.3 }"#;
+    let plant = Evaluated::new(&wheel(j, k, exact));
+    let hybrid = StickSlip::new(&plant).unwrap();
+    let reference = run(&hybrid, &hybrid, &input, method, t_end);
+    let theta = reference.trajectory.final_state().unwrap()[0];
+    let hybrid_steps = reference.stats.accepted;
+    let mut errors = Vec::new();
+    for eps in [1e-3, 1e-4, 1e-5] {
+        let coulomb = format!(
+            r#"{{ "type": "coulomb", "coordinate": "theta", "torque": {f}, "smoothing": {eps} }}"#
+        );
+        let smooth = Evaluated::new(&wheel(j, k, &coulomb));
+        let run = run(&smooth, &gimbalgen_runtime::NoEvents, &input, method, t_end);
+        let err = (run.trajectory.final_state().unwrap()[0] - theta).abs();
+        println!(
+            "ε = {eps:e}: |θ_tanh − θ_hybrid| = {err:.3e} rad ({:.2} ε), {} steps vs the hybrid's {hybrid_steps}",
+            err / eps,
+            run.stats.accepted
+        );
+        assert!(
+            run.stats.accepted > 2 * hybrid_steps,
+            "ε = {eps}: {} steps",
+            run.stats.accepted
+        );
+        errors.push(err / eps);
+    }
+    // O(ε): the error over ε stays within a band as ε shrinks a hundredfold
+    let (lo, hi) = errors
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), e| (l.min(*e), h.max(*e)));
+    assert!(hi < 3.0 * lo && hi < 1e3, "error / ε = {errors:?}");
+}
