@@ -8,10 +8,12 @@
 //! per held coordinate gives how the held accelerations depend on the torques, and a small
 //! linear solve the torques that keep them at zero.
 
+mod closed_loop;
 pub mod end_stops;
 mod held;
 pub mod stick_slip;
 
+pub use closed_loop::ClosedLoopEvents;
 pub use end_stops::{EndStops, Impact, Stop, StopTime, end_stop_coordinates};
 pub(crate) use held::Held;
 pub use stick_slip::{Mode, StickSlip, stick_slip_coordinates};

@@ -31,9 +31,10 @@
 //! # Ok::<(), gimbalgen_runtime::SimError>(())
 //! ```
 
+use crate::hybrid::ClosedLoopEvents;
 use gimbalgen_runtime::{
-    Feedforward, Method, Model, SimError, SimOptions, StateFeedback, StepStats, Trajectory,
-    simulate, zero_input,
+    EventOptions, EventTrajectory, Events, Feedforward, Method, Model, SimError, SimOptions, Span,
+    StateFeedback, StepStats, Trajectory, integrate_events, simulate, simulate_events, zero_input,
 };
 
 /// Amplitude of the base elevation oscillation (rad).
@@ -133,6 +134,51 @@ pub fn integrate<M: Model>(
         stepper.step()?;
     }
     Ok((stepper.x().to_vec(), stepper.stats()))
+}
+
+/// [`run`] with exact stick–slip bearings: `plant` closes the loops around a hybrid model
+/// (`StickSlip` of `micom_mirror_stick_slip`), whose mode switches are located as events.
+pub fn run_stick_slip<M: Model + Events>(
+    plant: &StateFeedback<'_, M>,
+    method: Method,
+    t_end: f64,
+    output_interval: f64,
+) -> Result<EventTrajectory, SimError> {
+    let opts = SimOptions::new(0.0, t_end, method).with_output_interval(output_interval);
+    let events = ClosedLoopEvents::new(plant);
+    let x0 = plant.model().initial_state();
+    let mut run = simulate_events(
+        plant,
+        &x0,
+        &zero_input,
+        &opts,
+        &events,
+        &EventOptions::default(),
+    )?;
+    plant.restore_inputs(&mut run.trajectory);
+    Ok(run)
+}
+
+/// [`integrate`] with exact stick–slip bearings, as [`run_stick_slip`]: the final state, the
+/// step counts and the number of event instants.
+pub fn integrate_stick_slip<M: Model + Events>(
+    plant: &StateFeedback<'_, M>,
+    method: Method,
+    t_end: f64,
+) -> Result<(Vec<f64>, StepStats, usize), SimError> {
+    let events = ClosedLoopEvents::new(plant);
+    let mut x0 = plant.model().initial_state();
+    events.start(0.0, &mut x0, &[]);
+    let span = Span {
+        t0: 0.0,
+        x0: &x0,
+        t_end,
+        method,
+        initial_step: None,
+    };
+    let opts = EventOptions::default();
+    let run = integrate_events(plant, &zero_input, &events, span, &opts, &mut |_| Ok(()))?;
+    Ok((run.x, run.stats, run.fired.len()))
 }
 
 /// Index of a state by name (the names used here are `micom_mirror`'s).
