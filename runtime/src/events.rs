@@ -254,6 +254,9 @@ impl<'a> Locator<'a> {
     /// event instant in it with the state there, or `None` (then `g_start` holds the values at
     /// the step's end, for the next step).
     pub(crate) fn search(&mut self, stepper: &dyn Stepper) -> Result<Option<Hit>, SimError> {
+        if self.g_start.is_empty() {
+            return Ok(None);
+        }
         let (a, b) = stepper.last_step();
         let m = self.opts.checks_per_step;
         let mut g_lo = std::mem::take(&mut self.g_lo);

@@ -41,7 +41,7 @@ pub use output::plot::{PlotOptions, save_plot};
 pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;
-pub use sampled::{SampledOptions, SampledRun, simulate_sampled};
+pub use sampled::{SampledOptions, SampledRun, simulate_sampled, simulate_sampled_events};
 
 /// The Rust blocks of the workspace's README.md, run as doctests (the README's shell blocks are
 /// run by the CLI's `tests/readme.rs`).

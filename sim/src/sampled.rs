@@ -22,7 +22,9 @@ use gimbalgen_runtime::Trajectory;
 use gimbalgen_runtime::integrate::{
     Dopri5Options, InputFn, RosenbrockOptions, check_inputs, check_start_time, check_state_length,
 };
-use gimbalgen_runtime::{SimError, invalid_option};
+use gimbalgen_runtime::{
+    EventOptions, Events, NoEvents, SimError, Span, integrate_events, invalid_option,
+};
 
 /// Most samples a sampled run may take.
 const MAX_SAMPLES: f64 = 1e8;
@@ -120,6 +122,8 @@ pub struct SampledRun {
     pub channel_limits: Vec<(usize, Option<(f64, f64)>)>,
     /// Right-hand-side evaluations of the plant.
     pub rhs_evaluations: usize,
+    /// When an event stopped the run before `t_end` (its last record), if one did.
+    pub stopped_at: Option<f64>,
 }
 
 /// Simulates `plant` from `x0` closed by `controller`, sampled every `opts.sample_time`.
@@ -135,6 +139,21 @@ pub fn simulate_sampled<M: Model + ?Sized>(
     x0: &[f64],
     exogenous: &InputFn<'_>,
     opts: &SampledOptions,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SampledRun, SimError> {
+    simulate_sampled_events(plant, controller, x0, exogenous, opts, &NoEvents, progress)
+}
+
+/// [`simulate_sampled`] with `events` located between the samples (a stop condition, a hybrid
+/// plant's mode switches): an event that stops the run ends it with a record at its time.
+/// [`Events::start`] runs at `t0`, with the inputs before the first sample.
+pub fn simulate_sampled_events<M: Model + ?Sized>(
+    plant: &M,
+    controller: &mut dyn Controller,
+    x0: &[f64],
+    exogenous: &InputFn<'_>,
+    opts: &SampledOptions,
+    events: &dyn Events,
     mut progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SampledRun, SimError> {
     opts.validate()?;
@@ -160,9 +179,12 @@ pub fn simulate_sampled<M: Model + ?Sized>(
 
     let (times, last_is_sample) = opts.instants();
     let mut x = x0.to_vec();
+    let mut u = vec![0.0; plant.n_inputs()];
+    exogenous(opts.t0, &x, &mut u);
+    events.start(opts.t0, &mut x, &u);
+    let mut stopped_at = None;
     let mut held = vec![0.0; channels.len()];
     let mut signals = vec![0.0; n_signals];
-    let mut u = vec![0.0; plant.n_inputs()];
     let mut y = vec![0.0; plant.n_outputs()];
     let mut record = vec![0.0; plant.n_outputs() + n_signals];
     let mut stepper = IntervalStepper::new(opts.method);
@@ -188,9 +210,22 @@ pub fn simulate_sampled<M: Model + ?Sized>(
         record[y.len()..].copy_from_slice(&signals);
         trajectory.push(t, &x, &u, &record);
 
+        if stopped_at.is_some() {
+            break;
+        }
         if let Some(&t_next) = times.get(k + 1) {
             let closed = |t: f64, x: &[f64], u: &mut [f64]| inputs(t, x, u, &held);
-            x = stepper.advance(plant, t, t_next, &x, &closed)?;
+            let (x_next, stop) = stepper.advance(plant, (t, t_next), &x, &closed, events)?;
+            x = x_next;
+            if let Some(t_stop) = stop {
+                // record the stop as the interval's last record, with the commands held
+                inputs(t_stop, &x, &mut u, &held);
+                plant.outputs(t_stop, &x, &u, &mut y);
+                record[..y.len()].copy_from_slice(&y);
+                trajectory.push(t_stop, &x, &u, &record);
+                stopped_at = Some(t_stop);
+                break;
+            }
             if let Some(p) = progress.as_deref_mut() {
                 p(t_next);
             }
@@ -201,6 +236,7 @@ pub fn simulate_sampled<M: Model + ?Sized>(
         sample_time: opts.sample_time,
         channel_limits: channels.into_iter().zip(limits).collect(),
         rhs_evaluations: stepper.evaluations,
+        stopped_at,
     })
 }
 
@@ -221,16 +257,31 @@ impl IntervalStepper {
         }
     }
 
-    /// The state at `b` from `x` at `a`, with the inputs `input`.
+    /// The state at `b` from `x` at `a`, with the inputs `input`, or at an event of `events`
+    /// that stopped the run, with its time.
     fn advance<M: Model + ?Sized>(
         &mut self,
         plant: &M,
-        a: f64,
-        b: f64,
+        (a, b): (f64, f64),
         x: &[f64],
         input: &InputFn<'_>,
-    ) -> Result<Vec<f64>, SimError> {
+        events: &dyn Events,
+    ) -> Result<(Vec<f64>, Option<f64>), SimError> {
         let initial_step = self.next_step.map(|h| h.min(b - a));
+        if events.n_events() > 0 {
+            let span = Span {
+                t0: a,
+                x0: x,
+                t_end: b,
+                method: self.method,
+                initial_step,
+            };
+            let opts = EventOptions::default();
+            let run = integrate_events(plant, input, events, span, &opts, &mut |_| Ok(()))?;
+            self.next_step = Some(run.next_step).filter(|h| *h > 0.0);
+            self.evaluations += run.stats.rhs_evaluations;
+            return Ok((run.x, run.stopped.then_some(run.t)));
+        }
         let mut stepper = self.method.stepper(plant, a, x, input, b, initial_step)?;
         while !stepper.is_finished() {
             let proposed = stepper.next_step_size();
@@ -246,6 +297,6 @@ impl IntervalStepper {
             });
         }
         self.evaluations += stepper.stats().rhs_evaluations;
-        Ok(stepper.x().to_vec())
+        Ok((stepper.x().to_vec(), None))
     }
 }

@@ -196,6 +196,61 @@ fn scenario_errors_name_the_field_and_what_the_model_has() {
     assert!(e.contains("`gimbal`") && e.contains("`rotor`"), "{e}");
 }
 
+#[test]
+fn a_stop_when_condition_ends_the_run_at_the_instant_it_becomes_true() {
+    let f = RotorFactory;
+    let full = Prepared::new(&scenario(SCENARIO), Path::new("."), &f, None).unwrap();
+    let full = full.run(None, None).unwrap().run;
+    assert_eq!(full.stopped_at, None);
+    let with_stop = SCENARIO.replace(
+        "\"summary\"",
+        "\"stop_when\": \"angle > 0.05\",\n  \"summary\"",
+    );
+    let stopped = Prepared::new(&scenario(&with_stop), Path::new("."), &f, None).unwrap();
+    let run = stopped.run(None, None).unwrap().run;
+    let t_stop = run
+        .stopped_at
+        .expect("the angle passes 0.05 on its way to 0.1");
+    // the crossing lies between the full run's last sample below 0.05 and its first above
+    let angle = full.trajectory.column("angle").unwrap();
+    let first_above = angle.iter().position(|a| *a > 0.05).unwrap();
+    assert!(
+        t_stop > full.trajectory.t[first_above - 1] && t_stop <= full.trajectory.t[first_above]
+    );
+    let traj = &run.trajectory;
+    assert_eq!(traj.final_time(), Some(t_stop));
+    assert_eq!(traj.len(), first_above + 1);
+    let last = traj.column("angle").unwrap()[traj.len() - 1];
+    assert!((last - 0.05).abs() < 1e-9, "angle {last} at the stop");
+}
+
+#[test]
+fn a_stop_when_signal_that_is_not_a_state_or_output_is_rejected_with_the_field_and_a_suggestion() {
+    let f = RotorFactory;
+    let prepare = |condition: &str| {
+        let text = SCENARIO.replace(
+            "\"summary\"",
+            &format!("\"stop_when\": \"{condition}\",\n  \"summary\""),
+        );
+        Prepared::new(&scenario(&text), Path::new("."), &f, None)
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = prepare("angel > 0.05");
+    assert!(
+        e.contains("stop_when") && e.contains("did you mean `angle`") && e.contains("theta, omega"),
+        "{e}"
+    );
+    let e = prepare("angle 0.05");
+    assert!(
+        e.contains("stop_when") && e.contains("theta_P > 0.1"),
+        "{e}"
+    );
+    let e = prepare("angle > lots");
+    assert!(e.contains("stop_when"), "{e}");
+}
+
 const SWEEP: &str = r#"{
   "scenario": "rotor.json",
   "monte_carlo": { "runs": 12, "seed": 7,

@@ -46,6 +46,10 @@ pub struct Scenario {
     /// The controller; none runs the plant open loop.
     #[serde(default)]
     pub controller: Option<ControllerSpec>,
+    /// A condition that ends the run when it becomes true, `"<state or output> > <number>"`
+    /// (or `<`, `>=`, `<=`), located between the samples; none runs the whole duration.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_when: Option<String>,
     /// What the summary reports.
     #[serde(default)]
     pub summary: SummarySpec,

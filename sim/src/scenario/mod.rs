@@ -7,6 +7,7 @@
 //! * [`preparation`]: name resolution against the model and building the plant's inputs,
 //!   operating point and run options ([`Prepared`], [`ScenarioRun`]);
 //! * `controllers` (private): building the controller a [`ControllerSpec`] describes;
+//! * [`stop_when`]: the condition that ends a run early, located as an event;
 //! * [`error`]: why a scenario could not be read, prepared or run ([`ScenarioError`]).
 //!
 //! The format is described, with examples, in `scenarios/README.md` at the repository's top.
@@ -18,6 +19,7 @@ mod controllers;
 pub mod error;
 pub mod format;
 pub mod preparation;
+pub mod stop_when;
 
 pub use error::ScenarioError;
 pub use format::{

@@ -6,12 +6,14 @@
 use super::controllers::{ControllerProto, build_controller};
 use super::error::{ScenarioError, invalid};
 use super::format::{PlantKind, Scenario};
+use super::stop_when::{StopEvent, StopWhen};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
-use crate::sampled::{SampledOptions, SampledRun, simulate_sampled};
+use crate::sampled::{SampledOptions, SampledRun, simulate_sampled_events};
 use crate::summary::{RunSummary, SignalRequest, summarize};
 use gimbalgen_runtime::Model;
+use gimbalgen_runtime::{Events, NoEvents};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -30,6 +32,7 @@ pub struct Prepared<'f> {
     requests: Vec<SignalRequest>,
     options: SampledOptions,
     names: ModelNames,
+    stop_when: Option<StopWhen>,
 }
 
 /// The names of a model's states, inputs, outputs and parameters.
@@ -224,7 +227,12 @@ impl<'f> Prepared<'f> {
         options
             .validate()
             .map_err(|e| invalid("duration / sample_time / integrator", e.to_string()))?;
+        let stop_when = match &scenario.stop_when {
+            Some(text) => Some(StopWhen::parse(text, &names, "stop_when")?),
+            None => None,
+        };
         Ok(Self {
+            stop_when,
             scenario: scenario.clone(),
             factory,
             kind: kind.unwrap_or(plant.kind),
@@ -322,12 +330,21 @@ impl<'f> Prepared<'f> {
             }
         };
         let mut controller = self.controller.instance();
-        let run = simulate_sampled(
+        let stop = self
+            .stop_when
+            .as_ref()
+            .map(|c| StopEvent::new(c, plant.as_ref()));
+        let events: &dyn Events = match &stop {
+            Some(stop) => stop,
+            None => &NoEvents,
+        };
+        let run = simulate_sampled_events(
             plant.as_ref(),
             controller.as_mut(),
             &self.x0,
             &exogenous,
             &self.options,
+            events,
             progress,
         )?;
         let limits: Vec<(usize, (f64, f64))> = run
