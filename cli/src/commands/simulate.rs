@@ -140,7 +140,13 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
     let started = Instant::now();
-    let traj = gimbalgen_runtime::simulate(&counted, &x0, &input, &opts)?;
+    // hybrid elements (stick–slip friction, impact end stops) run with their events
+    let hybrid = gimbalgen_sim::hybrid::simulate_hybrid(&counted, &x0, &input, &opts)?;
+    let is_hybrid = hybrid.is_some();
+    let traj = match hybrid {
+        Some(run) => run.trajectory,
+        None => gimbalgen_runtime::simulate(&counted, &x0, &input, &opts)?,
+    };
     let elapsed = started.elapsed().as_secs_f64();
 
     save_csv(&traj, &csv)?;
@@ -156,7 +162,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         counted.calls.get(),
         elapsed * 1e3,
     )?;
-    summary(&traj, model, &u, out)?;
+    summary(&traj, (!is_hybrid).then_some(model), &u, out)?;
     writeln!(out, "wrote {}", csv.display())?;
     writeln!(out, "wrote {}", plot.display())?;
     Ok(())
@@ -313,10 +319,11 @@ fn by_unit<'a>(names: &[String], units: impl Iterator<Item = &'a str>) -> Vec<Ve
     groups.into_iter().map(|(_, group)| group).collect()
 }
 
-/// Prints the final state and, when every input is zero, the change of the total energy.
+/// Prints the final state and, when every input is zero and `model` is given (not for a
+/// hybrid run, whose trajectory has the adapter's inputs), the change of the total energy.
 fn summary(
     traj: &Trajectory,
-    model: &dyn Model,
+    model: Option<&dyn Model>,
     u: &[f64],
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
@@ -328,7 +335,7 @@ fn summary(
     for (name, value) in traj.state_names.iter().zip(x_end) {
         writeln!(out, "  {name:<width$} = {}", number(*value))?;
     }
-    if u.iter().all(|&v| v == 0.0) {
+    if let Some(model) = model.filter(|_| u.iter().all(|&v| v == 0.0)) {
         let energy = traj.energy(model)?;
         if let (Some(&e0), Some(&e1)) = (energy.first(), energy.last()) {
             let relative = if e0 != 0.0 {

@@ -17,3 +17,60 @@ pub use closed_loop::ClosedLoopEvents;
 pub use end_stops::{EndStops, Impact, Stop, StopTime, end_stop_coordinates};
 pub(crate) use held::Held;
 pub use stick_slip::{Mode, StickSlip, stick_slip_coordinates};
+
+use gimbalgen_runtime::{
+    EventOptions, EventTrajectory, InputFn, Model, SimError, SimOptions, simulate_events,
+};
+
+/// Simulates `model` with its hybrid elements run exactly, if it has any: its stick–slip
+/// friction by [`StickSlip`] or its impact end stops by [`EndStops`] (rest rate 1e-9 rad/s),
+/// with the events located. `input` writes one value per input of `model` (the elements'
+/// internal ones are ignored). `None` for a model without hybrid elements (run it with
+/// `simulate`).
+///
+/// Fails as [`simulate_events`] does, and for a model with both kinds of element, which no
+/// adapter runs together yet.
+pub fn simulate_hybrid(
+    model: &dyn Model,
+    x0: &[f64],
+    input: &InputFn<'_>,
+    opts: &SimOptions,
+) -> Result<Option<EventTrajectory>, SimError> {
+    let (friction, stops) = (stick_slip_coordinates(model), end_stop_coordinates(model));
+    let run = |hybrid: &dyn Model, events: &dyn gimbalgen_runtime::Events| {
+        // the wrapper's inputs are the model's but the internal ones, found by name
+        let map: Vec<usize> = (0..hybrid.n_inputs())
+            .map(|i| {
+                (0..model.n_inputs()).position(|j| model.input_name(j) == hybrid.input_name(i))
+            })
+            .collect::<Option<_>>()
+            .unwrap_or_default();
+        let full = std::cell::RefCell::new(vec![0.0; model.n_inputs()]);
+        let outer = |t: f64, x: &[f64], u: &mut [f64]| {
+            let mut full = full.borrow_mut();
+            input(t, x, &mut full);
+            for (ui, &j) in u.iter_mut().zip(&map) {
+                *ui = full[j];
+            }
+        };
+        simulate_events(hybrid, x0, &outer, opts, events, &EventOptions::default())
+    };
+    match (friction.is_empty(), stops.is_empty()) {
+        (true, true) => Ok(None),
+        (false, true) => {
+            let h = StickSlip::new(model)?;
+            run(&h, &h).map(Some)
+        }
+        (true, false) => {
+            let h = EndStops::new(model, 1e-9)?;
+            run(&h, &h).map(Some)
+        }
+        (false, false) => Err(SimError::InvalidOption {
+            option: "model",
+            value: model.name().to_string(),
+            reason: "has both stick–slip friction and impact end stops, which are not run \
+                     together yet; give the end stops a stiffness (the contact model) instead"
+                .into(),
+        }),
+    }
+}

@@ -146,6 +146,21 @@ impl<'f> Prepared<'f> {
         let mut nominal = factory.default_params();
         let probe = factory.nonlinear(&nominal)?;
         let names = ModelNames::of(probe.as_ref(), param_names);
+        let hybrid = crate::hybrid::stick_slip_coordinates(probe.as_ref()).into_iter();
+        if let Some(c) = hybrid
+            .chain(crate::hybrid::end_stop_coordinates(probe.as_ref()))
+            .next()
+        {
+            return Err(invalid(
+                "model",
+                format!(
+                    "`{}` has a hybrid element on `{c}` (stick–slip friction or an impact end \
+                     stop), which scenarios do not run yet (its internal inputs would stay \
+                     zero); run it with `gimbalgen simulate` or `gimbalgen_sim::hybrid`",
+                    scenario.model
+                ),
+            ));
+        }
         for (name, &value) in &scenario.parameters {
             let field = format!("parameters.{name}");
             let i = names.param(name, &field)?;
