@@ -11,6 +11,11 @@
 //!   function `u(t, x)` (which may be a feedback law) into a [`Trajectory`] ([`trajectory`]),
 //!   sampled every step or on a uniform time grid. A state, derivative or input that stops
 //!   being finite stops the run with [`SimError::NonFinite`], naming it and the time.
+//! * Events ([`events`], [`event_run`]): event functions `g(t, x, u) = 0` crossed in a
+//!   [`Direction`], located in every integrator's continuous extension to a time tolerance
+//!   ([`EventOptions`]), the integration restarted at each after its handler
+//!   ([`integrate_events`], [`simulate_events`]: which events fired, and when); a hybrid
+//!   model's mode switches and a run's stop condition are [`Events`].
 //! * Model adapters ([`adapters`]): a model's linearization as a [`LinearPlant`] (with inputs
 //!   that enter `A`, as the balloon report's vertical balloon acceleration) and a continuous
 //!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
