@@ -5,8 +5,8 @@ use std::cell::RefCell;
 
 use gimbalgen_runtime::{Direction, Events, Model, Response, StateFeedback};
 
-/// The [`Events`] of the model a [`StateFeedback`] closes its loop around (a [`StickSlip`]
-/// (super::StickSlip) say), for running the closed loop with
+/// The [`Events`] of the model a [`StateFeedback`] closes its loop around (a
+/// [`StickSlip`](super::StickSlip), say), for running the closed loop with
 /// [`simulate_events`](gimbalgen_runtime::simulate_events).
 pub struct ClosedLoopEvents<'l, 'a, M: Model + Events + ?Sized> {
     plant: &'l StateFeedback<'a, M>,

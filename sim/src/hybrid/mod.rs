@@ -1,7 +1,7 @@
 //! Hybrid elements: the mode logic of a spec's `stick_slip` friction ([`StickSlip`]) and
 //! impact end stops ([`EndStops`]), as model adapters that are also the runtime's
 //! [`Events`](gimbalgen_runtime::Events), so that any model with their internal inputs runs them
-//! with [`simulate_events`](gimbalgen_runtime::simulate_events) and every integrator.
+//! with `simulate_events` and every integrator.
 //!
 //! Both hold coordinates at rest (a stuck bearing, a coordinate resting against a stop) by an
 //! internal torque input that the generated right-hand side is affine in: one extra evaluation

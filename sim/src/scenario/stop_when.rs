@@ -1,5 +1,5 @@
 //! A scenario's stop condition, `"stop_when": "theta_P > 0.1"`: a state or output compared
-//! with a number ([`StopWhen`]), located as an event between the samples ([`StopEvent`]) so
+//! with a number ([`StopWhen`]), located as an event between the samples so
 //! that the run ends at the instant the condition becomes true.
 
 use std::cell::RefCell;
