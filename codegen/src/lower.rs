@@ -13,7 +13,7 @@ use crate::error::CodegenError;
 use crate::expr::{Graph, Id};
 use crate::forces::{self, LowerCx};
 use crate::formulas::Scope;
-use crate::layout::Layout;
+use crate::layout::{Layout, Signal};
 use crate::mechanics::base;
 use crate::mechanics::spatial::{M3, Sv};
 use crate::mechanics::tree::{Coord, Link, MassProps, Motion, Tree};
@@ -41,6 +41,8 @@ pub struct Lowered {
     pub nonsmooth: Vec<String>,
     /// The physical requirements on parameter values, lowered.
     pub requirements: Vec<ParamRequirement>,
+    /// The outputs the force elements add, after the spec's (their expressions end `outputs`).
+    pub element_outputs: Vec<Signal>,
 }
 
 /// How a generalized speed is defined.
@@ -123,7 +125,8 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         };
         cx.define(p.name.clone(), id);
     }
-    for (i, input) in spec.inputs.iter().enumerate() {
+    // The spec's inputs, then the hybrid elements' internal ones.
+    for (i, input) in layout.inputs.iter().enumerate() {
         let v = cx.graph.var(layout.input_var(i));
         cx.define(input.name.clone(), v);
     }
@@ -231,6 +234,8 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         spring_energy: z,
         aux: Vec::new(),
         nonsmooth: Vec::new(),
+        outputs: Vec::new(),
+        torque_unit: crate::layout::torque_unit(spec),
     };
     for (fi, force) in spec.forces.iter().enumerate() {
         forces::lower(&mut loads, &format!("forces[{fi}]"), force)?;
@@ -241,14 +246,17 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         spring_energy,
         aux,
         nonsmooth,
+        outputs: element_outputs,
         ..
     } = loads;
 
-    let mut outputs = Vec::with_capacity(spec.outputs.len());
+    let mut outputs = Vec::with_capacity(spec.outputs.len() + element_outputs.len());
     for (oi, o) in spec.outputs.iter().enumerate() {
         outputs.push(cx.scalar(&o.value, &format!("outputs[{oi}].value"))?);
     }
     let requirements = requirements::lower(&mut cx, &layout, &resolved.requirements)?;
+    let (element_signals, element_exprs): (Vec<_>, Vec<_>) = element_outputs.into_iter().unzip();
+    outputs.extend(element_exprs);
     Ok(Lowered {
         graph: cx.graph,
         layout,
@@ -260,6 +268,7 @@ pub fn lower(resolved: &Resolved) -> Result<Lowered, CodegenError> {
         qd_vars,
         nonsmooth,
         requirements,
+        element_outputs: element_signals,
     })
 }
 

@@ -12,6 +12,11 @@
 //!   sampled every step or on a uniform time grid, or sample by sample into a sink
 //!   ([`simulate_into`]). A state, derivative, input or output that stops being finite stops
 //!   the run with [`SimError::NonFinite`], naming it and the time.
+//! * Events ([`events`], [`event_run`]): event functions `g(t, x, u) = 0` crossed in a
+//!   [`Direction`], located in every integrator's continuous extension to a time tolerance
+//!   ([`EventOptions`]), the integration restarted at each after its handler
+//!   ([`integrate_events`], [`simulate_events`]: which events fired, and when); a hybrid
+//!   model's mode switches and a run's stop condition are [`Events`].
 //! * Model adapters ([`adapters`]): a model's linearization as a [`LinearPlant`] (with inputs
 //!   that enter `A`, as the balloon report's vertical balloon acceleration) and a continuous
 //!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
@@ -69,6 +74,8 @@
 
 pub mod adapters;
 pub mod error;
+pub mod event_run;
+pub mod events;
 pub mod integrate;
 pub mod model;
 mod sample_grid;
@@ -77,6 +84,8 @@ pub mod trajectory;
 
 pub use adapters::{Feedforward, LinearPlant, LinearPlantError, StateFeedback, no_feedforward};
 pub use error::{SimError, StiffFailure, invalid_option};
+pub use event_run::{EventRun, EventTrajectory, Progress, Span, integrate_events, simulate_events};
+pub use events::{Chain, Direction, EventOptions, Events, Fired, NoEvents, Response};
 pub use integrate::{
     AdaptiveOptions, Dopri5, Dopri5Options, Dopri5Settings, InputFn, JacobianSource,
     MethodSettings, Rk4, Rosenbrock, RosenbrockOptions, RosenbrockSettings, StepStats, Stepper,

@@ -366,3 +366,33 @@ where
     }
     Ok(())
 }
+
+/// Builds the trajectory: evaluates the input and the outputs at each sample.
+pub(crate) struct Recorder<'a, M: Model + ?Sized> {
+    model: &'a M,
+    input: &'a InputFn<'a>,
+    u: Vec<f64>,
+    y: Vec<f64>,
+    pub(crate) trajectory: Trajectory,
+}
+
+impl<'a, M: Model + ?Sized> Recorder<'a, M> {
+    pub(crate) fn new(model: &'a M, input: &'a InputFn<'a>) -> Self {
+        Self {
+            model,
+            input,
+            u: vec![0.0; model.n_inputs()],
+            y: vec![0.0; model.n_outputs()],
+            trajectory: Trajectory::new(model),
+        }
+    }
+
+    pub(crate) fn record(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        (self.input)(t, x, &mut self.u);
+        check_inputs(self.model, t, &self.u)?;
+        self.model.outputs(t, x, &self.u, &mut self.y);
+        check_outputs(self.model, t, &self.y)?;
+        self.trajectory.push(t, x, &self.u, &self.y);
+        Ok(())
+    }
+}

@@ -14,6 +14,8 @@
 //! * Trim and linear analysis ([`analysis`]): equilibria by Newton on the exact Jacobians,
 //!   poles and modes, controllability, transmission zeros, frequency responses, margins, step
 //!   and impulse responses of a linearization.
+//! * Hybrid elements ([`hybrid`]): exact stick–slip friction ([`StickSlip`](hybrid::StickSlip))
+//!   and impact end stops ([`EndStops`](hybrid::EndStops)) run with the runtime's events.
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
 //!   (`save_plot`).
 //! * The reports' studies ([`reports`]): the balloon report's pointing law and the MICOM
@@ -24,6 +26,7 @@ pub use gimbalgen_runtime as runtime;
 
 pub mod analysis;
 pub mod control;
+pub mod hybrid;
 pub mod output;
 pub mod plant_factory;
 pub mod profile;
@@ -43,7 +46,7 @@ pub use output::plot::{PlotOptions, save_plot};
 pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;
-pub use sampled::{Budget, SampledOptions, SampledRun, simulate_sampled};
+pub use sampled::{Budget, SampledOptions, SampledRun, simulate_sampled, simulate_sampled_events};
 
 /// The Rust blocks of the workspace's README.md, run as doctests (the README's shell blocks are
 /// run by the CLI's `tests/readme.rs`).

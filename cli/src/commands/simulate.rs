@@ -164,28 +164,44 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let mut writer = CsvWriter::create(&csv, signals.iter().map(String::as_str))?;
     let mut plotted = Decimator::new(model, 0.0, args.duration, PLOT_COLUMNS);
     // The last sample's time and state, and the energy at the first.
-    let mut last: Option<(f64, Vec<f64>, f64)> = None;
+    let mut last: Option<(f64, Vec<f64>, Option<f64>)> = None;
     let started = Instant::now();
-    let result = gimbalgen_runtime::simulate_into(&counted, &x0, &input, &opts, |t, x, u, y| {
-        if let Some(max_wall_s) = args.max_wall_s
-            && started.elapsed().as_secs_f64() > max_wall_s
-        {
-            return Err(Failure::Sim(SimError::OverTime {
-                max_wall_s,
-                time: t,
-            }));
+    // Hybrid elements (stick–slip friction, impact end stops) run with their events; such a
+    // run is kept in memory (its inputs are the adapter's, not the model's), then written.
+    let hybrid = gimbalgen_sim::hybrid::simulate_hybrid(&counted, &x0, &input, &opts)?;
+    let result = match &hybrid {
+        Some(run) => {
+            let traj = &run.trajectory;
+            writer = CsvWriter::create(&csv, traj.signal_names())?;
+            (0..traj.len()).try_for_each(|j| {
+                let (t, x) = (traj.t[j], &traj.x[j]);
+                last = Some((t, x.clone(), None));
+                writer
+                    .push(t, x, &traj.u[j], &traj.y[j])
+                    .map_err(Failure::Output)
+            })
         }
-        writer.push(t, x, u, y).map_err(Failure::Output)?;
-        plotted.push(t, x, u, y);
-        match &mut last {
-            Some(l) => {
-                l.0 = t;
-                l.1.copy_from_slice(x);
+        None => gimbalgen_runtime::simulate_into(&counted, &x0, &input, &opts, |t, x, u, y| {
+            if let Some(max_wall_s) = args.max_wall_s
+                && started.elapsed().as_secs_f64() > max_wall_s
+            {
+                return Err(Failure::Sim(SimError::OverTime {
+                    max_wall_s,
+                    time: t,
+                }));
             }
-            None => last = Some((t, x.to_vec(), model.energy(t, x, u))),
-        }
-        Ok(())
-    });
+            writer.push(t, x, u, y).map_err(Failure::Output)?;
+            plotted.push(t, x, u, y);
+            match &mut last {
+                Some(l) => {
+                    l.0 = t;
+                    l.1.copy_from_slice(x);
+                }
+                None => last = Some((t, x.to_vec(), Some(model.energy(t, x, u)))),
+            }
+            Ok(())
+        }),
+    };
     let elapsed = started.elapsed().as_secs_f64();
     writer.flush()?;
     match result {
@@ -193,7 +209,10 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         Err(Failure::Output(e)) => return Err(e.into()),
         Err(Failure::Sim(e)) => return Err(failed(e, &writer, last.as_ref().map(|l| l.0))),
     }
-    let traj = plotted.finish();
+    let traj = match hybrid {
+        Some(run) => run.trajectory,
+        None => plotted.finish(),
+    };
     save_plot(&traj, &panels, &plot, &PlotOptions::default())?;
 
     writeln!(
@@ -403,12 +422,12 @@ fn by_unit<'a>(names: &[String], units: impl Iterator<Item = &'a str>) -> Vec<Ve
     groups.into_iter().map(|(_, group)| group).collect()
 }
 
-/// Prints the final state and, when every input is zero, the change of the total energy from
-/// `e0` at t = 0.
+/// Prints the final state and, when every input is zero and the energy `e0` at t = 0 is
+/// known (not for a hybrid run, whose inputs are its adapter's), the change of the total energy.
 fn summary(
     model: &dyn Model,
     (t_end, x_end): (f64, &[f64]),
-    e0: f64,
+    e0: Option<f64>,
     u: &[f64],
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
@@ -418,7 +437,7 @@ fn summary(
     for (name, value) in names.iter().zip(x_end) {
         writeln!(out, "  {name:<width$} = {}", number(*value))?;
     }
-    if u.iter().all(|&v| v == 0.0) {
+    if let Some(e0) = e0.filter(|_| u.iter().all(|&v| v == 0.0)) {
         let e1 = model.energy(t_end, x_end, u);
         let relative = if e0 != 0.0 {
             format!(", relative {:.3e}", (e1 - e0) / e0.abs())

@@ -6,12 +6,13 @@
 use super::controllers::{ControllerProto, build_controller};
 use super::error::{ScenarioError, invalid, plant_error};
 use super::format::{PlantKind, Scenario};
+use super::stop_when::{StopEvent, StopWhen};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
-use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled};
+use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled_events};
 use crate::summary::{RunSummary, SignalRequest, summarize};
-use gimbalgen_runtime::{Method, Model};
+use gimbalgen_runtime::{Events, Method, Model, NoEvents};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -30,6 +31,7 @@ pub struct Prepared<'f> {
     requests: Vec<SignalRequest>,
     options: SampledOptions,
     names: ModelNames,
+    stop_when: Option<StopWhen>,
 }
 
 /// The names of a model's states, inputs, outputs and parameters.
@@ -158,6 +160,21 @@ impl<'f> Prepared<'f> {
         let mut nominal = factory.default_params();
         let probe = factory.nonlinear(&nominal)?;
         let names = ModelNames::of(probe.as_ref(), param_names);
+        let hybrid = crate::hybrid::stick_slip_coordinates(probe.as_ref()).into_iter();
+        if let Some(c) = hybrid
+            .chain(crate::hybrid::end_stop_coordinates(probe.as_ref()))
+            .next()
+        {
+            return Err(invalid(
+                "model",
+                format!(
+                    "`{}` has a hybrid element on `{c}` (stick–slip friction or an impact end \
+                     stop), which scenarios do not run yet (its internal inputs would stay \
+                     zero); run it with `gimbalgen simulate` or `gimbalgen_sim::hybrid`",
+                    scenario.model
+                ),
+            ));
+        }
         for (name, &value) in &scenario.parameters {
             let field = format!("parameters.{name}");
             let i = names.param(name, &field)?;
@@ -252,7 +269,12 @@ impl<'f> Prepared<'f> {
         if scenario.max_steps.is_none() {
             options.budget.max_steps = Some(default_max_steps(&options));
         }
+        let stop_when = match &scenario.stop_when {
+            Some(text) => Some(StopWhen::parse(text, &names, "stop_when")?),
+            None => None,
+        };
         Ok(Self {
+            stop_when,
             scenario: scenario.clone(),
             factory,
             kind: kind.unwrap_or(plant.kind),
@@ -356,12 +378,21 @@ impl<'f> Prepared<'f> {
             }
         };
         let mut controller = self.controller.instance();
-        let run = simulate_sampled(
+        let stop = self
+            .stop_when
+            .as_ref()
+            .map(|c| StopEvent::new(c, plant.as_ref()));
+        let events: &dyn Events = match &stop {
+            Some(stop) => stop,
+            None => &NoEvents,
+        };
+        let run = simulate_sampled_events(
             plant.as_ref(),
             controller.as_mut(),
             &self.x0,
             &exogenous,
             &self.options,
+            events,
             progress,
         )?;
         let limits: Vec<(usize, (f64, f64))> = run
