@@ -149,7 +149,7 @@ impl<M: Model + ?Sized> Stepper for Rk4<'_, M> {
         // Equal steps of at most `step`, up to rounding of the count and of the span (large t).
         let span = self.t_stop - self.from;
         let slack = 4.0 * f64::EPSILON * self.t_stop.abs().max(self.from.abs()) / self.step;
-        let n = (span / self.step - slack.max(1e-9)).ceil().max(1.0);
+        let n = (span / self.step - slack.clamp(1e-9, 0.5)).ceil().max(1.0);
         let i = (self.taken + 1) as f64;
         let t_next = if i >= n {
             self.t_stop
