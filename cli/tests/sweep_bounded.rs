@@ -277,3 +277,24 @@ fn an_unwritable_sweep_output_is_reported_before_the_runs_naming_the_path() {
         run.stderr
     );
 }
+
+#[test]
+fn a_scenario_whose_trajectory_would_not_fit_in_memory_is_refused_before_it_runs() {
+    let dir = temp_dir("run-too-long");
+    // 1e7 samples of the 16-state balloon: several GiB, where `run` keeps its trajectory
+    let long =
+        r#"{ "name": "long", "model": "balloon_pointing", "duration": 1e4, "sample_time": 1e-3 }"#;
+    write(&dir, "long.json", long);
+    let started = Instant::now();
+    let run = gimbalgen(&dir, ["run", "long.json"]).failed();
+    assert!(started.elapsed() < Duration::from_secs(30));
+    assert!(
+        run.stderr.contains("samples of `balloon_pointing`")
+            && run
+                .stderr
+                .contains("GiB kept for the summary and plots (at most 1 GiB)"),
+        "{}",
+        run.stderr
+    );
+    assert!(!dir.join("out/long").join("long.csv").exists());
+}

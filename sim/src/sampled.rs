@@ -31,6 +31,10 @@ use std::time::Instant;
 /// Most samples a sampled run may take.
 const MAX_SAMPLES: f64 = 1e8;
 
+/// Most memory a sampled run's trajectory may take (1 GiB): unlike `simulate`, which streams,
+/// a sampled run keeps its samples for its summary and plots.
+const MAX_TRAJECTORY_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
+
 /// The time span, sample time and integrator of a sampled run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampledOptions {
@@ -191,6 +195,7 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
 ) -> Result<SampledRun, SimError> {
     opts.validate()?;
     check_state_length(plant, x0)?;
+    check_trajectory_size(plant, opts)?;
     let channels = controller.channels().to_vec();
     if let Some(&bad) = channels.iter().find(|&&c| c >= plant.n_inputs()) {
         return Err(SimError::InvalidOption {
@@ -406,4 +411,30 @@ impl IntervalStepper {
         self.attempts += stats.accepted + stats.rejected;
         Ok((stepper.x().to_vec(), None))
     }
+}
+
+/// Fails when the run's samples of `plant` would take more than [`MAX_TRAJECTORY_BYTES`]: each
+/// keeps its time, state, inputs and outputs in three vectors.
+fn check_trajectory_size<M: Model + ?Sized>(
+    plant: &M,
+    opts: &SampledOptions,
+) -> Result<(), SimError> {
+    let values = 1 + plant.n_states() + plant.n_inputs() + plant.n_outputs();
+    let per_sample = (8 * values + 3 * std::mem::size_of::<Vec<f64>>()) as f64;
+    let samples = ((opts.t_end - opts.t0) / opts.sample_time).ceil() + 1.0;
+    let bytes = samples * per_sample;
+    if bytes > MAX_TRAJECTORY_BYTES {
+        return invalid_option(
+            "sample_time",
+            opts.sample_time,
+            format!(
+                "gives {samples:.0} samples of `{}`, {:.1} GiB kept for the summary and plots \
+                 (at most 1 GiB); sample less often or shorten the run (`gimbalgen simulate` \
+                 streams a run of any length to its CSV)",
+                plant.name(),
+                bytes / MAX_TRAJECTORY_BYTES
+            ),
+        );
+    }
+    Ok(())
 }

@@ -181,6 +181,30 @@ fn a_sampled_run_reports_progress_and_rejects_bad_options() {
         ),
         "{bad:?}"
     );
+    // 5e7 samples of 1 state, 2 inputs and 1 output: 5.2 GiB, refused before the run.
+    let huge = simulate_sampled(
+        &plant,
+        &mut c,
+        &[0.0],
+        &zero,
+        &options(5e4, 1e-3, Method::default()),
+        None,
+    );
+    match huge {
+        Err(
+            e @ SimError::InvalidOption {
+                option: "sample_time",
+                ..
+            },
+        ) => {
+            let text = e.to_string();
+            assert!(
+                text.contains("50000001 samples of `first_order`, 5.2 GiB"),
+                "{text}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
     let mut wrong = OpenLoop::new(vec![5], vec![Profile::Constant(0.0)]).unwrap();
     let bad = simulate_sampled(
         &plant,
