@@ -8,6 +8,64 @@
 //! per held coordinate gives how the held accelerations depend on the torques, and a small
 //! linear solve the torques that keep them at zero.
 
+/// The [`Model`] methods an adapter passes through to its model `self.model`: the states, the
+/// outer inputs `self.outer`, the model's outputs and then one per element of `self.$elements`
+/// (named by its `$name`, valued by its mode's `$value()`), and `rhs`, `outputs` and `energy` at
+/// the solved holding torques of `self.solved`.
+macro_rules! adapter_model_methods {
+    ($elements:ident, $name:ident, $value:ident) => {
+        fn name(&self) -> &str {
+            self.model.name()
+        }
+        fn n_states(&self) -> usize {
+            self.model.n_states()
+        }
+        fn n_inputs(&self) -> usize {
+            self.outer.len()
+        }
+        fn n_outputs(&self) -> usize {
+            self.model.n_outputs() + self.$elements.len()
+        }
+        fn state_name(&self, i: usize) -> &str {
+            self.model.state_name(i)
+        }
+        fn input_name(&self, i: usize) -> &str {
+            self.model.input_name(self.outer[i])
+        }
+        fn output_name(&self, i: usize) -> &str {
+            let p = self.model.n_outputs();
+            if i < p {
+                self.model.output_name(i)
+            } else {
+                &self.$elements[i - p].$name
+            }
+        }
+        fn state_unit(&self, i: usize) -> &str {
+            self.model.state_unit(i)
+        }
+        fn input_unit(&self, i: usize) -> &str {
+            self.model.input_unit(self.outer[i])
+        }
+        fn output_unit(&self, i: usize) -> &str {
+            let p = self.model.n_outputs();
+            if i < p { self.model.output_unit(i) } else { "" }
+        }
+        fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
+            self.solved(t, x, u, |s| xdot.copy_from_slice(&s.f0));
+        }
+        fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
+            let p = self.model.n_outputs();
+            self.solved(t, x, u, |s| self.model.outputs(t, x, &s.u, &mut y[..p]));
+            for (yj, mode) in y[p..].iter_mut().zip(&self.modes) {
+                *yj = mode.get().$value();
+            }
+        }
+        fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
+            self.solved(t, x, u, |s| self.model.energy(t, x, &s.u))
+        }
+    };
+}
+
 mod closed_loop;
 pub mod end_stops;
 mod held;

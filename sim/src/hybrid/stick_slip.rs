@@ -268,55 +268,7 @@ impl<'a, M: Model + ?Sized> StickSlip<'a, M> {
 }
 
 impl<M: Model + ?Sized> Model for StickSlip<'_, M> {
-    fn name(&self) -> &str {
-        self.model.name()
-    }
-    fn n_states(&self) -> usize {
-        self.model.n_states()
-    }
-    fn n_inputs(&self) -> usize {
-        self.outer.len()
-    }
-    fn n_outputs(&self) -> usize {
-        self.model.n_outputs() + self.bearings.len()
-    }
-    fn state_name(&self, i: usize) -> &str {
-        self.model.state_name(i)
-    }
-    fn input_name(&self, i: usize) -> &str {
-        self.model.input_name(self.outer[i])
-    }
-    fn output_name(&self, i: usize) -> &str {
-        let p = self.model.n_outputs();
-        if i < p {
-            self.model.output_name(i)
-        } else {
-            &self.bearings[i - p].mode_name
-        }
-    }
-    fn state_unit(&self, i: usize) -> &str {
-        self.model.state_unit(i)
-    }
-    fn input_unit(&self, i: usize) -> &str {
-        self.model.input_unit(self.outer[i])
-    }
-    fn output_unit(&self, i: usize) -> &str {
-        let p = self.model.n_outputs();
-        if i < p { self.model.output_unit(i) } else { "" }
-    }
-    fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
-        self.solved(t, x, u, |s| xdot.copy_from_slice(&s.f0));
-    }
-    fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
-        let p = self.model.n_outputs();
-        self.solved(t, x, u, |s| self.model.outputs(t, x, &s.u, &mut y[..p]));
-        for (yj, mode) in y[p..].iter_mut().zip(&self.modes) {
-            *yj = mode.get().slip();
-        }
-    }
-    fn energy(&self, t: f64, x: &[f64], u: &[f64]) -> f64 {
-        self.solved(t, x, u, |s| self.model.energy(t, x, &s.u))
-    }
+    adapter_model_methods!(bearings, mode_name, slip);
     fn jacobian(&self, t: f64, x: &[f64], u: &[f64], a: &mut [f64]) -> bool {
         let mut b = vec![0.0; self.model.n_states() * self.outer.len()];
         self.jacobians(t, x, u, a, &mut b)
