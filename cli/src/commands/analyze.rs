@@ -5,13 +5,14 @@
 //! phase margins (the channel as the open loop under negative unit feedback), its frequency
 //! response as CSV and a Bode plot, and its step and impulse responses as CSV.
 
+use super::check_time;
+use super::linearize::linearize_there;
 use super::lookup::find;
-use super::trim::{self, TrimChoice, digits, operating_point};
-use super::{check_time, linearize::warn_if_not_equilibrium};
+use super::trim::{digits, operating_point};
 use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::Args;
-use gimbalgen_codegen::{Evaluator, Linearization, linearize};
+use gimbalgen_codegen::{Evaluator, Linearization};
 use gimbalgen_sim::analysis::controllability::{Reachability, controllability, observability};
 use gimbalgen_sim::analysis::frequency::{self, frequency_response, log_grid};
 use gimbalgen_sim::analysis::margins::margins;
@@ -70,25 +71,9 @@ pub struct AnalyzeArgs {
 /// Runs `analyze`.
 pub fn run(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (eval, mut x, mut u) = operating_point(&args.spec, &args.point)?;
+    let (eval, x, u) = operating_point(&args.spec, &args.point)?;
     let picked = pick_channel(args, &eval)?;
-    if args.trim {
-        let point = trim::solve(
-            &eval,
-            args.t,
-            &x,
-            &u,
-            &TrimChoice::default_choice(),
-            "--trim",
-        )?;
-        (x, u) = (point.x, point.u);
-    }
-    let lin =
-        linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
-            file: args.spec.clone(),
-            source: Box::new(e),
-        })?;
-    warn_if_not_equilibrium(&lin);
+    let lin = linearize_there(&args.spec, &eval, args.t, (x, u), args.trim)?;
     let layout = &eval.model.layout;
     let signals = |names: &[String], units: Vec<&str>| -> Vec<Signal> {
         names

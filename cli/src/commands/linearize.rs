@@ -11,7 +11,7 @@ use super::trim::{self, TrimChoice, operating_point};
 use crate::assign::PointArgs;
 use crate::error::CliError;
 use clap::{Args, ValueEnum};
-use gimbalgen_codegen::{Linearization, linearize};
+use gimbalgen_codegen::{Evaluator, Linearization, linearize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -76,27 +76,33 @@ impl Format {
     }
 }
 
+/// The linearization of `eval` (of the spec at `spec`) at time `t` and the point `(x, u)`, or
+/// at the equilibrium trimmed from there with the default choice when `trim`; warns on stderr
+/// when the point is not an equilibrium.
+pub fn linearize_there(
+    spec: &Path,
+    eval: &Evaluator,
+    t: f64,
+    (mut x, mut u): (Vec<f64>, Vec<f64>),
+    trim: bool,
+) -> Result<Linearization, CliError> {
+    if trim {
+        let point = trim::solve(eval, t, &x, &u, &TrimChoice::default_choice(), "--trim")?;
+        (x, u) = (point.x, point.u);
+    }
+    let lin = linearize(eval, t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
+        file: spec.to_path_buf(),
+        source: Box::new(e),
+    })?;
+    warn_if_not_equilibrium(&lin);
+    Ok(lin)
+}
+
 /// Runs `linearize`.
 pub fn run(args: &LinearizeArgs, out: &mut dyn Write) -> Result<(), CliError> {
     check_time(args.t)?;
-    let (eval, mut x, mut u) = operating_point(&args.spec, &args.point)?;
-    if args.trim {
-        let point = trim::solve(
-            &eval,
-            args.t,
-            &x,
-            &u,
-            &TrimChoice::default_choice(),
-            "--trim",
-        )?;
-        (x, u) = (point.x, point.u);
-    }
-    let lin =
-        linearize(&eval, args.t, &x, &u).map_err(|e| gimbalgen_codegen::CodegenError::InFile {
-            file: args.spec.clone(),
-            source: Box::new(e),
-        })?;
-    warn_if_not_equilibrium(&lin);
+    let (eval, x, u) = operating_point(&args.spec, &args.point)?;
+    let lin = linearize_there(&args.spec, &eval, args.t, (x, u), args.trim)?;
     let format = args
         .format
         .or_else(|| args.output.as_deref().map(Format::of_path))
