@@ -183,7 +183,9 @@ pub fn simulate_sampled<M: Model + ?Sized>(
 
 /// [`simulate_sampled`] with `events` located between the samples (a stop condition, a hybrid
 /// plant's mode switches): an event that stops the run ends it with a record at its time.
-/// [`Events::start`] runs at `t0`, with the inputs before the first sample.
+/// [`Events::start`] runs at `t0`, with the inputs before the first sample, and again at every
+/// sample with the new held commands: a hybrid plant's modes must follow its inputs' jumps,
+/// which no event function sees cross zero.
 pub fn simulate_sampled_events<M: Model + ?Sized>(
     plant: &M,
     controller: &mut dyn Controller,
@@ -242,6 +244,11 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
             controller.sample(&m, opts.sample_time, &mut held, &mut signals);
         }
         inputs(t, &x, &mut u, &held);
+        if is_sample {
+            // the held commands jump here: a hybrid plant's modes are set again for them (a
+            // stuck bearing whose new holding torque is past breakaway slides)
+            events.start(t, &mut x, &u);
+        }
         check_inputs(plant, t, &u)?;
         plant.outputs(t, &x, &u, &mut y);
         check_outputs(plant, t, &y)?;

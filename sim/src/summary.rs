@@ -15,6 +15,7 @@
 //! * time at limit: the total time a zero-order-held command sits at a bound of its limit
 //!   (each record holds until the next).
 
+use crate::hybrid::StopTime;
 use gimbalgen_runtime::Trajectory;
 use std::fmt;
 
@@ -68,6 +69,9 @@ pub struct RunSummary {
     pub signals: Vec<SignalSummary>,
     /// Per limited command.
     pub limits: Vec<LimitSummary>,
+    /// Per coordinate with impact end stops, when the run had them (the plant run by
+    /// [`EndStops`](crate::hybrid::EndStops)): the time it spent at rest against each stop.
+    pub stops: Vec<StopTime>,
 }
 
 /// Why a summary could not be made.
@@ -134,6 +138,7 @@ pub fn summarize(
         band,
         signals,
         limits,
+        stops: Vec::new(),
     })
 }
 
@@ -188,7 +193,8 @@ fn signal_summary(
 impl RunSummary {
     /// The summary as named numbers, in a fixed order (for one row of a sweep): per signal
     /// `<name>.peak`, `.peak_time`, `.overshoot_pct`, `.settling_time` (NaN when not settled),
-    /// `.final`, then per limit `<input>.time_at_limit`.
+    /// `.final`, then per limit `<input>.time_at_limit`, then per coordinate with end stops
+    /// `<coordinate>.time_at_stops` (at either stop).
     pub fn metrics(&self) -> Vec<(String, f64)> {
         let mut out = Vec::new();
         for s in &self.signals {
@@ -204,12 +210,16 @@ impl RunSummary {
         for l in &self.limits {
             out.push((format!("{}.time_at_limit", l.name), l.time_at_limit));
         }
+        for s in &self.stops {
+            out.push((format!("{}.time_at_stops", s.coordinate), s.lower + s.upper));
+        }
         out
     }
 }
 
 impl fmt::Display for RunSummary {
-    /// A table: one line per signal, then one per limited command.
+    /// A table: one line per signal, then one per limited command, then one per coordinate
+    /// with end stops.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
@@ -241,6 +251,16 @@ impl fmt::Display for RunSummary {
                 f,
                 "{:<16} at its limit [{}, {}] for {:.3} s",
                 l.name, l.bounds.0, l.bounds.1, l.time_at_limit
+            )?;
+        }
+        for s in &self.stops {
+            writeln!(
+                f,
+                "{:<16} at its end stops for {:.3} s (lower {:.3} s, upper {:.3} s)",
+                s.coordinate,
+                s.lower + s.upper,
+                s.lower,
+                s.upper
             )?;
         }
         Ok(())

@@ -387,8 +387,8 @@ impl<M: Model + ?Sized> Events for EndStops<'_, M> {
                 x[l.position] = if mode == Stop::Lower { lo } else { hi };
                 x[l.hold.speed] = 0.0;
             }
-            self.since[j].set(t);
-            self.modes[j].set(mode);
+            // counts the time at a stop so far when a run re-sets the modes (at a sample)
+            self.set(j, mode, t);
         }
         self.release(t, x, u);
     }

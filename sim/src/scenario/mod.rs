@@ -7,6 +7,8 @@
 //! * [`preparation`]: name resolution against the model and building the plant's inputs,
 //!   operating point and run options ([`Prepared`], [`ScenarioRun`]);
 //! * `controllers` (private): building the controller a [`ControllerSpec`] describes;
+//! * `hybrid_plant` (private): the adapter that runs a plant's stick–slip friction or impact
+//!   end stops exactly;
 //! * [`stop_when`]: the condition that ends a run early, located as an event;
 //! * [`error`]: why a scenario could not be read, prepared or run ([`ScenarioError`]).
 //!
@@ -18,6 +20,7 @@
 mod controllers;
 pub mod error;
 pub mod format;
+mod hybrid_plant;
 pub mod preparation;
 pub mod stop_when;
 

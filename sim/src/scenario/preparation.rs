@@ -6,13 +6,14 @@
 use super::controllers::{ControllerProto, build_controller};
 use super::error::{ScenarioError, invalid, plant_error};
 use super::format::{PlantKind, Scenario};
+use super::hybrid_plant::Hybrid;
 use super::stop_when::{StopEvent, StopWhen};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
 use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled_events};
 use crate::summary::{RunSummary, SignalRequest, summarize};
-use gimbalgen_runtime::{Events, Method, Model, NoEvents};
+use gimbalgen_runtime::{Chain, Events, Method, Model, NoEvents};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -32,6 +33,10 @@ pub struct Prepared<'f> {
     options: SampledOptions,
     names: ModelNames,
     stop_when: Option<StopWhen>,
+    /// The plant's hybrid element, run by its adapter.
+    hybrid: Option<Hybrid>,
+    /// The coordinates with impact end stops (whose time at them the summary gives).
+    stop_coordinates: Vec<String>,
 }
 
 /// The names of a model's states, inputs, outputs and parameters.
@@ -159,19 +164,23 @@ impl<'f> Prepared<'f> {
         let param_names = factory.param_names();
         let mut nominal = factory.default_params();
         let probe = factory.nonlinear(&nominal)?;
-        let names = ModelNames::of(probe.as_ref(), param_names);
-        let hybrid = crate::hybrid::stick_slip_coordinates(probe.as_ref()).into_iter();
-        if let Some(c) = hybrid
-            .chain(crate::hybrid::end_stop_coordinates(probe.as_ref()))
-            .next()
-        {
+        let hybrid = Hybrid::of(probe.as_ref(), &scenario.model)?;
+        let names = match hybrid {
+            None => ModelNames::of(probe.as_ref(), param_names),
+            Some(h) => h.with(probe.as_ref(), |adapter, _, _| {
+                ModelNames::of(adapter, param_names)
+            })?,
+        };
+        let kind = kind.unwrap_or(scenario.plant.kind);
+        if let (Some(h), PlantKind::Linear) = (hybrid, kind) {
             return Err(invalid(
-                "model",
+                "plant.kind",
                 format!(
-                    "`{}` has a hybrid element on `{c}` (stick–slip friction or an impact end \
-                     stop), which scenarios do not run yet (its internal inputs would stay \
-                     zero); run it with `gimbalgen simulate` or `gimbalgen_sim::hybrid`",
-                    scenario.model
+                    "`{}` has {} on `{}`, which a linearization cannot hold; run it as \
+                     \"nonlinear\" (the hybrid element runs exactly)",
+                    scenario.model,
+                    h.element(),
+                    h.coordinates(probe.as_ref())
                 ),
             ));
         }
@@ -196,7 +205,7 @@ impl<'f> Prepared<'f> {
         for (name, &value) in &plant.state {
             operating_state[names.state(name, &format!("plant.state.{name}"))?] = value;
         }
-        let mut operating_inputs = vec![0.0; model.n_inputs()];
+        let mut operating_inputs = vec![0.0; names.inputs.len()];
         for (name, &value) in &plant.inputs {
             operating_inputs[names.input(name, &format!("plant.inputs.{name}"))?] = value;
         }
@@ -206,7 +215,7 @@ impl<'f> Prepared<'f> {
             .enumerate()
             .map(|(k, name)| names.input(name, &format!("plant.scheduled_inputs[{k}]")))
             .collect::<Result<Vec<_>, _>>()?;
-        let mut inputs = vec![None; model.n_inputs()];
+        let mut inputs = vec![None; names.inputs.len()];
         for (name, spec) in &scenario.inputs {
             let field = format!("inputs.{name}");
             let i = names.input(name, &field)?;
@@ -277,7 +286,9 @@ impl<'f> Prepared<'f> {
             stop_when,
             scenario: scenario.clone(),
             factory,
-            kind: kind.unwrap_or(plant.kind),
+            kind,
+            hybrid,
+            stop_coordinates: crate::hybrid::end_stop_coordinates(probe.as_ref()),
             nominal,
             x0,
             operating_state,
@@ -345,6 +356,11 @@ impl<'f> Prepared<'f> {
                 out.push(format!("{}.time_at_limit", self.names.inputs[*c]));
             }
         }
+        out.extend(
+            self.stop_coordinates
+                .iter()
+                .map(|c| format!("{c}.time_at_stops")),
+        );
         out
     }
 
@@ -371,6 +387,40 @@ impl<'f> Prepared<'f> {
                     .map_err(blame)?,
             ),
         };
+        let (run, stops) = match self.hybrid {
+            None => (
+                self.run_on(plant.as_ref(), &NoEvents, progress)?,
+                Vec::new(),
+            ),
+            Some(h) => h.with(plant.as_ref(), |adapter, events, stops| {
+                let run = self.run_on(adapter, events, progress)?;
+                let end = run.trajectory.t.last().copied().unwrap_or(self.options.t0);
+                Ok::<_, ScenarioError>((run, stops(end)))
+            })??,
+        };
+        let limits: Vec<(usize, (f64, f64))> = run
+            .channel_limits
+            .iter()
+            .filter_map(|&(c, l)| l.map(|l| (c, l)))
+            .collect();
+        let mut summary = summarize(
+            &run.trajectory,
+            &self.requests,
+            self.scenario.summary.band,
+            &limits,
+        )?;
+        summary.stops = stops;
+        Ok(ScenarioRun { run, summary })
+    }
+
+    /// One sampled run on `plant` (the model, or its hybrid adapter) with `hybrid`'s events,
+    /// and the scenario's stop condition, if any, beside them.
+    fn run_on(
+        &self,
+        plant: &dyn Model,
+        hybrid: &dyn Events,
+        progress: Option<&mut dyn FnMut(f64)>,
+    ) -> Result<SampledRun, ScenarioError> {
         let profiles = &self.inputs;
         let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
             for (ui, p) in u.iter_mut().zip(profiles) {
@@ -378,34 +428,23 @@ impl<'f> Prepared<'f> {
             }
         };
         let mut controller = self.controller.instance();
-        let stop = self
-            .stop_when
-            .as_ref()
-            .map(|c| StopEvent::new(c, plant.as_ref()));
+        let stop = self.stop_when.as_ref().map(|c| StopEvent::new(c, plant));
+        let both;
         let events: &dyn Events = match &stop {
-            Some(stop) => stop,
-            None => &NoEvents,
+            Some(stop) => {
+                both = Chain(hybrid, stop);
+                &both
+            }
+            None => hybrid,
         };
-        let run = simulate_sampled_events(
-            plant.as_ref(),
+        Ok(simulate_sampled_events(
+            plant,
             controller.as_mut(),
             &self.x0,
             &exogenous,
             &self.options,
             events,
             progress,
-        )?;
-        let limits: Vec<(usize, (f64, f64))> = run
-            .channel_limits
-            .iter()
-            .filter_map(|&(c, l)| l.map(|l| (c, l)))
-            .collect();
-        let summary = summarize(
-            &run.trajectory,
-            &self.requests,
-            self.scenario.summary.band,
-            &limits,
-        )?;
-        Ok(ScenarioRun { run, summary })
+        )?)
     }
 }
