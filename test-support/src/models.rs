@@ -10,27 +10,7 @@ pub struct Oscillator {
 }
 
 impl Model for Oscillator {
-    fn name(&self) -> &str {
-        "oscillator"
-    }
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn n_outputs(&self) -> usize {
-        1
-    }
-    fn state_name(&self, i: usize) -> &str {
-        ["x", "v"][i]
-    }
-    fn input_name(&self, _: usize) -> &str {
-        unreachable!("the oscillator has no inputs")
-    }
-    fn output_name(&self, _: usize) -> &str {
-        "position"
-    }
+    crate::model_signals!("oscillator", states: ["x", "v"], inputs: [], outputs: ["position"]);
     fn rhs(&self, _t: f64, x: &[f64], _u: &[f64], xdot: &mut [f64]) {
         xdot[0] = x[1];
         xdot[1] = -self.omega * self.omega * x[0];
@@ -50,27 +30,7 @@ pub struct Decay {
 }
 
 impl Model for Decay {
-    fn name(&self) -> &str {
-        "decay"
-    }
-    fn n_states(&self) -> usize {
-        1
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn n_outputs(&self) -> usize {
-        0
-    }
-    fn state_name(&self, _: usize) -> &str {
-        "x"
-    }
-    fn input_name(&self, _: usize) -> &str {
-        unreachable!("no inputs")
-    }
-    fn output_name(&self, _: usize) -> &str {
-        unreachable!("no outputs")
-    }
+    crate::model_signals!("decay", states: ["x"], inputs: [], outputs: []);
     fn rhs(&self, _t: f64, x: &[f64], _u: &[f64], xdot: &mut [f64]) {
         xdot[0] = -self.rate * x[0];
     }
@@ -97,27 +57,7 @@ impl Forced {
 }
 
 impl Model for Forced {
-    fn name(&self) -> &str {
-        "forced"
-    }
-    fn n_states(&self) -> usize {
-        1
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn n_outputs(&self) -> usize {
-        1
-    }
-    fn state_name(&self, _: usize) -> &str {
-        "x"
-    }
-    fn input_name(&self, _: usize) -> &str {
-        "force"
-    }
-    fn output_name(&self, _: usize) -> &str {
-        "x_plus_force"
-    }
+    crate::model_signals!("forced", states: ["x"], inputs: ["force"], outputs: ["x_plus_force"]);
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
         xdot[0] = -self.a * x[0] + u[0];
     }
@@ -137,27 +77,7 @@ pub struct DoubleIntegrator {
 }
 
 impl Model for DoubleIntegrator {
-    fn name(&self) -> &str {
-        "double integrator"
-    }
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn n_inputs(&self) -> usize {
-        1
-    }
-    fn n_outputs(&self) -> usize {
-        0
-    }
-    fn state_name(&self, i: usize) -> &str {
-        ["x", "v"][i]
-    }
-    fn input_name(&self, _: usize) -> &str {
-        "force"
-    }
-    fn output_name(&self, _: usize) -> &str {
-        unreachable!("no outputs")
-    }
+    crate::model_signals!("double integrator", states: ["x", "v"], inputs: ["force"], outputs: []);
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
         xdot[0] = x[1];
         xdot[1] = u[0] / self.mass;
@@ -185,27 +105,7 @@ pub struct NanAfter {
 }
 
 impl Model for NanAfter {
-    fn name(&self) -> &str {
-        "nan_after"
-    }
-    fn n_states(&self) -> usize {
-        1
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn n_outputs(&self) -> usize {
-        0
-    }
-    fn state_name(&self, _: usize) -> &str {
-        "theta"
-    }
-    fn input_name(&self, _: usize) -> &str {
-        unreachable!("no inputs")
-    }
-    fn output_name(&self, _: usize) -> &str {
-        unreachable!("no outputs")
-    }
+    crate::model_signals!("nan_after", states: ["theta"], inputs: [], outputs: []);
     fn rhs(&self, t: f64, _x: &[f64], _u: &[f64], xdot: &mut [f64]) {
         xdot[0] = if t >= self.t_nan { f64::NAN } else { self.rate };
     }
@@ -219,27 +119,7 @@ impl Model for NanAfter {
 pub struct Riccati;
 
 impl Model for Riccati {
-    fn name(&self) -> &str {
-        "riccati"
-    }
-    fn n_states(&self) -> usize {
-        1
-    }
-    fn n_inputs(&self) -> usize {
-        0
-    }
-    fn n_outputs(&self) -> usize {
-        0
-    }
-    fn state_name(&self, _: usize) -> &str {
-        "x"
-    }
-    fn input_name(&self, _: usize) -> &str {
-        unreachable!("no inputs")
-    }
-    fn output_name(&self, _: usize) -> &str {
-        unreachable!("no outputs")
-    }
+    crate::model_signals!("riccati", states: ["x"], inputs: [], outputs: []);
     fn rhs(&self, _t: f64, x: &[f64], _u: &[f64], xdot: &mut [f64]) {
         xdot[0] = -x[0] * x[0];
     }
