@@ -109,3 +109,17 @@ fn each_family_builds_the_module_model_with_its_units_and_output_jacobians() {
     gimbalgen_models::for_each_model!(check);
     assert_eq!(visited, MODELS.len());
 }
+
+#[test]
+fn a_trajectory_carries_the_units_the_spec_declares() {
+    use gimbalgen_models::simple_pendulum as sp;
+    let model = sp::System::default();
+    let traj = gimbalgen_runtime::Trajectory::new(&model);
+    // simple_pendulum.json: theta in rad, tau in N m, x_bob in m.
+    assert_eq!(traj.unit("t"), Some("s"));
+    assert_eq!(traj.unit("theta"), Some("rad"));
+    assert_eq!(traj.unit("tau"), Some("N m"));
+    assert_eq!(traj.unit("x_bob"), Some("m"));
+    assert_eq!(traj.unit("no_such_signal"), None);
+    assert_eq!(traj.state_units.len(), traj.state_names.len());
+}

@@ -16,6 +16,13 @@ pub struct Trajectory {
     pub input_names: Vec<String>,
     /// Output names, in output order.
     pub output_names: Vec<String>,
+    /// State units as the spec declares them (`rad`, `ft/s`), in state order; empty strings
+    /// where a state has none, and an empty list when the trajectory was built without them.
+    pub state_units: Vec<String>,
+    /// Input units, in input order (as `state_units`).
+    pub input_units: Vec<String>,
+    /// Output units, in output order (as `state_units`).
+    pub output_units: Vec<String>,
     /// Sample times (s), increasing.
     pub t: Vec<f64>,
     /// States per sample.
@@ -39,6 +46,15 @@ impl Trajectory {
                 .collect(),
             output_names: (0..model.n_outputs())
                 .map(|i| model.output_name(i).to_string())
+                .collect(),
+            state_units: (0..model.n_states())
+                .map(|i| model.state_unit(i).to_string())
+                .collect(),
+            input_units: (0..model.n_inputs())
+                .map(|i| model.input_unit(i).to_string())
+                .collect(),
+            output_units: (0..model.n_outputs())
+                .map(|i| model.output_unit(i).to_string())
                 .collect(),
             ..Self::default()
         }
@@ -87,6 +103,21 @@ impl Trajectory {
         pick(&self.state_names, &self.x)
             .or_else(|| pick(&self.input_names, &self.u))
             .or_else(|| pick(&self.output_names, &self.y))
+    }
+
+    /// The unit of the signal `name` (`s` for `t`), `Some("")` for a signal without one (or
+    /// from a trajectory built without units), or `None` if there is no such signal.
+    pub fn unit(&self, name: &str) -> Option<&str> {
+        if name == "t" {
+            return Some("s");
+        }
+        fn pick<'a>(names: &[String], units: &'a [String], name: &str) -> Option<&'a str> {
+            let i = names.iter().position(|n| n == name)?;
+            Some(units.get(i).map_or("", String::as_str))
+        }
+        pick(&self.state_names, &self.state_units, name)
+            .or_else(|| pick(&self.input_names, &self.input_units, name))
+            .or_else(|| pick(&self.output_names, &self.output_units, name))
     }
 
     /// The last sample's time.
