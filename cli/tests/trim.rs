@@ -144,6 +144,48 @@ fn the_micom_mirror_trims_under_a_held_base_elevation() {
 }
 
 #[test]
+fn the_balloon_under_a_vertical_and_a_lateral_acceleration_hangs_along_the_apparent_gravity() {
+    // With the balloon accelerating up at a_B1 and sideways at a_B2, the cable and gondola
+    // (a pendulum from the attach point) come to rest along the apparent gravity
+    // (-a_B2, g + a_B1): tilted about axis 3 by atan(a_B2 / (g + a_B1)), g = 32.2 ft/s^2 as
+    // the listing, the gondola straight on the cable and the instrument at its rest. Newton
+    // starts from the spec's rest state, perturbed on several angles.
+    let dir = temp_dir("trim-balloon");
+    for a_b1 in [2.0, -5.0] {
+        let run = gimbalgen(
+            &dir,
+            [
+                "trim",
+                spec("balloon_pointing").to_str().unwrap(),
+                "--input",
+                &format!("a_B1={a_b1}"),
+                "--input",
+                "a_B2=0.5",
+                "--at",
+                "theta_G2=0.05",
+                "--at",
+                "theta_P2=0.02",
+            ],
+        )
+        .ok();
+        assert!(largest_residual(&run.stdout) <= 1e-10, "{}", run.stdout);
+        let tilt = (0.5f64 / (32.2 + a_b1)).atan();
+        assert!(
+            (value(&run.stdout, "theta_C3") - tilt).abs() < 1e-10,
+            "a_B1 = {a_b1}: theta_C3 should be {tilt}\n{}",
+            run.stdout
+        );
+        for rest in ["theta_C2", "theta_G2", "theta_G3", "theta_P2", "theta_P3"] {
+            assert!(
+                value(&run.stdout, rest).abs() < 1e-10,
+                "{rest}\n{}",
+                run.stdout
+            );
+        }
+    }
+}
+
+#[test]
 fn a_free_wheel_under_a_constant_torque_has_no_equilibrium() {
     let dir = temp_dir("trim-free-wheel");
     std::fs::write(
