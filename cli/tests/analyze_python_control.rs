@@ -18,8 +18,9 @@ use gimbalgen_sim::analysis::margins::margins;
 use gimbalgen_sim::analysis::poles::eigenvalues;
 use gimbalgen_sim::analysis::time_response::{Excitation, time_response};
 use gimbalgen_sim::analysis::zeros::zeros;
-use gimbalgen_sim::analysis::{Channel, LinearSystem, Signal};
-use nalgebra::Complex;
+use gimbalgen_sim::analysis::{Channel, LinearSystem, Signal, Siso};
+use gimbalgen_sim::reports::balloon_pointing_law::PointingGains;
+use nalgebra::{Complex, DMatrix, DVector, RowDVector};
 use serde_json::{Value, json};
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -36,6 +37,9 @@ struct Case {
     margins: bool,
     /// The sample step of the step and impulse responses (s), 200 of them.
     step: f64,
+    /// Whether the channel is the open loop of the balloon report's pointing law around it,
+    /// its rate taken from this state (see [`pointing_loop`]), rather than the plant alone.
+    rate_loop: Option<&'static str>,
 }
 
 /// The channels, chosen where the numbers are well-conditioned:
@@ -43,10 +47,12 @@ struct Case {
 ///   `theta_2`: the model is undamped (every pole on the imaginary axis), so the loop's phase
 ///   is 0° or −180° everywhere and its margins are degenerate; poles, zeros and the response
 ///   (off the resonances) are compared;
+/// * the same balloon channel in the loop of the report's pointing law (crossover 6.28 rad/s,
+///   phase margin 65°, the rate from `omega_P2`): margins are well defined there and compared;
 /// * the MICOM mirror trimmed under a held base elevation `phi_E = 0.3` rad, its platform motor
 ///   `T_mP` to the platform's inertial elevation: damped, a phase margin of 91.5° at
 ///   1.3e-3 rad/s, finite zeros; everything is compared, margins included.
-const CASES: [Case; 2] = [
+const CASES: [Case; 3] = [
     Case {
         model: "balloon_pointing",
         point: &["--trim"],
@@ -54,6 +60,16 @@ const CASES: [Case; 2] = [
         to: "theta_2",
         margins: false,
         step: 0.5,
+        rate_loop: None,
+    },
+    Case {
+        model: "balloon_pointing",
+        point: &["--trim"],
+        from: "T_E",
+        to: "theta_2",
+        margins: true,
+        step: 0.05,
+        rate_loop: Some("omega_P2"),
     },
     Case {
         model: "micom_mirror",
@@ -62,8 +78,80 @@ const CASES: [Case; 2] = [
         to: "platform_elevation",
         margins: true,
         step: 0.05,
+        rate_loop: None,
     },
 ];
+
+/// The pointing law's `(K_P, K_I, K_R)` on the fine-elevation axis and the spec's `IP22` they
+/// are designed for.
+fn pointing_gains() -> (f64, f64, f64, f64) {
+    let spec: Value =
+        serde_json::from_str(&std::fs::read_to_string(spec("balloon_pointing")).unwrap()).unwrap();
+    let inertia = spec["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p["name"] == "IP22")
+        .unwrap()["value"]
+        .as_f64()
+        .unwrap();
+    let gains = PointingGains::from_crossover(6.28, [65.0; 3], [inertia; 3]).unwrap();
+    (gains.kp[1], gains.ki[1], gains.kr[1], inertia)
+}
+
+/// The gain crossover and phase margin of the pointing loop on a rigid body `1/(I s²)`,
+/// `I = IP22`:
+/// `L = (K_R/I)(s² + K_P s + K_I)/s³`, `|L(jω)| = 1` by bisection. At the balloon's crossover
+/// (about 28.7 rad/s) its pendulum and flex modes (below 4.3 rad/s) are far below, so the
+/// balloon's loop crosses over there too.
+fn rigid_body_crossover() -> (f64, f64) {
+    let (kp, ki, kr, inertia) = pointing_gains();
+    let l = |w: f64| {
+        let s = Complex::new(0.0, w);
+        (s * s + s * kp + ki) * (kr / inertia) / (s * s * s)
+    };
+    let (mut lo, mut hi) = (1.0, 1000.0);
+    for _ in 0..200 {
+        let m = 0.5 * (lo + hi);
+        if l(m).norm() > 1.0 {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    (lo, l(lo).arg().to_degrees() + 180.0)
+}
+
+/// The open loop `L(s)` of the balloon report's pointing law on one axis, broken at the
+/// torque: the law is `T = −K_R (K_P θ + K_I ∫θ + ω)` (eq. 50 with a zero command), so
+/// `L = K_R (K_P P_θ + K_I P_θ / s + P_ω)` where `P_θ`, `P_ω` are the plant's channels from
+/// the torque to the angle and to the rate. One integrator state `z` (`ż = θ`) is appended to
+/// the plant's. The gains are the listing's design ([`PointingGains::from_crossover`]) for
+/// `WC = 6.28 rad/s` and `PM = 65°` with the instrument inertia `IP22` (the 65° is the outer
+/// loop's, broken at the rate command; this loop, broken at the torque, is the inner one).
+fn pointing_loop(sys: &LinearSystem, input: usize, angle: usize, rate: usize) -> Siso {
+    let (kp, ki, kr) = pointing_gains();
+    let spec: Value =
+        serde_json::from_str(&std::fs::read_to_string(spec("balloon_pointing")).unwrap()).unwrap();
+    let plant = sys.siso(input, Channel::Output(angle));
+    let n = sys.n_states();
+    let mut a = DMatrix::zeros(n + 1, n + 1);
+    a.view_mut((0, 0), (n, n)).copy_from(&sys.a);
+    a.view_mut((n, 0), (1, n)).copy_from(&plant.c);
+    let mut b = DVector::zeros(n + 1);
+    b.rows_mut(0, n).copy_from(&plant.b);
+    b[n] = plant.d;
+    let mut c = RowDVector::zeros(n + 1);
+    c.columns_mut(0, n).copy_from(&(&plant.c * (kr * kp)));
+    c[rate] += kr;
+    c[n] = kr * ki;
+    Siso {
+        a,
+        b,
+        c,
+        d: kr * kp * plant.d,
+    }
+}
 
 fn matrix(v: &Value) -> Vec<Vec<f64>> {
     v.as_array()
@@ -152,8 +240,14 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
         .unwrap();
         let input = sys.inputs.iter().position(|s| s.name == case.from).unwrap();
         let output = sys.outputs.iter().position(|s| s.name == case.to).unwrap();
-        let siso = sys.siso(input, Channel::Output(output));
-        let ours_poles = eigenvalues(&sys.a);
+        let siso = match case.rate_loop {
+            None => sys.siso(input, Channel::Output(output)),
+            Some(rate) => {
+                let rate = sys.states.iter().position(|s| s.name == rate).unwrap();
+                pointing_loop(&sys, input, output, rate)
+            }
+        };
+        let ours_poles = eigenvalues(&siso.a);
         let ours_zeros = zeros(&siso).unwrap();
         let ours_margins = margins(&siso).unwrap();
         // 20 frequencies over the band of the poles, none at a pole.
@@ -165,8 +259,23 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
         let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = mags.iter().copied().fold(0.0, f64::max);
         let omega = log_grid(lo * 0.317, hi * 3.17, 20).unwrap();
+        // The poles compared are the channel's system's: the plant's, or the loop's with its
+        // integrator (whose B, C, D are then the channel's own).
+        let (big_b, big_c, big_d) = match case.rate_loop {
+            None => (lin["B"].clone(), lin["C"].clone(), lin["D"].clone()),
+            Some(_) => (
+                json!(siso.b.iter().map(|v| vec![*v]).collect::<Vec<_>>()),
+                json!([siso.c.iter().collect::<Vec<_>>()]),
+                json!([[siso.d]]),
+            ),
+        };
+        let a_rows: Vec<Vec<f64>> = siso
+            .a
+            .row_iter()
+            .map(|r| r.iter().copied().collect())
+            .collect();
         let request = json!({
-            "A": lin["A"], "B": lin["B"], "C": lin["C"], "D": lin["D"],
+            "A": a_rows, "B": big_b, "C": big_c, "D": big_d,
             "b": siso.b.iter().collect::<Vec<_>>(),
             "c": siso.c.iter().collect::<Vec<_>>(),
             "d": siso.d,
@@ -194,7 +303,7 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
             String::from_utf8_lossy(&done.stderr)
         );
         let reference: Value = serde_json::from_slice(&done.stdout).unwrap();
-        let a_norm = sys.a.norm();
+        let a_norm = siso.a.norm();
         let pole_error = worst_match(&ours_poles, &pairs(&reference["poles"]), 1e-6 * a_norm);
         let zero_error = worst_match(&ours_zeros, &pairs(&reference["zeros"]), 1e-6 * a_norm);
         let mut response_error = 0.0f64;
@@ -229,18 +338,41 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
         );
         if case.margins {
             // python-control also lists the crossing at ω = 0 (a static gain): only ω > 0 count.
-            let positive = |key: &str| -> Vec<(f64, f64)> {
+            // On the balloon's pointing loop (undamped resonances at 0.353 and 4.262 rad/s) its
+            // polynomial root finding also lists "phase crossovers" at 0.35291 and 4.2617,
+            // 4.2624 rad/s where its own frequency response is not real (|Im L|/|L| = 0.97 and
+            // 0.33): a reference crossing counts only where python-control's own L(jω) is one
+            // (real and negative, or of magnitude 1, to 1e-6), and the dropped ones are printed.
+            let positive = |key: &str, genuine: fn(Complex<f64>) -> bool| -> Vec<(f64, f64)> {
+                let values = pairs(&reference[format!("{key}_response")]);
                 reference[key]
                     .as_array()
                     .unwrap()
                     .iter()
-                    .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
-                    .filter(|(w, _)| *w > 0.0)
+                    .zip(values)
+                    .map(|(p, h)| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap(), h))
+                    .filter(|(w, _, _)| *w > 0.0)
+                    .filter(|&(w, m, h)| {
+                        let keep = genuine(h);
+                        if !keep {
+                            println!("  python-control's {key} entry ({w}, {m}) dropped: L = {h}");
+                        }
+                        keep
+                    })
+                    .map(|(w, m, _)| (w, m))
                     .collect()
             };
+            let real_negative = |h: Complex<f64>| h.re < 0.0 && h.im.abs() <= 1e-6 * h.norm();
+            let unit = |h: Complex<f64>| (h.norm() - 1.0).abs() <= 1e-6;
             for (ours, theirs) in [
-                (&ours_margins.phase_crossovers, positive("gain_margins")),
-                (&ours_margins.gain_crossovers, positive("phase_margins")),
+                (
+                    &ours_margins.phase_crossovers,
+                    positive("gain_margins", real_negative),
+                ),
+                (
+                    &ours_margins.gain_crossovers,
+                    positive("phase_margins", unit),
+                ),
             ] {
                 assert_eq!(ours.len(), theirs.len(), "{ours:?} vs {theirs:?}");
                 for (c, (w, m)) in ours.iter().zip(theirs) {
@@ -251,6 +383,14 @@ fn analysis_numbers_equal_python_control_on_the_balloon_and_micom() {
                     );
                     assert!(error < 1e-8, "{c:?} vs ({w}, {m})");
                 }
+            }
+            if case.rate_loop.is_some() {
+                let (w, pm) = rigid_body_crossover();
+                let c = ours_margins.phase_margin().unwrap();
+                assert!(
+                    ((c.omega - w) / w).abs() < 1e-4 && (c.margin - pm).abs() < 1e-3,
+                    "the loop crosses over at {c:?}, a rigid body at {w} rad/s with {pm}°"
+                );
             }
             // Our crossovers, evaluated by python-control: |L| = 1 there, and the phase margin
             // is its phase's.

@@ -34,6 +34,13 @@ check = np.atleast_1d(np.asarray(
     control.frequency_response(siso, np.array(case["check_omega"], dtype=float)).complex
 ).reshape(-1)) if case["check_omega"] else []
 
+def response_at(w):
+    """python-control's own L(jw) at its crossings (to tell a crossing from an artefact)."""
+    w = np.atleast_1d(np.asarray(w, dtype=float))
+    w = np.where(w > 0, w, 1.0)  # the w = 0 entries are dropped by the test anyway
+    return np.atleast_1d(np.asarray(control.frequency_response(siso, w).complex).reshape(-1))
+
+
 t = np.array(case["t"], dtype=float)
 step = control.step_response(siso, T=t).outputs.reshape(-1)
 impulse = control.impulse_response(siso, T=t).outputs.reshape(-1)
@@ -46,6 +53,8 @@ json.dump({
     "phase_margins": [[float(w), float(p)] for w, p in zip(np.atleast_1d(wgc), np.atleast_1d(pm))],
     "response": pairs(h),
     "check_response": pairs(check),
+    "gain_margins_response": pairs(response_at(wpc)),
+    "phase_margins_response": pairs(response_at(wgc)),
     "step": [float(v) for v in step],
     "impulse": [float(v) for v in impulse],
     "versions": {"control": control.__version__, "numpy": np.__version__},

@@ -9,8 +9,10 @@
 //! `|PM|`); every crossing is listed too.
 //!
 //! The crossings are bracketed on a log grid of 200 points a decade, from a thousandth of the
-//! smallest nonzero pole magnitude to a thousand times the largest, and refined by bisection on
-//! the exact `L(jω)` to the last digits.
+//! smallest nonzero pole magnitude to a thousand times the largest, made dense around every
+//! lightly damped resonance, and refined by bisection on the exact `L(jω)` to the last digits.
+//! A sign change across an undamped pole (where the phase jumps by 180° without passing
+//! through −180°) is not a crossing.
 
 use super::frequency::evaluate;
 use super::poles::eigenvalues;
@@ -56,7 +58,8 @@ impl Margins {
 
 /// The margins of the loop `sys` (see the module doc for the convention).
 pub fn margins(sys: &Siso) -> Result<Margins, AnalysisError> {
-    let magnitudes: Vec<f64> = eigenvalues(&sys.a)
+    let poles = eigenvalues(&sys.a);
+    let magnitudes: Vec<f64> = poles
         .iter()
         .map(|p| p.norm())
         .filter(|&m| m > 0.0)
@@ -70,26 +73,24 @@ pub fn margins(sys: &Siso) -> Result<Margins, AnalysisError> {
     };
     let decades = (hi / lo).log10();
     let n = (200.0 * decades).ceil() as usize + 1;
-    let grid = super::frequency::log_grid(lo, hi, n)?;
+    let mut grid = super::frequency::log_grid(lo, hi, n)?;
+    grid.extend(near_resonances(&poles, lo, hi));
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
     let at = |w: f64| evaluate(sys, Complex::new(0.0, w));
-    let mut values = Vec::with_capacity(n);
-    for &w in &grid {
-        values.push(at(w).ok_or_else(|| {
-            AnalysisError::NotFinite(format!(
-                "the loop is infinite at {w} rad/s: a pole on the imaginary axis"
-            ))
-        })?);
-    }
+    // A frequency exactly at an undamped pole has no value: it is left out, and a sign change
+    // across it is a jump of the phase, not a crossing (the checks below refuse it).
+    let samples: Vec<(f64, Complex<f64>)> =
+        grid.iter().filter_map(|&w| at(w).map(|h| (w, h))).collect();
     let mut out = Margins {
         phase_crossovers: Vec::new(),
         gain_crossovers: Vec::new(),
     };
-    for k in 0..n - 1 {
-        let (w0, w1) = (grid[k], grid[k + 1]);
-        let (h0, h1) = (values[k], values[k + 1]);
+    for pair in samples.windows(2) {
+        let ((w0, h0), (w1, h1)) = (pair[0], pair[1]);
         if h0.im.signum() != h1.im.signum() && (h0.re < 0.0 || h1.re < 0.0) {
             let w = bisect(w0, w1, |w| at(w).map_or(f64::NAN, |h| h.im));
-            if let Some(h) = at(w).filter(|h| h.re < 0.0) {
+            if let Some(h) = at(w).filter(|h| h.re < 0.0 && h.im.abs() <= CROSSING * h.norm()) {
                 out.phase_crossovers.push(Crossing {
                     omega: w,
                     margin: 1.0 / h.norm(),
@@ -98,7 +99,7 @@ pub fn margins(sys: &Siso) -> Result<Margins, AnalysisError> {
         }
         if (h0.norm() - 1.0).signum() != (h1.norm() - 1.0).signum() {
             let w = bisect(w0, w1, |w| at(w).map_or(f64::NAN, |h| h.norm().ln()));
-            if let Some(h) = at(w) {
+            if let Some(h) = at(w).filter(|h| (h.norm() - 1.0).abs() <= CROSSING) {
                 let pm = h.arg().to_degrees().rem_euclid(360.0) - 180.0;
                 out.gain_crossovers.push(Crossing {
                     omega: w,
@@ -108,6 +109,29 @@ pub fn margins(sys: &Siso) -> Result<Margins, AnalysisError> {
         }
     }
     Ok(out)
+}
+
+/// How close to a crossing a bisection's end must be to count as one (relative): a sign change
+/// across a pole on the imaginary axis ends where `L` is huge and not real.
+const CROSSING: f64 = 1e-6;
+
+/// Extra frequencies around each lightly damped resonance in `[lo, hi]`: at relative offsets
+/// from 10⁻¹ down to 10⁻¹³ (four a decade) on either side of `|Im p|`. Near an undamped pole the
+/// phase turns by 180° within a relative width of the order of the damping ratio, and a loop
+/// can cross −180° twice there, a millionth apart; the log grid alone would step over both.
+fn near_resonances(poles: &[Complex<f64>], lo: f64, hi: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for p in poles {
+        let w = p.im.abs();
+        if w < lo || w > hi || p.re.abs() > 0.1 * w {
+            continue;
+        }
+        for k in 4..=52 {
+            let offset = 10f64.powf(-(k as f64) / 4.0);
+            out.extend([w * (1.0 - offset), w * (1.0 + offset)]);
+        }
+    }
+    out
 }
 
 /// A root of `g` between `a` and `b` (where it changes sign), by bisection in log frequency.
@@ -151,5 +175,26 @@ mod tests {
         let pm = m.phase_margin().unwrap();
         assert!((pm.omega - wc).abs() < 1e-12);
         assert!((pm.margin - (180.0 - 3.0 * wc.atan().to_degrees())).abs() < 1e-10);
+    }
+
+    #[test]
+    fn a_phase_jump_across_an_undamped_pole_is_not_a_crossing() {
+        // L = 1/((s + 1)(s² + 1)): Im L changes sign at the pole ω = 1 with Re L < 0 on one
+        // side, but the phase jumps there by 180° and never passes through −180°: no phase
+        // crossover. |L| = 1 where (1 − u)²(1 + u) = 1, u = ω²: u(u² − u − 1) = 0, so ω = √φ
+        // (φ the golden ratio), where arg L = 180° − atan ω: a phase margin of −atan √φ.
+        let sys = Siso {
+            a: DMatrix::from_row_slice(3, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0, -1.0, -1.0, -1.0]),
+            b: DVector::from_row_slice(&[0.0, 0.0, 1.0]),
+            c: RowDVector::from_row_slice(&[1.0, 0.0, 0.0]),
+            d: 0.0,
+        };
+        let m = margins(&sys).unwrap();
+        assert!(m.phase_crossovers.is_empty(), "{m:?}");
+        let w = ((1.0 + 5f64.sqrt()) / 2.0).sqrt();
+        assert_eq!(m.gain_crossovers.len(), 1, "{m:?}");
+        let c = m.gain_crossovers[0];
+        assert!((c.omega - w).abs() < 1e-12, "{c:?}");
+        assert!((c.margin + w.atan().to_degrees()).abs() < 1e-10, "{c:?}");
     }
 }
