@@ -130,7 +130,7 @@ fn rigid_body_crossover() -> (f64, f64) {
 /// `WC = 6.28 rad/s` and `PM = 65°` with the instrument inertia `IP22` (the 65° is the outer
 /// loop's, broken at the rate command; this loop, broken at the torque, is the inner one).
 fn pointing_loop(sys: &LinearSystem, input: usize, angle: usize, rate: usize) -> Siso {
-    let (kp, ki, kr) = pointing_gains();
+    let (kp, ki, kr, _) = pointing_gains();
     let spec: Value =
         serde_json::from_str(&std::fs::read_to_string(spec("balloon_pointing")).unwrap()).unwrap();
     let plant = sys.siso(input, Channel::Output(angle));
