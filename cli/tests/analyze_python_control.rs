@@ -82,7 +82,8 @@ const CASES: [Case; 3] = [
     },
 ];
 
-/// The pointing law's `(K_P, K_I, K_R)` on the fine-elevation axis and the spec's `IP22` they
+/// The pointing law's `(K_P, K_I, K_R)` on the fine-elevation axis as balloon_step.json
+/// designs it and the spec's `IP22` they
 /// are designed for.
 fn pointing_gains() -> (f64, f64, f64, f64) {
     let spec: Value =
@@ -95,7 +96,18 @@ fn pointing_gains() -> (f64, f64, f64, f64) {
         .unwrap()["value"]
         .as_f64()
         .unwrap();
-    let gains = PointingGains::from_crossover(6.28, [65.0; 3], [inertia; 3]).unwrap();
+    // The crossover and margins of scenarios/balloon_step.json (the listing's namelist).
+    let scenario: Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/balloon_step.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let law = &scenario["controller"]["pointing_law"];
+    let margin = law["phase_margin_deg"][1].as_f64().unwrap();
+    let wc = law["crossover"].as_f64().unwrap();
+    let gains = PointingGains::from_crossover(wc, [margin; 3], [inertia; 3]).unwrap();
     (gains.kp[1], gains.ki[1], gains.kr[1], inertia)
 }
 
@@ -131,8 +143,6 @@ fn rigid_body_crossover() -> (f64, f64) {
 /// loop's, broken at the rate command; this loop, broken at the torque, is the inner one).
 fn pointing_loop(sys: &LinearSystem, input: usize, angle: usize, rate: usize) -> Siso {
     let (kp, ki, kr, _) = pointing_gains();
-    let spec: Value =
-        serde_json::from_str(&std::fs::read_to_string(spec("balloon_pointing")).unwrap()).unwrap();
     let plant = sys.siso(input, Channel::Output(angle));
     let n = sys.n_states();
     let mut a = DMatrix::zeros(n + 1, n + 1);
