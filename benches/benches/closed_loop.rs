@@ -1,7 +1,9 @@
 //! One 15 s closed-loop run of the balloon report's step response —
 //! `scenarios/balloon_step.json`: the report's pointing law sampled every 0.05 s (301 samples),
 //! Dormand–Prince at rtol 1e-11 between samples — on the generated linearization (`linear`,
-//! `a_B1` scheduled into `A`) and on the generated nonlinear model (`nonlinear`).
+//! `a_B1` scheduled into `A`) and on the generated nonlinear model (`nonlinear`), and the
+//! linearization stepped by its exact zero-order-hold discretization (`linear_exact_zoh`: one
+//! matrix exponential per run, then a matrix–vector product per sample).
 //!
 //! The controller is built here from gimbalgen-sim's blocks with the scenario's values, so only
 //! the run is timed, not reading and preparing the scenario file.
@@ -11,11 +13,14 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gimbalgen_models::balloon_pointing as bp;
+use gimbalgen_runtime::LinearPlant;
 use gimbalgen_runtime::{Method, Model, zero_input};
 use gimbalgen_sim::control::{AntiWindup, SignalRef};
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_sim::reports::balloon_pointing_law::{PointingGains, PointingLaw, PointingLawConfig};
-use gimbalgen_sim::{Budget, Profile, SampledOptions, simulate_sampled};
+use gimbalgen_sim::{
+    Budget, IntervalMethod, Profile, SampledOptions, simulate_sampled, simulate_sampled_linear,
+};
 
 /// The listing's gain crossover `WC` (rad/s): its namelist value, 1 Hz rounded, not 2π.
 #[allow(clippy::approx_constant)]
@@ -62,18 +67,34 @@ fn fail(message: &str) -> ! {
     std::process::exit(1)
 }
 
-/// One 15 s run of `plant`; returns the final pointing angle θ2.
-fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
-    let opts = SampledOptions {
+/// The scenario's span and sample time with `method` between samples.
+fn options(method: IntervalMethod) -> SampledOptions {
+    SampledOptions {
         t0: 0.0,
         t_end: 15.0,
         sample_time: 0.05,
-        method: Method::dopri5(1e-11, 1e-15),
+        method,
         budget: Budget::default(),
-    };
+    }
+}
+
+/// One 15 s run of `plant`; returns the final pointing angle θ2.
+fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
+    let opts = options(Method::dopri5(1e-11, 1e-15).into());
     let mut controller = law.clone();
     let x0 = vec![0.0; plant.n_states()];
     match simulate_sampled(plant, &mut controller, &x0, &zero_input, &opts, None) {
+        Ok(run) => run.trajectory.y.last().map_or(f64::NAN, |y| y[1]),
+        Err(e) => fail(&e.to_string()),
+    }
+}
+
+/// The same run of the linear `plant` stepped exactly.
+fn step_response_exact(plant: &LinearPlant, law: &PointingLaw) -> f64 {
+    let opts = options(IntervalMethod::ExactZoh);
+    let mut controller = law.clone();
+    let x0 = vec![0.0; plant.n_states()];
+    match simulate_sampled_linear(plant, &mut controller, &x0, &zero_input, &opts, None) {
         Ok(run) => run.trajectory.y.last().map_or(f64::NAN, |y| y[1]),
         Err(e) => fail(&e.to_string()),
     }
@@ -98,6 +119,9 @@ fn closed_loop(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(5));
     group.bench_function("linear", |b| {
         b.iter(|| black_box(step_response(black_box(&linear), &law)))
+    });
+    group.bench_function("linear_exact_zoh", |b| {
+        b.iter(|| black_box(step_response_exact(black_box(&linear), &law)))
     });
     group.bench_function("nonlinear", |b| {
         b.iter(|| black_box(step_response(black_box(nonlinear.as_ref()), &law)))

@@ -18,7 +18,7 @@ use gimbalgen_runtime::Trajectory;
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_sim::reports::balloon_pointing_law::PointingGains;
 use gimbalgen_sim::scenario::{
-    ControllerSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
+    ControllerSpec, IntegratorSpec, PlantKind, Prepared, ProfileSpec, Scenario, ScenarioRun,
 };
 use gimbalgen_sim::summary::compare;
 use gimbalgen_sim::sweep::{Shard, SweepSpec, collect_sweep};
@@ -174,6 +174,45 @@ fn the_balloon_step_on_the_generated_linear_plant_reproduces_the_listing_at_ever
             .iter()
             .any(|l| l.name == "T_R" && l.time_at_limit > 0.0)
     );
+}
+
+#[test]
+fn the_balloon_step_stepped_exactly_reproduces_the_listing_and_the_integrated_run() {
+    // The linear plant's exact zero-order-hold step (one matrix exponential for the run: the
+    // sample time and the scheduled a_B1 = 0 never change) against the listing and against
+    // the Dormand–Prince run at rtol 1e-11.
+    let mut scenario = load("balloon_step.json");
+    let integrated = run(&scenario, PlantKind::Linear);
+    scenario.integrator = IntegratorSpec::ExactZoh;
+    let exact = run(&scenario, PlantKind::Linear);
+    let traj = &exact.run.trajectory;
+    assert_eq!(traj.len(), 301);
+    assert_eq!(exact.run.rhs_evaluations, 0);
+    for (name, d) in compare_with_listing(traj, &listing(Namelist::default())) {
+        println!("balloon step, exact ZOH vs listing: {name} differs by {d:.2e} of its peak");
+        assert!(d < 1e-8, "{name}: relative difference {d:e}");
+    }
+    let names = ["theta_1", "theta_2", "theta_3", "T_A", "T_E", "T_R"];
+    for d in compare(traj, &integrated.run.trajectory, &names).unwrap() {
+        println!(
+            "balloon step, exact ZOH vs dopri5: {} differs by {:.2e} of its peak",
+            d.name, d.relative
+        );
+        assert!(d.relative < 1e-9, "{}: {:e}", d.name, d.relative);
+    }
+    // The disturbance scenario's inputs ramp between samples: refused, naming one.
+    let mut disturbed = load("balloon_disturbance.json");
+    disturbed.integrator = IntegratorSpec::ExactZoh;
+    let f = factory();
+    let prepared = Prepared::new(&disturbed, &scenarios(), &f, Some(PlantKind::Linear)).unwrap();
+    let e = prepared.run(None, None).unwrap_err().to_string();
+    assert!(e.contains("changes between the samples"), "{e}");
+    // and the nonlinear plant has no exact step.
+    let e = Prepared::new(&scenario, &scenarios(), &f, Some(PlantKind::Nonlinear))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("integrator") && e.contains("exact_zoh"), "{e}");
 }
 
 #[test]

@@ -36,6 +36,7 @@ pub mod sampled;
 pub mod scenario;
 pub mod summary;
 pub mod sweep;
+pub mod zoh;
 
 pub use control::{Controller, Measurement};
 pub use output::OutputError;
@@ -46,7 +47,10 @@ pub use output::plot::{PlotOptions, save_plot};
 pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;
-pub use sampled::{Budget, SampledOptions, SampledRun, simulate_sampled, simulate_sampled_events};
+pub use sampled::{
+    Budget, IntervalMethod, SampledOptions, SampledRun, simulate_sampled, simulate_sampled_events,
+    simulate_sampled_linear,
+};
 
 /// The Rust blocks of the workspace's README.md, run as doctests (the README's shell blocks are
 /// run by the CLI's `tests/readme.rs`).

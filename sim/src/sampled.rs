@@ -13,10 +13,12 @@
 //!
 //! With Dormand–Prince each interval is a fresh integration from `t_k` (tolerances as asked),
 //! whose first step is the step the last interval ended with; with RK4 each interval is cut into
-//! equal steps no longer than the one asked for.
+//! equal steps no longer than the one asked for. A [`LinearPlant`] may instead be stepped
+//! exactly ([`IntervalMethod::ExactZoh`], [`simulate_sampled_linear`]): one matrix exponential
+//! per sample time, then a matrix–vector product per sample (see [`crate::zoh`]).
 
 use crate::control::{Controller, Measurement};
-use gimbalgen_runtime::Method;
+use crate::zoh::Zoh;
 use gimbalgen_runtime::Model;
 use gimbalgen_runtime::Trajectory;
 use gimbalgen_runtime::integrate::{
@@ -26,6 +28,7 @@ use gimbalgen_runtime::integrate::{
 use gimbalgen_runtime::{
     EventOptions, Events, NoEvents, SimError, Span, StiffFailure, integrate_events, invalid_option,
 };
+use gimbalgen_runtime::{LinearPlant, Method};
 use std::time::Instant;
 
 /// Most samples a sampled run may take.
@@ -45,10 +48,26 @@ pub struct SampledOptions {
     pub t_end: f64,
     /// The sample time `T` (s), > 0.
     pub sample_time: f64,
-    /// The integrator between samples.
-    pub method: Method,
+    /// How the plant is carried from one sample to the next.
+    pub method: IntervalMethod,
     /// The run's limits on integrator work.
     pub budget: Budget,
+}
+
+/// How a sampled run carries the plant between samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntervalMethod {
+    /// An integrator, restarted at every sample.
+    Integrate(Method),
+    /// The exact zero-order-hold step of a [`LinearPlant`] with every input held between
+    /// samples ([`simulate_sampled_linear`] only; see [`crate::zoh`]).
+    ExactZoh,
+}
+
+impl From<Method> for IntervalMethod {
+    fn from(method: Method) -> Self {
+        IntervalMethod::Integrate(method)
+    }
 }
 
 /// Per-run limits on a sampled run's work, over all its intervals.
@@ -102,7 +121,11 @@ impl SampledOptions {
             );
         }
         self.budget.validate()?;
-        match self.method {
+        let method = match self.method {
+            IntervalMethod::ExactZoh => return Ok(()),
+            IntervalMethod::Integrate(method) => method,
+        };
+        match method {
             Method::Rk4 { step } if !(step.is_finite() && step > 0.0) => invalid_option(
                 "step",
                 step,
@@ -186,6 +209,9 @@ pub fn simulate_sampled<M: Model + ?Sized>(
 /// [`Events::start`] runs at `t0`, with the inputs before the first sample, and again at every
 /// sample with the new held commands: a hybrid plant's modes must follow its inputs' jumps,
 /// which no event function sees cross zero.
+///
+/// Fails with [`SimError::InvalidOption`] for [`IntervalMethod::ExactZoh`], which needs the
+/// plant's matrices: [`simulate_sampled_linear`].
 pub fn simulate_sampled_events<M: Model + ?Sized>(
     plant: &M,
     controller: &mut dyn Controller,
@@ -193,9 +219,71 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
     exogenous: &InputFn<'_>,
     opts: &SampledOptions,
     events: &dyn Events,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SampledRun, SimError> {
+    let method = match opts.method {
+        IntervalMethod::Integrate(method) => method,
+        IntervalMethod::ExactZoh => {
+            return Err(exact_needs(
+                "a linear plant (a LinearPlant, through simulate_sampled_linear)",
+            ));
+        }
+    };
+    let stepper = Propagator::Integrate {
+        stepper: IntervalStepper::new(method, opts.budget),
+        events,
+    };
+    run_sampled(plant, controller, x0, exogenous, opts, progress, stepper)
+}
+
+/// [`simulate_sampled`] of a linear plant, which [`IntervalMethod::ExactZoh`] steps exactly
+/// from sample to sample (any other method integrates it as [`simulate_sampled`] does). The
+/// exact step needs every input held between samples and fails naming the first that is not.
+pub fn simulate_sampled_linear(
+    plant: &LinearPlant,
+    controller: &mut dyn Controller,
+    x0: &[f64],
+    exogenous: &InputFn<'_>,
+    opts: &SampledOptions,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SampledRun, SimError> {
+    let stepper = match opts.method {
+        IntervalMethod::Integrate(method) => Propagator::Integrate {
+            stepper: IntervalStepper::new(method, opts.budget),
+            events: &NoEvents,
+        },
+        IntervalMethod::ExactZoh => Propagator::Exact {
+            zoh: Zoh::new(plant),
+            budget: opts.budget,
+            started: Instant::now(),
+            intervals: 0,
+        },
+    };
+    run_sampled(plant, controller, x0, exogenous, opts, progress, stepper)
+}
+
+/// The error of an exact zero-order-hold run asked of what cannot have one.
+fn exact_needs(what: &str) -> SimError {
+    SimError::InvalidOption {
+        option: "integrator",
+        value: "exact_zoh".into(),
+        reason: format!("the exact zero-order-hold step needs {what}; use an integrator"),
+    }
+}
+
+/// The sampled loop of [`simulate_sampled_events`] with `stepper` (and its events) between the
+/// samples.
+fn run_sampled<M: Model + ?Sized>(
+    plant: &M,
+    controller: &mut dyn Controller,
+    x0: &[f64],
+    exogenous: &InputFn<'_>,
+    opts: &SampledOptions,
     mut progress: Option<&mut dyn FnMut(f64)>,
+    mut stepper: Propagator<'_>,
 ) -> Result<SampledRun, SimError> {
     opts.validate()?;
+    let events = stepper.events();
     check_state_length(plant, x0)?;
     check_trajectory_size(plant, opts)?;
     let channels = controller.channels().to_vec();
@@ -227,7 +315,6 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
     let mut signals = vec![0.0; n_signals];
     let mut y = vec![0.0; plant.n_outputs()];
     let mut record = vec![0.0; plant.n_outputs() + n_signals];
-    let mut stepper = IntervalStepper::new(opts.method, opts.budget);
 
     for (k, &t) in times.iter().enumerate() {
         let is_sample = k + 1 < times.len() || last_is_sample;
@@ -261,7 +348,7 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
         }
         if let Some(&t_next) = times.get(k + 1) {
             let closed = |t: f64, x: &[f64], u: &mut [f64]| inputs(t, x, u, &held);
-            let (x_next, stop) = stepper.advance(plant, (t, t_next), &x, &closed, events)?;
+            let (x_next, stop) = stepper.advance(plant, (t, t_next), &x, &closed)?;
             x = x_next;
             if let Some(t_stop) = stop {
                 // record the stop as the interval's last record, with the commands held
@@ -281,10 +368,87 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
         trajectory,
         sample_time: opts.sample_time,
         channel_limits: channels.into_iter().zip(limits).collect(),
-        rhs_evaluations: stepper.evaluations,
-        step_attempts: stepper.attempts,
+        rhs_evaluations: stepper.evaluations(),
+        step_attempts: stepper.attempts(),
         stopped_at,
     })
+}
+
+/// What carries the plant between samples: an integrator with the events it locates, or the
+/// exact step of a linear plant (no events; it counts its intervals as steps of the budget).
+enum Propagator<'p> {
+    Integrate {
+        stepper: IntervalStepper,
+        events: &'p dyn Events,
+    },
+    Exact {
+        zoh: Zoh<'p>,
+        budget: Budget,
+        started: Instant,
+        intervals: usize,
+    },
+}
+
+impl<'p> Propagator<'p> {
+    /// The events located between samples.
+    fn events(&self) -> &'p dyn Events {
+        match self {
+            Propagator::Integrate { events, .. } => *events,
+            Propagator::Exact { .. } => &NoEvents,
+        }
+    }
+
+    fn advance<M: Model + ?Sized>(
+        &mut self,
+        plant: &M,
+        span: (f64, f64),
+        x: &[f64],
+        input: &InputFn<'_>,
+    ) -> Result<(Vec<f64>, Option<f64>), SimError> {
+        match self {
+            Propagator::Integrate { stepper, events } => {
+                stepper.advance(plant, span, x, input, *events)
+            }
+            Propagator::Exact {
+                zoh,
+                budget,
+                started,
+                intervals,
+            } => {
+                *intervals += 1;
+                if let Some(max_steps) = budget.max_steps.filter(|&n| *intervals > n) {
+                    return Err(SimError::TooManySteps {
+                        max_steps,
+                        time: span.0,
+                    });
+                }
+                if let Some(max_wall_s) = budget
+                    .max_wall_s
+                    .filter(|&w| started.elapsed().as_secs_f64() > w)
+                {
+                    return Err(SimError::OverTime {
+                        max_wall_s,
+                        time: span.0,
+                    });
+                }
+                Ok((zoh.advance(span, x, input)?, None))
+            }
+        }
+    }
+
+    fn evaluations(&self) -> usize {
+        match self {
+            Propagator::Integrate { stepper, .. } => stepper.evaluations,
+            Propagator::Exact { .. } => 0,
+        }
+    }
+
+    fn attempts(&self) -> usize {
+        match self {
+            Propagator::Integrate { stepper, .. } => stepper.attempts,
+            Propagator::Exact { intervals, .. } => *intervals,
+        }
+    }
 }
 
 /// Integrates one interval between samples, carrying the adaptive methods' step size across

@@ -8,7 +8,9 @@ use gimbalgen_runtime::{Method, Model, SimError};
 use gimbalgen_sim::control::{OpenLoop, Pid, PidLoop, PidLoops, SignalRef};
 use gimbalgen_sim::profile::{Interval, Profile};
 use gimbalgen_sim::summary::{SignalRequest, summarize};
-use gimbalgen_sim::{Budget, SampledOptions, simulate_sampled};
+use gimbalgen_sim::{
+    Budget, IntervalMethod, SampledOptions, simulate_sampled, simulate_sampled_linear,
+};
 
 /// `ẋ = −a x + u + d`: inputs `[u, d]`, output `x`.
 struct FirstOrder {
@@ -46,6 +48,23 @@ impl Model for FirstOrder {
     fn energy(&self, _t: f64, x: &[f64], _u: &[f64]) -> f64 {
         0.5 * x[0] * x[0]
     }
+    fn jacobians(&self, _t: f64, _x: &[f64], _u: &[f64], a: &mut [f64], b: &mut [f64]) -> bool {
+        a[0] = -self.a;
+        b.copy_from_slice(&[1.0, 1.0]);
+        true
+    }
+    fn output_jacobians(
+        &self,
+        _t: f64,
+        _x: &[f64],
+        _u: &[f64],
+        c: &mut [f64],
+        d: &mut [f64],
+    ) -> bool {
+        c[0] = 1.0;
+        d.fill(0.0);
+        true
+    }
 }
 
 /// A proportional loop `u = k (r − x)` on input 0.
@@ -65,7 +84,7 @@ fn options(t_end: f64, sample_time: f64, method: Method) -> SampledOptions {
         t0: 0.0,
         t_end,
         sample_time,
-        method,
+        method: method.into(),
         budget: Budget::default(),
     }
 }
@@ -110,6 +129,73 @@ fn sampled_proportional_control_follows_the_exact_zero_order_hold_discretization
         assert_eq!(traj.output_names, ["y", "u_command", "u_unlimited"]);
         assert!(run.rhs_evaluations > 0);
     }
+}
+
+#[test]
+fn the_exact_zero_order_hold_step_is_the_closed_form_discretization() {
+    // The same loop on the plant's linearization about x = 0.5 (so f0 = −0.4 is nonzero and
+    // the affine term is exercised), stepped by one matrix exponential: the closed form to
+    // rounding, and no right-hand side is evaluated.
+    let (a, k, r, dt) = (0.8, 3.0, 1.0, 0.2);
+    let plant = LinearPlant::linearize(&FirstOrder { a }, &[0.5], &[0.0, 0.0], &[]).unwrap();
+    let no_disturbance = |_t: f64, _x: &[f64], u: &mut [f64]| u.fill(0.0);
+    let (phi, gamma) = ((-a * dt).exp(), (1.0 - (-a * dt).exp()) / a);
+    let mut opts = options(4.0, dt, Method::default());
+    opts.method = IntervalMethod::ExactZoh;
+    let mut c = proportional(k, r);
+    let run =
+        simulate_sampled_linear(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap();
+    let traj = &run.trajectory;
+    assert_eq!(traj.len(), 21);
+    let mut x = 0.0;
+    for j in 0..traj.len() {
+        assert!(
+            (traj.x[j][0] - x).abs() < 1e-14,
+            "sample {j}: {} vs {x}",
+            traj.x[j][0]
+        );
+        x = phi * x + gamma * k * (r - x);
+    }
+    assert_eq!(run.rhs_evaluations, 0);
+    assert_eq!(run.step_attempts, 20);
+    // A budget of fewer intervals stops it, naming the budget.
+    opts.budget.max_steps = Some(5);
+    let e =
+        simulate_sampled_linear(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap_err();
+    assert!(
+        matches!(e, SimError::TooManySteps { max_steps: 5, .. }),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_exact_step_refuses_inputs_that_change_between_samples_and_nonlinear_plants() {
+    let plant = FirstOrder { a: 0.8 };
+    let linear = LinearPlant::linearize(&plant, &[0.0], &[0.0, 0.0], &[]).unwrap();
+    let mut opts = options(1.0, 0.25, Method::default());
+    opts.method = IntervalMethod::ExactZoh;
+    // A disturbance that ramps between samples: the message names it and what to do.
+    let ramp = |t: f64, _x: &[f64], u: &mut [f64]| {
+        u[0] = 0.0;
+        u[1] = t;
+    };
+    let mut c = proportional(1.0, 0.0);
+    let e = simulate_sampled_linear(&linear, &mut c, &[0.0], &ramp, &opts, None).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("input `d` changes between the samples at 0 s and 0.25 s"),
+        "{text}"
+    );
+    assert!(text.contains("dopri5"), "{text}");
+    // A step at a sample instant is held over every interval: accepted.
+    let step = |t: f64, _x: &[f64], u: &mut [f64]| {
+        u[0] = 0.0;
+        u[1] = if t >= 0.5 { 1.0 } else { 0.0 };
+    };
+    simulate_sampled_linear(&linear, &mut c, &[0.0], &step, &opts, None).unwrap();
+    // The generic loop has no matrices to step exactly.
+    let e = simulate_sampled(&plant, &mut c, &[0.0], &step, &opts, None).unwrap_err();
+    assert!(e.to_string().contains("needs a linear plant"), "{e}");
 }
 
 #[test]
@@ -484,8 +570,9 @@ impl Model for Quadratic {
 
 #[test]
 fn a_model_without_exact_jacobians_has_no_linear_plant() {
-    let e = LinearPlant::linearize(&FirstOrder { a: 1.0 }, &[0.0], &[0.0, 0.0], &[]).unwrap_err();
-    let model = "first_order".to_string();
+    let decay = gimbalgen_test_support::models::Decay { rate: 1.0 };
+    let e = LinearPlant::linearize(&decay, &[0.0], &[], &[]).unwrap_err();
+    let model = "decay".to_string();
     assert_eq!(e, LinearPlantError::NoJacobians { model }, "{e}");
 }
 

@@ -206,6 +206,11 @@ impl LinearPlant {
     pub fn scheduled(&self) -> &[(usize, Vec<f64>)] {
         &self.scheduled
     }
+
+    /// The operating point `(x₀, u₀)` and `f₀ = f(x₀, u₀)`.
+    pub fn operating_point(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.x0, &self.u0, &self.f0)
+    }
 }
 
 impl Model for LinearPlant {

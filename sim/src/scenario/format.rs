@@ -5,6 +5,7 @@
 
 use super::ScenarioError;
 use crate::profile::{Interval, Profile, ProfileError};
+use crate::sampled::IntervalMethod;
 use gimbalgen_runtime::Method;
 use gimbalgen_spec::{json_from_str, read_text};
 use serde::{Deserialize, Serialize};
@@ -132,6 +133,10 @@ pub enum IntegratorSpec {
         /// The longest step (s); each sample interval is cut into equal steps.
         step: f64,
     },
+    /// No integrator: the linear plant's exact zero-order-hold step from sample to sample (one
+    /// matrix exponential per sample time), for `plant.kind` `linear` with every input held
+    /// between samples (constant, or steps at sample instants) and no `stop_when`.
+    ExactZoh,
 }
 
 fn default_rtol() -> f64 {
@@ -154,8 +159,9 @@ impl Default for IntegratorSpec {
 }
 
 impl IntegratorSpec {
-    pub(super) fn method(&self) -> Method {
-        match *self {
+    pub(super) fn method(&self) -> IntervalMethod {
+        IntervalMethod::Integrate(match *self {
+            Self::ExactZoh => return IntervalMethod::ExactZoh,
             Self::Dopri5 {
                 rtol,
                 atol,
@@ -175,7 +181,7 @@ impl IntegratorSpec {
                 max_step: max_step.unwrap_or(f64::INFINITY),
             },
             Self::Rk4 { step } => Method::Rk4 { step },
-        }
+        })
     }
 }
 

@@ -5,15 +5,18 @@
 
 use super::controllers::{ControllerProto, build_controller};
 use super::error::{ScenarioError, invalid, plant_error};
-use super::format::{PlantKind, Scenario};
+use super::format::{IntegratorSpec, PlantKind, Scenario};
 use super::hybrid_plant::Hybrid;
 use super::stop_when::{StopEvent, StopWhen};
 use crate::control::SignalRef;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
-use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled_events};
+use crate::sampled::{
+    Budget, IntervalMethod, SampledOptions, SampledRun, simulate_sampled_events,
+    simulate_sampled_linear,
+};
 use crate::summary::{RunSummary, SignalRequest, summarize};
-use gimbalgen_runtime::{Chain, Events, Method, Model, NoEvents};
+use gimbalgen_runtime::{Chain, Events, LinearPlant, Method, Model, NoEvents};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -126,8 +129,11 @@ impl ModelNames {
 fn default_max_steps(options: &SampledOptions) -> usize {
     let samples = ((options.t_end - options.t0) / options.sample_time).ceil();
     let longest = match options.method {
-        Method::Rk4 { step } => step,
-        Method::Dopri5 { max_step, .. } | Method::Rosenbrock { max_step, .. } => max_step,
+        IntervalMethod::Integrate(Method::Rk4 { step }) => step,
+        IntervalMethod::Integrate(
+            Method::Dopri5 { max_step, .. } | Method::Rosenbrock { max_step, .. },
+        ) => max_step,
+        IntervalMethod::ExactZoh => f64::INFINITY,
     };
     let forced = (options.sample_time / longest).ceil();
     (10_000.0 + samples * (100.0 + forced)).min(usize::MAX as f64) as usize
@@ -183,6 +189,22 @@ impl<'f> Prepared<'f> {
                     h.coordinates(probe.as_ref())
                 ),
             ));
+        }
+        if scenario.integrator == IntegratorSpec::ExactZoh {
+            if kind == PlantKind::Nonlinear {
+                return Err(invalid(
+                    "integrator",
+                    "`exact_zoh` steps a linear plant exactly; the nonlinear plant needs an \
+                     integrator (dopri5, rosenbrock or rk4), or run the linear plant",
+                ));
+            }
+            if scenario.stop_when.is_some() {
+                return Err(invalid(
+                    "integrator",
+                    "`exact_zoh` locates no events between samples; a scenario with \
+                     `stop_when` needs an integrator",
+                ));
+            }
         }
         for (name, &value) in &scenario.parameters {
             let field = format!("parameters.{name}");
@@ -374,30 +396,47 @@ impl<'f> Prepared<'f> {
         let params = plant_params.unwrap_or(&self.nominal);
         let defaults = self.factory.default_params();
         let blame = |e| plant_error(e, (&self.names.params, &defaults, params), "");
-        let plant: Box<dyn Model + Send + Sync> = match self.kind {
-            PlantKind::Nonlinear => self.factory.nonlinear(params).map_err(blame)?,
-            PlantKind::Linear => Box::new(
-                self.factory
+        let nonlinear;
+        let linear;
+        let plant: &dyn Model = match self.kind {
+            PlantKind::Nonlinear => {
+                nonlinear = self.factory.nonlinear(params).map_err(blame)?;
+                nonlinear.as_ref()
+            }
+            PlantKind::Linear => {
+                linear = self
+                    .factory
                     .linear(
                         params,
                         &self.operating_state,
                         &self.operating_inputs,
                         &self.scheduled,
                     )
-                    .map_err(blame)?,
-            ),
+                    .map_err(blame)?;
+                if self.options.method == IntervalMethod::ExactZoh {
+                    let run = self.run_linear(&linear, progress)?;
+                    return self.finish(run, Vec::new());
+                }
+                &linear
+            }
         };
         let (run, stops) = match self.hybrid {
-            None => (
-                self.run_on(plant.as_ref(), &NoEvents, progress)?,
-                Vec::new(),
-            ),
-            Some(h) => h.with(plant.as_ref(), |adapter, events, stops| {
+            None => (self.run_on(plant, &NoEvents, progress)?, Vec::new()),
+            Some(h) => h.with(plant, |adapter, events, stops| {
                 let run = self.run_on(adapter, events, progress)?;
                 let end = run.trajectory.t.last().copied().unwrap_or(self.options.t0);
                 Ok::<_, ScenarioError>((run, stops(end)))
             })??,
         };
+        self.finish(run, stops)
+    }
+
+    /// The run's summary, with the time at its end stops `stops`.
+    fn finish(
+        &self,
+        run: SampledRun,
+        stops: Vec<crate::hybrid::StopTime>,
+    ) -> Result<ScenarioRun, ScenarioError> {
         let limits: Vec<(usize, (f64, f64))> = run
             .channel_limits
             .iter()
@@ -411,6 +450,30 @@ impl<'f> Prepared<'f> {
         )?;
         summary.stops = stops;
         Ok(ScenarioRun { run, summary })
+    }
+
+    /// One sampled run of the linear plant `plant`, stepped as the scenario's integrator says
+    /// (exactly, for `exact_zoh`).
+    fn run_linear(
+        &self,
+        plant: &LinearPlant,
+        progress: Option<&mut dyn FnMut(f64)>,
+    ) -> Result<SampledRun, ScenarioError> {
+        let profiles = &self.inputs;
+        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
+            for (ui, p) in u.iter_mut().zip(profiles) {
+                *ui = p.as_ref().map_or(0.0, |p| p.value(t));
+            }
+        };
+        let mut controller = self.controller.instance();
+        Ok(simulate_sampled_linear(
+            plant,
+            controller.as_mut(),
+            &self.x0,
+            &exogenous,
+            &self.options,
+            progress,
+        )?)
     }
 
     /// One sampled run on `plant` (the model, or its hybrid adapter) with `hybrid`'s events,
