@@ -17,7 +17,9 @@ mod assign;
 mod commands;
 mod compiled;
 mod error;
+mod scenario_plants;
 mod spec_model;
+mod spec_plants;
 
 use clap::Parser;
 use std::io::Write;

@@ -102,6 +102,12 @@ impl Model for SpecModel {
         self.evaluator.jacobians(t, x, u, a, b, &mut s.workspace);
         true
     }
+    fn output_jacobians(&self, t: f64, x: &[f64], u: &[f64], c: &mut [f64], d: &mut [f64]) -> bool {
+        let s = &mut *self.scratch.borrow_mut();
+        self.evaluator
+            .output_jacobians(t, x, u, c, d, &mut s.workspace);
+        true
+    }
     fn initial_state(&self) -> Vec<f64> {
         self.evaluator.model.layout.initial.clone()
     }

@@ -19,8 +19,10 @@ pub trait PlantFactory: Sync {
     fn param_names(&self) -> &[&str];
     /// The default parameter values.
     fn default_params(&self) -> Vec<f64>;
-    /// The nonlinear model with `params` bound.
-    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError>;
+    /// The nonlinear model with `params` bound. Each run builds its own and runs it on one
+    /// thread, so it need only be [`Send`] (a model with scratch memory behind a `RefCell`,
+    /// as an evaluated spec has, qualifies).
+    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send>, LinearPlantError>;
     /// Its linearization at `(x0, u0)` with the inputs `scheduled` entering `A`
     /// (see [`LinearPlant`]).
     fn linear(
@@ -39,7 +41,7 @@ pub trait PlantFactory: Sync {
 pub struct GeneratedPlants(pub &'static dyn ModelFamily);
 
 impl GeneratedPlants {
-    fn model(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+    fn model(&self, params: &[f64]) -> Result<Box<dyn Model + Send>, LinearPlantError> {
         Ok(self.0.instantiate(params)?)
     }
 }
@@ -54,7 +56,7 @@ impl PlantFactory for GeneratedPlants {
     fn default_params(&self) -> Vec<f64> {
         self.0.default_params()
     }
-    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+    fn nonlinear(&self, params: &[f64]) -> Result<Box<dyn Model + Send>, LinearPlantError> {
         self.model(params)
     }
     fn linear(

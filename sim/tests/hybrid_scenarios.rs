@@ -162,7 +162,7 @@ impl PlantFactory for SliderFactory {
     fn default_params(&self) -> Vec<f64> {
         Vec::new()
     }
-    fn nonlinear(&self, _: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+    fn nonlinear(&self, _: &[f64]) -> Result<Box<dyn Model + Send>, LinearPlantError> {
         Ok(Box::new(Slider))
     }
     fn linear(

@@ -86,7 +86,7 @@ impl PlantFactory for RotorFactory {
     fn default_params(&self) -> Vec<f64> {
         vec![2.0, 1.0]
     }
-    fn nonlinear(&self, p: &[f64]) -> Result<Box<dyn Model + Send + Sync>, LinearPlantError> {
+    fn nonlinear(&self, p: &[f64]) -> Result<Box<dyn Model + Send>, LinearPlantError> {
         check_param_count(p, 2)?;
         Ok(Box::new(Rotor { j: p[0], k: p[1] }))
     }

@@ -1,17 +1,22 @@
-//! `gimbalgen run SCENARIO`: runs a scenario file (`scenarios/*.json`) on a compiled model —
+//! `gimbalgen run SCENARIO`: runs a scenario file (`scenarios/*.json`) on its model —
 //! its nonlinear equations or their linearization, closed by the scenario's sampled
 //! controller — and writes the trajectory as CSV and the scenario's plots (PNG/SVG), prints the
 //! summary (peak, overshoot, settling time, final value, time at the torque limits), and with
 //! `--compare` runs the other plant too and prints how far the two are apart. A progress bar
 //! appears on a terminal when a run takes longer than a second.
 //!
-//! Also home of what `sweep` shares with it: the compiled models' plant factories and the
+//! The scenario's `model` is a compiled model's name or a spec path: a spec without a matching
+//! compiled model runs through the evaluator (see [`crate::scenario_plants`]).
+//!
+//! Also home of what `sweep` shares with it: loading a scenario with its plants, and the
 //! progress bar.
 
 use crate::error::CliError;
+use crate::scenario_plants;
+pub(super) use crate::scenario_plants::base_dir;
 use clap::{Args, ValueEnum};
 use gimbalgen_runtime::Trajectory;
-use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
+use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
 use gimbalgen_sim::summary::compare;
 use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
@@ -40,6 +45,10 @@ pub struct RunArgs {
     /// Write no plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Run the scenario's spec (its `model` is a spec path) through the evaluator even when a
+    /// compiled model matches it, e.g. to check a spec edit against the compiled model.
+    #[arg(long)]
+    pub evaluator: bool,
     /// The run's budgets, over the scenario's.
     #[command(flatten)]
     pub budgets: Budgets,
@@ -86,28 +95,21 @@ pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
     move |e| CliError::usage(format!("{}: {e}", path.display()))
 }
 
-/// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
-pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
-    Ok(Box::new(GeneratedPlants(crate::compiled::family(name)?)))
-}
-
-/// Loads the scenario at `path` with the factory of its model.
-pub(super) fn load(path: &Path) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {
-    let scenario = Scenario::load(path).map_err(scenario_error)?;
-    let factory = factory(&scenario.model)?;
+/// Loads the scenario at `path` with the factory of its model (a compiled model's name, or a
+/// spec path, see [`scenario_plants`](crate::scenario_plants)); `evaluator` runs a spec
+/// through the evaluator even when a compiled model matches it.
+pub(super) fn load(
+    path: &Path,
+    evaluator: bool,
+) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {
+    let mut scenario = Scenario::load(path).map_err(scenario_error)?;
+    let factory = scenario_plants::resolve(&mut scenario, path, evaluator)?;
     Ok((scenario, factory))
-}
-
-/// The folder a scenario file's relative paths start from.
-pub(super) fn base_dir(path: &Path) -> PathBuf {
-    path.parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 /// Runs `gimbalgen run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (mut scenario, factory) = load(&args.scenario)?;
+    let (mut scenario, factory) = load(&args.scenario, args.evaluator)?;
     if let Some(t) = args.sample_time {
         scenario.sample_time = t;
     }

@@ -5,7 +5,7 @@
 //! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
 //! with an error (after writing both files) unless `--allow-failures` is given.
 
-use super::run::{Budgets, Progress, base_dir, factory, in_scenario, scenario_error};
+use super::run::{Budgets, Progress, base_dir, in_scenario, scenario_error};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
@@ -42,6 +42,10 @@ pub struct SweepArgs {
     /// Exit with success even when runs failed (their rows carry the error).
     #[arg(long)]
     pub allow_failures: bool,
+    /// Run the scenario's spec (its `model` is a spec path) through the evaluator even when a
+    /// compiled model matches it.
+    #[arg(long)]
+    pub evaluator: bool,
 }
 
 /// What the rows of a sweep (or of merged shards) add up to.
@@ -141,7 +145,7 @@ fn run_file(
         .max_wall_s
         .or(spec.max_wall_s)
         .or(scenario.max_wall_s);
-    let factory = factory(&scenario.model)?;
+    let factory = crate::scenario_plants::resolve(&mut scenario, &scenario_path, args.evaluator)?;
     let prepared = Prepared::new(
         &scenario,
         &base_dir(&scenario_path),

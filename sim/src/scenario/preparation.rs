@@ -374,7 +374,7 @@ impl<'f> Prepared<'f> {
         let params = plant_params.unwrap_or(&self.nominal);
         let defaults = self.factory.default_params();
         let blame = |e| plant_error(e, (&self.names.params, &defaults, params), "");
-        let plant: Box<dyn Model + Send + Sync> = match self.kind {
+        let plant: Box<dyn Model + Send> = match self.kind {
             PlantKind::Nonlinear => self.factory.nonlinear(params).map_err(blame)?,
             PlantKind::Linear => Box::new(
                 self.factory
