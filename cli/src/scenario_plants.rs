@@ -8,7 +8,7 @@ use crate::error::CliError;
 use crate::spec_plants::SpecPlants;
 use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
-use gimbalgen_sim::scenario::{Scenario, ScenarioError};
+use gimbalgen_sim::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 /// How much slower a scenario runs through the evaluator than on the compiled model, as
@@ -33,38 +33,81 @@ pub fn is_spec_path(model: &str) -> bool {
     model.ends_with(".json") || model.contains('/') || model.contains(std::path::MAIN_SEPARATOR)
 }
 
-/// The plant factory of `scenario`'s model (the scenario file is `file`); with `evaluator`
-/// the spec runs through the evaluator even when a compiled model matches it. A spec path's
-/// `scenario.model` becomes the spec's model name, the name the plants have.
-pub fn resolve(
+/// Where a model was named: the place errors name, and the folder a relative spec path
+/// starts from.
+struct Source {
+    /// `scenarios/x.json: scenario field ``model```, or `--model`.
+    place: String,
+    /// The folder relative spec paths start from.
+    base: PathBuf,
+    /// That folder, for messages.
+    base_name: &'static str,
+}
+
+impl Source {
+    fn error(&self, reason: impl std::fmt::Display) -> CliError {
+        CliError::usage(format!("{}: {reason}", self.place))
+    }
+}
+
+/// The plant factory of `scenario`'s model (the scenario file is `file`), or of `model` (the
+/// `--model` option, a spec path relative to the current folder) instead; with `evaluator` a
+/// spec runs through the evaluator even when a compiled model matches it. `scenario.model`
+/// becomes the model's name, the name its plants have.
+pub fn for_scenario(
     scenario: &mut Scenario,
     file: &Path,
+    model: Option<&str>,
     evaluator: bool,
 ) -> Result<Box<dyn PlantFactory>, CliError> {
-    let model = scenario.model.clone();
-    if !is_spec_path(&model) {
+    let (model, source) = match model {
+        Some(m) => {
+            let source = Source {
+                place: "--model".into(),
+                base: PathBuf::new(),
+                base_name: "the current folder",
+            };
+            (m.to_string(), source)
+        }
+        None => {
+            // As a `ScenarioError::Invalid` of the field says it.
+            let source = Source {
+                place: format!("{}: scenario field `model`", file.display()),
+                base: base_dir(file),
+                base_name: "the scenario file's folder",
+            };
+            (scenario.model.clone(), source)
+        }
+    };
+    let (factory, name) = resolve(&model, &source, evaluator)?;
+    scenario.model = name;
+    Ok(factory)
+}
+
+/// The plant factory of `model` and the model's name.
+fn resolve(
+    model: &str,
+    source: &Source,
+    evaluator: bool,
+) -> Result<(Box<dyn PlantFactory>, String), CliError> {
+    if !is_spec_path(model) {
         if evaluator {
-            let spec = gimbalgen_models::find_model(&model)
+            let spec = gimbalgen_models::find_model(model)
                 .map(|f| format!(" (the spec of `{model}` was {})", f.spec_file()))
                 .unwrap_or_default();
-            return Err(invalid(
-                file,
-                format!(
-                    "--evaluator runs a spec file, but `{model}` is a model name; give the \
-                     spec's path instead{spec}"
-                ),
-            ));
+            return Err(source.error(format!(
+                "--evaluator runs a spec file, but `{model}` is a model name; give the spec's \
+                 path instead{spec}"
+            )));
         }
-        return compiled_by_name(&model, file);
+        return Ok((compiled_by_name(model, source)?, model.to_string()));
     }
-    let path = base_dir(file).join(&model);
+    let path = source.base.join(model);
     let unreadable = |e: &dyn std::fmt::Display| {
-        invalid(
-            file,
-            format!(
-                "`{model}` is read as a spec path (relative to the scenario file's folder): {e}"
-            ),
-        )
+        source.error(format!(
+            "`{model}` is read as a spec path (relative to {}): {e}",
+            source.base_name
+        ))
     };
     let text = gimbalgen_spec::read_text(&path, gimbalgen_spec::MAX_SPEC_BYTES, "a spec file")
         .map_err(|e| {
@@ -75,12 +118,11 @@ pub fn resolve(
         })?;
     let spec =
         gimbalgen_spec::from_str(&text, &path.display().to_string()).map_err(|e| unreadable(&e))?;
-    scenario.model = spec.name.clone();
     let digest = gimbalgen_spec::digest(&text);
     let family = gimbalgen_models::find_model(&spec.name);
     let why = match family {
         Some(f) if f.spec_digest() == digest && !evaluator => {
-            return Ok(Box::new(GeneratedPlants(f)));
+            return Ok((Box::new(GeneratedPlants(f)), spec.name));
         }
         Some(_) if evaluator => format!(
             "--evaluator: running `{}` ({}) through the evaluator",
@@ -103,33 +145,22 @@ pub fn resolve(
     let derived = DerivedModel::derive(&spec).map_err(|e| unreadable(&e))?;
     let plants = SpecPlants::new(Evaluator::new(derived));
     eprintln!("note: {why}, {EVALUATOR_SLOWDOWN}");
-    Ok(Box::new(plants))
+    Ok((Box::new(plants), spec.name))
 }
 
-/// The compiled model `name`'s factory; an unknown name is an error on the scenario field
-/// listing the compiled models and saying that a spec path works too.
-fn compiled_by_name(name: &str, file: &Path) -> Result<Box<dyn PlantFactory>, CliError> {
+/// The compiled model `name`'s factory; an unknown name is an error listing the compiled
+/// models and saying that a spec path works too.
+fn compiled_by_name(name: &str, source: &Source) -> Result<Box<dyn PlantFactory>, CliError> {
     if let Some(family) = gimbalgen_models::find_model(name) {
         return Ok(Box::new(GeneratedPlants(family)));
     }
     let names: Vec<&str> = gimbalgen_models::MODELS.iter().map(|m| m.name()).collect();
     let hint = gimbalgen_spec::did_you_mean(name, names.iter().copied());
-    Err(invalid(
-        file,
-        format!(
-            "no compiled model `{name}`{hint}; the compiled models are: {}. A spec file works \
-             too: give its path (ending in .json, relative to the scenario file's folder) and it \
-             runs through the evaluator, no rebuild needed",
-            names.join(", ")
-        ),
-    ))
-}
-
-/// An error in the `model` field of the scenario file `file`.
-fn invalid(file: &Path, reason: String) -> CliError {
-    let e = ScenarioError::Invalid {
-        field: "model".into(),
-        reason,
-    };
-    CliError::usage(format!("{}: {e}", file.display()))
+    Err(source.error(format!(
+        "no compiled model `{name}`{hint}; the compiled models are: {}. A spec file works too: \
+         give its path (ending in .json, relative to {}) and it runs through the evaluator, no \
+         rebuild needed",
+        names.join(", "),
+        source.base_name
+    )))
 }

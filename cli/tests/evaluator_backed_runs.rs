@@ -3,9 +3,10 @@
 //! --evaluator` on a copy whose `model` is its spec's path equals the compiled run in every
 //! trajectory sample and every summary metric (as a one-point grid `sweep`, whose rows carry
 //! the metrics at full precision) to 1e-10, and every shipped sweep file likewise; a spec path
-//! is relative to the scenario file; a spec whose digest differs from the compiled one runs
-//! through the evaluator and says so (and its edited default takes effect); a missing spec, an
-//! unknown name and bad parameter values give the errors they should.
+//! is relative to the scenario file, and `--model`'s to the current folder; a spec whose digest
+//! differs from the compiled one runs through the evaluator and says so (and its edited default
+//! takes effect), as does a spec no compiled model has; a missing spec, an unknown name and bad
+//! parameter values give the errors they should (the last the compiled model's).
 //!
 //! Shortened to keep the test modest (the evaluator runs about 8× slower than compiled): a
 //! scenario with more than 1,000 samples runs its first 1,000 (the MICOM scenarios: 0.5 s of
@@ -306,6 +307,47 @@ fn a_spec_path_is_relative_to_the_scenario_file() {
     assert_same_csv(
         &dir.join("n/balloon_step.csv"),
         &dir.join("e/balloon_step.csv"),
+    );
+}
+
+#[test]
+fn the_model_option_is_a_spec_path_from_the_current_folder_or_a_name() {
+    let dir = temp_dir("evaluator-backed-model-option");
+    std::fs::create_dir_all(dir.join("studies")).unwrap();
+    std::fs::create_dir_all(dir.join("specs")).unwrap();
+    std::fs::copy(spec("balloon_pointing"), dir.join("specs/balloon.json")).unwrap();
+    write_json(
+        &dir.join("studies/step.json"),
+        &balloon_step("balloon_pointing"),
+    );
+    let args = [
+        "run",
+        "studies/step.json",
+        "--no-plots",
+        "--model",
+        "specs/balloon.json",
+    ];
+    let compiled = gimbalgen(&dir, args).ok();
+    assert!(compiled.stderr.is_empty(), "{}", compiled.stderr);
+    let evaluated = gimbalgen(&dir, [&args[..], &["--evaluator", "-o", "e"]].concat()).ok();
+    assert!(
+        evaluated
+            .stderr
+            .starts_with("note: --evaluator: running `specs/balloon.json`"),
+        "{}",
+        evaluated.stderr
+    );
+    gimbalgen(&dir, ["run", "studies/step.json", "--no-plots", "-o", "n"]).ok();
+    assert_same_csv(
+        &dir.join("n/balloon_step.csv"),
+        &dir.join("e/balloon_step.csv"),
+    );
+    let e = gimbalgen(&dir, ["run", "studies/step.json", "--model", "balloon"]).failed();
+    assert!(
+        e.stderr.contains("--model: no compiled model `balloon`")
+            && e.stderr.contains("relative to the current folder"),
+        "{}",
+        e.stderr
     );
 }
 

@@ -57,8 +57,8 @@ pub enum Command {
     /// Write the derived equations for a reviewer (kinematics, mass matrix, forcing, rhs,
     /// outputs, linearized matrices in the parameters) as Markdown or LaTeX.
     Equations(equations::EquationsArgs),
-    /// Run a scenario file (closed loop, sampled controller) on a compiled model; write CSV
-    /// and plots, print the summary.
+    /// Run a scenario file (closed loop, sampled controller) on a compiled model, or on a spec
+    /// through the evaluator (no rebuild); write CSV and plots, print the summary.
     Run(run::RunArgs),
     /// Run a sweep file (parameter grid or Monte Carlo) in parallel; write one summary row per
     /// run; `--shard i/N` and `--merge` split and join large sweeps.

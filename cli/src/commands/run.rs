@@ -45,10 +45,9 @@ pub struct RunArgs {
     /// Write no plots.
     #[arg(long)]
     pub no_plots: bool,
-    /// Run the scenario's spec (its `model` is a spec path) through the evaluator even when a
-    /// compiled model matches it, e.g. to check a spec edit against the compiled model.
-    #[arg(long)]
-    pub evaluator: bool,
+    /// The model to run it on, over the scenario's.
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// The run's budgets, over the scenario's.
     #[command(flatten)]
     pub budgets: Budgets,
@@ -65,6 +64,31 @@ pub struct Budgets {
     /// `max_wall_s`, else no limit].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub max_wall_s: Option<f64>,
+}
+
+/// The model options of `run` and `sweep`.
+#[derive(Debug, Args)]
+pub struct ModelChoice {
+    /// Run on this model instead of the scenario's: a compiled model's name, or a spec file's
+    /// path (relative to the current folder).
+    #[arg(long, value_name = "SPEC_OR_NAME")]
+    pub model: Option<String>,
+    /// Run the spec (the scenario's `model` or `--model` is a spec path) through the
+    /// evaluator even when a compiled model matches it, e.g. to check a spec edit.
+    #[arg(long)]
+    pub evaluator: bool,
+}
+
+impl ModelChoice {
+    /// The plant factory for `scenario` (read from `file`); see
+    /// [`scenario_plants::for_scenario`].
+    pub(super) fn factory(
+        &self,
+        scenario: &mut Scenario,
+        file: &Path,
+    ) -> Result<Box<dyn PlantFactory>, CliError> {
+        scenario_plants::for_scenario(scenario, file, self.model.as_deref(), self.evaluator)
+    }
 }
 
 /// The plant kinds on the command line.
@@ -95,21 +119,20 @@ pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
     move |e| CliError::usage(format!("{}: {e}", path.display()))
 }
 
-/// Loads the scenario at `path` with the factory of its model (a compiled model's name, or a
-/// spec path, see [`scenario_plants`](crate::scenario_plants)); `evaluator` runs a spec
-/// through the evaluator even when a compiled model matches it.
+/// Loads the scenario at `path` with the factory of its model, or of `plants` (the model
+/// options, see [`scenario_plants`](crate::scenario_plants)).
 pub(super) fn load(
     path: &Path,
-    evaluator: bool,
+    plants: &ModelChoice,
 ) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {
     let mut scenario = Scenario::load(path).map_err(scenario_error)?;
-    let factory = scenario_plants::resolve(&mut scenario, path, evaluator)?;
+    let factory = plants.factory(&mut scenario, path)?;
     Ok((scenario, factory))
 }
 
 /// Runs `gimbalgen run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (mut scenario, factory) = load(&args.scenario, args.evaluator)?;
+    let (mut scenario, factory) = load(&args.scenario, &args.model)?;
     if let Some(t) = args.sample_time {
         scenario.sample_time = t;
     }

@@ -5,7 +5,7 @@
 //! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
 //! with an error (after writing both files) unless `--allow-failures` is given.
 
-use super::run::{Budgets, Progress, base_dir, in_scenario, scenario_error};
+use super::run::{Budgets, ModelChoice, Progress, base_dir, in_scenario, scenario_error};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
@@ -42,10 +42,9 @@ pub struct SweepArgs {
     /// Exit with success even when runs failed (their rows carry the error).
     #[arg(long)]
     pub allow_failures: bool,
-    /// Run the scenario's spec (its `model` is a spec path) through the evaluator even when a
-    /// compiled model matches it.
-    #[arg(long)]
-    pub evaluator: bool,
+    /// The model to run it on, over the scenario's.
+    #[command(flatten)]
+    pub model: ModelChoice,
 }
 
 /// What the rows of a sweep (or of merged shards) add up to.
@@ -145,7 +144,7 @@ fn run_file(
         .max_wall_s
         .or(spec.max_wall_s)
         .or(scenario.max_wall_s);
-    let factory = crate::scenario_plants::resolve(&mut scenario, &scenario_path, args.evaluator)?;
+    let factory = args.model.factory(&mut scenario, &scenario_path)?;
     let prepared = Prepared::new(
         &scenario,
         &base_dir(&scenario_path),

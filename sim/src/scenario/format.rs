@@ -24,7 +24,10 @@ pub struct Scenario {
     /// What the scenario shows.
     #[serde(default)]
     pub doc: String,
-    /// The compiled model (a module of `gimbalgen-models`, e.g. `balloon_pointing`).
+    /// The compiled model (a module of `gimbalgen-models`, e.g. `balloon_pointing`), or a spec
+    /// file's path (ending in `.json` or with a path separator; relative to the scenario
+    /// file's folder), which the `gimbalgen` tool runs through the evaluator unless a compiled
+    /// model was generated from it.
     pub model: String,
     /// Which plant to run.
     #[serde(default)]
