@@ -1,5 +1,6 @@
 //! The plants a scenario's `model` names, for `run` and `sweep`: a compiled model's name, or
-//! a spec file's path (relative to the scenario file's folder). A spec runs on the compiled
+//! a spec file's path (relative to the scenario file's folder; `--model` replaces it, a path
+//! then relative to the current folder). A spec runs on the compiled
 //! model when one has its name and its digest (the spec is the one it was generated from),
 //! else through the evaluator ([`SpecPlants`]), which a one-line note on standard error says,
 //! with the slowdown to expect.
@@ -163,4 +164,24 @@ fn compiled_by_name(name: &str, source: &Source) -> Result<Box<dyn PlantFactory>
         names.join(", "),
         source.base_name
     )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_end_in_json_or_have_a_separator() {
+        for path in [
+            "azel.json",
+            "specs/azel",
+            "../models/x.json",
+            "/abs/spec.json",
+        ] {
+            assert!(is_spec_path(path), "{path}");
+        }
+        for name in ["balloon_pointing", "azel_gimbal", "json"] {
+            assert!(!is_spec_path(name), "{name}");
+        }
+    }
 }

@@ -120,7 +120,7 @@ pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
 }
 
 /// Loads the scenario at `path` with the factory of its model, or of `plants` (the model
-/// options, see [`scenario_plants`](crate::scenario_plants)).
+/// options, see [`crate::scenario_plants`]).
 pub(super) fn load(
     path: &Path,
     plants: &ModelChoice,
