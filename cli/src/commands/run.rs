@@ -1,17 +1,22 @@
-//! `gimbalgen run SCENARIO`: runs a scenario file (`scenarios/*.json`) on a compiled model —
+//! `gimbalgen run SCENARIO`: runs a scenario file (`scenarios/*.json`) on its model —
 //! its nonlinear equations or their linearization, closed by the scenario's sampled
 //! controller — and writes the trajectory as CSV and the scenario's plots (PNG/SVG), prints the
 //! summary (peak, overshoot, settling time, final value, time at the torque limits), and with
 //! `--compare` runs the other plant too and prints how far the two are apart. A progress bar
 //! appears on a terminal when a run takes longer than a second.
 //!
-//! Also home of what `sweep` shares with it: the compiled models' plant factories and the
+//! The scenario's `model` is a compiled model's name or a spec path: a spec without a matching
+//! compiled model runs through the evaluator (see [`crate::scenario_plants`]).
+//!
+//! Also home of what `sweep` shares with it: loading a scenario with its plants, and the
 //! progress bar.
 
 use crate::error::CliError;
+use crate::scenario_plants;
+pub(super) use crate::scenario_plants::base_dir;
 use clap::{Args, ValueEnum};
 use gimbalgen_runtime::Trajectory;
-use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
+use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
 use gimbalgen_sim::summary::compare;
 use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
@@ -40,6 +45,9 @@ pub struct RunArgs {
     /// Write no plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// The model to run it on, over the scenario's.
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// The run's budgets, over the scenario's.
     #[command(flatten)]
     pub budgets: Budgets,
@@ -56,6 +64,31 @@ pub struct Budgets {
     /// `max_wall_s`, else no limit].
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub max_wall_s: Option<f64>,
+}
+
+/// The model options of `run` and `sweep`.
+#[derive(Debug, Args)]
+pub struct ModelChoice {
+    /// Run on this model instead of the scenario's: a compiled model's name, or a spec file's
+    /// path (relative to the current folder).
+    #[arg(long, value_name = "SPEC_OR_NAME")]
+    pub model: Option<String>,
+    /// Run the spec (the scenario's `model` or `--model` is a spec path) through the
+    /// evaluator even when a compiled model matches it, e.g. to check a spec edit.
+    #[arg(long)]
+    pub evaluator: bool,
+}
+
+impl ModelChoice {
+    /// The plant factory for `scenario` (read from `file`); see
+    /// [`scenario_plants::for_scenario`].
+    pub(super) fn factory(
+        &self,
+        scenario: &mut Scenario,
+        file: &Path,
+    ) -> Result<Box<dyn PlantFactory>, CliError> {
+        scenario_plants::for_scenario(scenario, file, self.model.as_deref(), self.evaluator)
+    }
 }
 
 /// The plant kinds on the command line.
@@ -86,28 +119,20 @@ pub(super) fn in_scenario(path: &Path) -> impl Fn(ScenarioError) -> CliError {
     move |e| CliError::usage(format!("{}: {e}", path.display()))
 }
 
-/// The plant factory of the compiled model `name`, from the registry of `gimbalgen-models`.
-pub(super) fn factory(name: &str) -> Result<Box<dyn PlantFactory>, CliError> {
-    Ok(Box::new(GeneratedPlants(crate::compiled::family(name)?)))
-}
-
-/// Loads the scenario at `path` with the factory of its model.
-pub(super) fn load(path: &Path) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {
-    let scenario = Scenario::load(path).map_err(scenario_error)?;
-    let factory = factory(&scenario.model)?;
+/// Loads the scenario at `path` with the factory of its model, or of `plants` (the model
+/// options, see [`crate::scenario_plants`]).
+pub(super) fn load(
+    path: &Path,
+    plants: &ModelChoice,
+) -> Result<(Scenario, Box<dyn PlantFactory>), CliError> {
+    let mut scenario = Scenario::load(path).map_err(scenario_error)?;
+    let factory = plants.factory(&mut scenario, path)?;
     Ok((scenario, factory))
-}
-
-/// The folder a scenario file's relative paths start from.
-pub(super) fn base_dir(path: &Path) -> PathBuf {
-    path.parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
 /// Runs `gimbalgen run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (mut scenario, factory) = load(&args.scenario)?;
+    let (mut scenario, factory) = load(&args.scenario, &args.model)?;
     if let Some(t) = args.sample_time {
         scenario.sample_time = t;
     }
