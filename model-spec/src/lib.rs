@@ -53,12 +53,14 @@ mod excerpt;
 mod formula;
 mod input;
 mod load;
+mod locate;
 mod names;
 pub mod requirements;
 mod resolved;
 mod schema;
 mod suggest;
 pub mod types;
+pub mod units;
 mod validate;
 
 pub use ast::{Ast, BinOp, Func};
@@ -76,4 +78,5 @@ pub use resolved::{
 pub use schema::json_schema;
 pub use suggest::did_you_mean;
 pub use types::*;
+pub use units::{UNIT_GRAMMAR, Unit, UnitError, conversion_factor, parse_unit};
 pub use validate::{parameter_values, validate};

@@ -40,8 +40,19 @@ pub fn from_str(text: &str, file: &str) -> Result<Spec, SpecError> {
         return Err(e);
     }
     let spec: Spec = json_from_str(text).map_err(|e| json_error(&e, file))?;
-    validate(&spec, file)?;
+    validate(&spec, file).map_err(|e| with_unit_positions(e, text))?;
     Ok(spec)
+}
+
+/// `e` with the line and column of every bad `unit` string added (its value in `text`): a unit
+/// is free text a reader looks for in the file, not a formula with a name to search for.
+fn with_unit_positions(mut e: SpecError, text: &str) -> SpecError {
+    for d in &mut e.diagnostics {
+        if d.path.ends_with(".unit") && d.line_column.is_none() {
+            d.line_column = crate::locate::locate(text, &d.path);
+        }
+    }
+    e
 }
 
 /// The first character [`is_forbidden`] in `text` (a control character other than tab,

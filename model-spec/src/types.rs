@@ -68,7 +68,7 @@ pub struct Speed {
     /// The body angular-rate component this speed is.
     #[serde(default)]
     pub body_rate: Option<BodyRate>,
-    /// Unit, free text (default `rad/s`).
+    /// Unit (the grammar of [`crate::units`]; default `rad/s`).
     #[serde(default)]
     pub unit: String,
     /// What it is.
@@ -181,7 +181,7 @@ pub struct Parameter {
     /// Default value. A number makes it a field of the generated `Params`; a formula makes it
     /// derived: recomputed from the parameters it uses wherever it is needed.
     pub value: Scalar,
-    /// Unit, free text (`"kg m^2"`).
+    /// Unit (the grammar of [`crate::units`], e.g. `"kg m^2"`).
     #[serde(default)]
     pub unit: String,
     /// What it is.
@@ -195,7 +195,7 @@ pub struct Parameter {
 pub struct Input {
     /// Name, unique in the model.
     pub name: String,
-    /// Unit, free text.
+    /// Unit (the grammar of [`crate::units`]); empty when dimensionless.
     #[serde(default)]
     pub unit: String,
     /// What it is.
@@ -633,7 +633,7 @@ pub struct Output {
     pub name: String,
     /// Its value, a formula of coordinates, rates (`<coord>_dot`), inputs, parameters and `t`.
     pub value: Scalar,
-    /// Unit, free text.
+    /// Unit (the grammar of [`crate::units`]); empty when dimensionless.
     #[serde(default)]
     pub unit: String,
     /// What it is.

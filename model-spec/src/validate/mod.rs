@@ -11,6 +11,7 @@ mod inertia;
 mod lugre;
 mod speeds;
 mod states;
+mod unit_strings;
 
 pub(crate) use inertia::Tensor;
 
@@ -47,6 +48,7 @@ pub fn validate<'a>(spec: &'a Spec, file: &str) -> Result<Resolved<'a>, SpecErro
     checker.outputs();
     checker.speeds();
     checker.states();
+    checker.unit_strings();
     let requirements = std::mem::take(&mut checker.requirements);
     checker.finish(file)?;
     let mut resolved = Resolved::of_valid(spec);
