@@ -215,6 +215,8 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
 
     let mut trajectory = Trajectory::new(plant);
     trajectory.output_names.extend(controller.signal_names());
+    let signal_units = controller.signal_units(&trajectory);
+    trajectory.output_units.extend(signal_units);
     let n_signals = trajectory.output_names.len() - plant.n_outputs();
 
     let (times, last_is_sample) = opts.instants();

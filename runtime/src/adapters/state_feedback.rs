@@ -26,7 +26,7 @@ pub fn no_feedforward(_t: f64, u0: &mut [f64]) {
 
 /// A model with the linear state feedback `u = u₀(t) + K x` closed around it.
 ///
-/// The wrapper has the model's states, outputs, names and initial state, and no inputs (the
+/// The wrapper has the model's states, outputs, names, units and initial state, and no inputs (the
 /// loop is closed; the input slice the runtime passes it is empty and ignored). Its right-hand
 /// side, outputs and energy are the model's at the computed `u`; [`inputs`](Self::inputs)
 /// writes that `u`, so a caller can record it along a trajectory. Its
@@ -210,6 +210,9 @@ impl<'a, M: Model + ?Sized> StateFeedback<'a, M> {
         traj.input_names = (0..m)
             .map(|i| self.model.input_name(i).to_string())
             .collect();
+        traj.input_units = (0..m)
+            .map(|i| self.model.input_unit(i).to_string())
+            .collect();
         for ((&t, x), u) in traj.t.iter().zip(&traj.x).zip(&mut traj.u) {
             u.resize(m, 0.0);
             self.inputs(t, x, u);
@@ -256,6 +259,12 @@ impl<M: Model + ?Sized> Model for StateFeedback<'_, M> {
     }
     fn output_name(&self, i: usize) -> &str {
         self.model.output_name(i)
+    }
+    fn state_unit(&self, i: usize) -> &str {
+        self.model.state_unit(i)
+    }
+    fn output_unit(&self, i: usize) -> &str {
+        self.model.output_unit(i)
     }
     fn rhs(&self, t: f64, x: &[f64], _u: &[f64], xdot: &mut [f64]) {
         self.with_inputs(t, x, |s| self.model.rhs(t, x, &s.u, xdot));

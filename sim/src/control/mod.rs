@@ -35,6 +35,7 @@ pub use rate_limit::RateLimit;
 pub use saturation::Saturation;
 
 use crate::profile::Profile;
+use gimbalgen_runtime::Trajectory;
 
 /// What a controller reads at a sample instant.
 #[derive(Debug, Clone, Copy)]
@@ -57,6 +58,16 @@ pub enum SignalRef {
 }
 
 impl SignalRef {
+    /// The signal's unit in `plant` (a trajectory with the plant's names and units); empty
+    /// when it has none.
+    pub fn unit(self, plant: &Trajectory) -> String {
+        let unit = match self {
+            Self::State(i) => plant.state_units.get(i),
+            Self::Output(i) => plant.output_units.get(i),
+        };
+        unit.cloned().unwrap_or_default()
+    }
+
     /// The signal's value in `m`; NaN if the index is out of range (the sampled simulation
     /// then stops on the non-finite command it causes, naming the input).
     pub fn read(self, m: &Measurement<'_>) -> f64 {
@@ -75,6 +86,13 @@ pub trait Controller {
     /// Names of the internal signals it reports at every sample (commands before limits,
     /// integrator states, ...), in the order of the `signals` it writes.
     fn signal_names(&self) -> Vec<String>;
+    /// The units of those signals, in the same order, from `plant`: a trajectory with the
+    /// plant's names and units (what the signals are commands or integrals of); by default
+    /// none.
+    fn signal_units(&self, plant: &Trajectory) -> Vec<String> {
+        let _ = plant;
+        vec![String::new(); self.signal_names().len()]
+    }
     /// The limits `(lower, upper)` each channel's command is held within, if any, in channel
     /// order (for the time-at-limit summary).
     fn channel_limits(&self) -> Vec<Option<(f64, f64)>>;

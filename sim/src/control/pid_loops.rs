@@ -3,6 +3,7 @@
 
 use super::{Controller, Measurement, Pid, SignalRef};
 use crate::profile::Profile;
+use gimbalgen_runtime::Trajectory;
 
 /// One loop of [`PidLoops`].
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +51,16 @@ impl Controller for PidLoops {
             names.push(format!("{}_unlimited", l.input_name));
         }
         names
+    }
+
+    /// `_command` in the measured signal's unit, `_unlimited` in the input's.
+    fn signal_units(&self, plant: &Trajectory) -> Vec<String> {
+        let mut units = Vec::with_capacity(2 * self.loops.len());
+        for l in &self.loops {
+            units.push(l.measured.unit(plant));
+            units.push(plant.input_units.get(l.input).cloned().unwrap_or_default());
+        }
+        units
     }
 
     fn channel_limits(&self) -> Vec<Option<(f64, f64)>> {

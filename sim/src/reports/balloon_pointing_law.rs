@@ -31,6 +31,7 @@ use crate::control::{
     SignalRef, check_finite,
 };
 use crate::profile::Profile;
+use gimbalgen_runtime::Trajectory;
 
 /// The per-axis gains `K_P`, `K_I`, `K_R` of eq. 50.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,6 +222,26 @@ impl Controller for PointingLaw {
         names.extend((1..=3).map(|i| format!("integrator_{i}")));
         names.extend((1..=3).map(|i| format!("T_P{i}")));
         names
+    }
+
+    /// `θ_com,i` in the pointing angle's unit, `I_i` in that unit times seconds, `T_Pi` in
+    /// the torque inputs' unit.
+    fn signal_units(&self, plant: &Trajectory) -> Vec<String> {
+        let angles = self.config.pointing_angles.map(|a| a.unit(plant));
+        let torque = |i: usize| {
+            let input = self.config.torques[i];
+            plant.input_units.get(input).cloned().unwrap_or_default()
+        };
+        let mut units = angles.to_vec();
+        units.extend(angles.iter().map(|a| {
+            if a.is_empty() {
+                "s".into()
+            } else {
+                format!("{a} s")
+            }
+        }));
+        units.extend((0..3).map(torque));
+        units
     }
 
     fn channel_limits(&self) -> Vec<Option<(f64, f64)>> {
