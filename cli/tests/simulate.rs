@@ -16,7 +16,17 @@ fn simulate_writes_csv_and_png_under_out_by_default() {
         .ok()
         .stdout;
     let csv = Csv::read(&dir.join("out/simple_pendulum.csv"));
-    assert_eq!(csv.header, ["t", "theta", "theta_dot", "tau", "x_bob"]);
+    // simple_pendulum.json: tau in N m, x_bob in m; coordinates are in rad, their rates in rad/s.
+    assert_eq!(
+        csv.header,
+        [
+            "t [s]",
+            "theta [rad]",
+            "theta_dot [rad/s]",
+            "tau [N m]",
+            "x_bob [m]"
+        ]
+    );
     // 10 s sampled every 0.01 s, both ends included.
     assert_eq!(csv.rows.len(), 1001);
     assert_eq!(csv.rows[0][0], 0.0);
@@ -56,15 +66,15 @@ fn simulate_writes_the_files_named_and_an_svg_plot() {
     assert_eq!(
         csv.header,
         [
-            "t",
-            "theta1",
-            "theta2",
-            "theta1_dot",
-            "theta2_dot",
-            "tau1",
-            "tau2",
-            "x_tip",
-            "z_tip"
+            "t [s]",
+            "theta1 [rad]",
+            "theta2 [rad]",
+            "theta1_dot [rad/s]",
+            "theta2_dot [rad/s]",
+            "tau1 [N m]",
+            "tau2 [N m]",
+            "x_tip [m]",
+            "z_tip [m]"
         ]
     );
     assert_eq!(csv.rows.len(), 11);

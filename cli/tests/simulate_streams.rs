@@ -38,7 +38,10 @@ fn a_two_million_sample_run_streams_under_a_one_gigabyte_limit_and_is_exact() {
     for (i, line) in BufReader::new(file).lines().enumerate() {
         let line = line.unwrap();
         if i == 0 {
-            assert_eq!(line, "t,theta,theta_dot,tau,x_bob");
+            assert_eq!(
+                line,
+                "t [s],theta [rad],theta_dot [rad/s],tau [N m],x_bob [m]"
+            );
             continue;
         }
         rows += 1;

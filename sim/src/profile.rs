@@ -239,7 +239,8 @@ impl Profile {
 
     /// The piecewise-linear profile of column `column` against column `time` of the CSV file
     /// `path` (a header line of names, then rows of numbers separated by commas; times
-    /// strictly increasing; at most [`MAX_TABLE_BYTES`]; a byte-order mark is skipped).
+    /// strictly increasing; at most [`MAX_TABLE_BYTES`]; a byte-order mark is skipped). A
+    /// column labelled `name [unit]`, as trajectory CSVs are, is found by its `name`.
     pub fn from_csv(path: &Path, time: &str, column: &str) -> Result<Self, ProfileError> {
         let file = path.display().to_string();
         let text = read_text(path, MAX_TABLE_BYTES, "a profile table").map_err(|e| {
@@ -321,10 +322,11 @@ fn parse_csv_columns(
         .split(',')
         .map(|n| n.trim().trim_matches('"'))
         .collect();
+    // A trajectory CSV labels its columns `name [unit]`: either form finds the column.
     let find = |name: &str| {
         names
             .iter()
-            .position(|n| *n == name)
+            .position(|n| *n == name || crate::output::csv::split_label(n).0 == name)
             .ok_or_else(|| ProfileError::Table {
                 file: file.into(),
                 reason: format!("no column `{name}`; the columns are: {}", names.join(", ")),
@@ -358,6 +360,8 @@ mod tests {
 
     #[test]
     fn csv_columns_are_found_by_name_and_bad_fields_name_their_line() {
+        let labelled = parse_csv_columns("t [s],a [rad]\n0,1\n1,3\n", "f.csv", "t", "a");
+        assert_eq!(labelled.unwrap(), [(0.0, 1.0), (1.0, 3.0)]);
         let text = "t, a, b\n0, 1, 2\n1, 3, 4\n";
         assert_eq!(
             parse_csv_columns(text, "f.csv", "t", "b").unwrap(),

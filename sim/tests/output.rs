@@ -27,7 +27,7 @@ fn csv_has_a_named_header_and_round_trips_every_number_exactly() {
     write_csv(&traj, &mut bytes).unwrap();
     let text = String::from_utf8(bytes).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("t,x,force,x_plus_force"));
+    assert_eq!(lines.next(), Some("t [s],x,force,x_plus_force"));
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
@@ -57,7 +57,7 @@ fn csv_quotes_names_that_need_it_and_spells_non_finite_values() {
     write_csv(&traj, &mut bytes).unwrap();
     assert_eq!(
         String::from_utf8(bytes).unwrap(),
-        "t,\"a,b\",\"say \"\"hi\"\"\"\n0,NaN,-inf\n"
+        "t [s],\"a,b\",\"say \"\"hi\"\"\"\n0,NaN,-inf\n"
     );
 }
 

@@ -157,11 +157,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
     // The CSV is created before the run, so an unwritable path is reported at once.
-    let signals: Vec<String> = gimbalgen_runtime::Trajectory::new(model)
-        .signal_names()
-        .map(String::from)
-        .collect();
-    let mut writer = CsvWriter::create(&csv, signals.iter().map(String::as_str))?;
+    let mut writer = CsvWriter::create(&csv, &gimbalgen_runtime::Trajectory::new(model))?;
     let mut plotted = Decimator::new(model, 0.0, args.duration, PLOT_COLUMNS);
     // The last sample's time and state, and the energy at the first.
     let mut last: Option<(f64, Vec<f64>, Option<f64>)> = None;
@@ -172,7 +168,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let result = match &hybrid {
         Some(run) => {
             let traj = &run.trajectory;
-            writer = CsvWriter::create(&csv, traj.signal_names())?;
+            writer = CsvWriter::create(&csv, traj)?;
             (0..traj.len()).try_for_each(|j| {
                 let (t, x) = (traj.t[j], &traj.x[j]);
                 last = Some((t, x.clone(), None));

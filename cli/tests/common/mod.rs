@@ -138,9 +138,10 @@ impl Csv {
         Csv { header, rows }
     }
 
-    /// The value of column `name` in the last row.
+    /// The value of column `name` (labelled `name [unit]` or `name`) in the last row.
     pub fn last(&self, name: &str) -> f64 {
-        let i = self.header.iter().position(|h| h == name).unwrap();
+        let bare = |h: &str| h.split_once(" [").map_or(h, |(n, _)| n).to_string();
+        let i = self.header.iter().position(|h| bare(h) == name).unwrap();
         self.rows.last().unwrap()[i]
     }
 }
