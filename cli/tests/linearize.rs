@@ -16,7 +16,7 @@ type Blocks = HashMap<String, (Vec<String>, Vec<(String, Vec<f64>)>)>;
 
 fn csv_blocks(text: &str) -> Blocks {
     let mut out = HashMap::new();
-    for block in text.split("\n\n") {
+    for block in text.split("\n\n").filter(|b| !b.starts_with("units,")) {
         let mut lines = block.lines();
         let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
         let rows = lines

@@ -19,6 +19,7 @@
 //! let lin = linearize(&eval, 0.0, &[0.0, 0.0], &[0.0]).unwrap();
 //! let m = lin.to_matlab();
 //! assert!(m.contains("state_names = {'theta', 'theta_dot'};"));
+//! assert!(m.contains("state_units = {'rad', 'rad/s'};"));
 //! assert!(lin.to_python().contains("sys = control.ss(A, B, C, D"));
 //! ```
 
@@ -84,9 +85,12 @@ fn point(lin: &Linearization) -> String {
 
 impl Linearization {
     /// A MATLAB/Octave script defining `A`, `B`, `C`, `D`, the descriptor form `M`, `K`, `Cu`,
-    /// the operating point `x0`, `u0`, the state derivative there `f0`, and the cell arrays `state_names`, `input_names`,
-    /// `output_names`. Run it (or `run('file.m')`), then e.g. `sys = ss(A, B, C, D,
-    /// 'StateName', state_names, 'InputName', input_names, 'OutputName', output_names)`.
+    /// the operating point `x0`, `u0`, the state derivative there `f0`, and the cell arrays
+    /// `state_names`, `input_names`, `output_names`, `state_units`, `input_units`,
+    /// `output_units`. Run it (or `run('file.m')`); in MATLAB with the Control System Toolbox
+    /// it also builds `sys = ss(A, B, C, D, 'StateName', state_names, 'StateUnit',
+    /// state_units, ...)` with every name and unit set (Octave's `ss` takes no units: there the
+    /// script stops at the matrices).
     pub fn to_matlab(&self) -> String {
         let mut out = format!(
             "% Linearization of `{}` by gimbalgen.\n% Operating point: {}.\n",
@@ -109,6 +113,9 @@ impl Linearization {
         out += &format!("state_names = {};\n", cell(&self.states));
         out += &format!("input_names = {};\n", cell(&self.inputs));
         out += &format!("output_names = {};\n", cell(&self.outputs));
+        out += &format!("state_units = {};\n", cell(&self.state_units));
+        out += &format!("input_units = {};\n", cell(&self.input_units));
+        out += &format!("output_units = {};\n", cell(&self.output_units));
         let row = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
         out += &format!("x0 = [{}]';\n", row(&self.x));
         out += &format!("u0 = [{}]';\n", row(&self.u));
@@ -123,14 +130,19 @@ impl Linearization {
             let lines: Vec<String> = m.iter().map(|r| format!("  {}", row(r))).collect();
             out += &format!("{name} = [\n{}\n];\n", lines.join(";\n"));
         }
-        out += "% sys = ss(A, B, C, D, 'StateName', state_names, 'InputName', input_names, \
-                'OutputName', output_names);\n";
+        out += "% The state-space model with names and units (MATLAB's Control System Toolbox).\n\
+                if ~exist('OCTAVE_VERSION', 'builtin') && ~isempty(which('ss'))\n  \
+                sys = ss(A, B, C, D, 'StateName', state_names, 'StateUnit', state_units, ...\n    \
+                'InputName', input_names, 'InputUnit', input_units, ...\n    \
+                'OutputName', output_names, 'OutputUnit', output_units);\n\
+                end\n";
         out
     }
 
     /// A Python snippet for python-control: numpy arrays `A`, `B`, `C`, `D`, `M`, `K`, `Cu`,
-    /// `x0`, `u0`, `f0 = f(x0, u0)`, the name lists, and `sys = control.ss(A, B, C, D, states=..., inputs=...,
-    /// outputs=..., name=...)`.
+    /// `x0`, `u0`, `f0 = f(x0, u0)`, the name lists, a dict `units` from every state, input
+    /// and output name to its unit (python-control has no units of its own), and
+    /// `sys = control.ss(A, B, C, D, states=..., inputs=..., outputs=..., name=...)`.
     pub fn to_python(&self) -> String {
         let mut out = format!(
             "# Linearization of `{}` by gimbalgen.\n# Operating point: {}.\n",
@@ -151,6 +163,11 @@ impl Linearization {
         out += &format!("state_names = {}\n", list(&self.states));
         out += &format!("input_names = {}\n", list(&self.inputs));
         out += &format!("output_names = {}\n", list(&self.outputs));
+        let units: Vec<String> = self
+            .signals_with_units()
+            .map(|(n, u)| format!("    {}: {},", py_str(n), py_str(u)))
+            .collect();
+        out += &format!("units = {{\n{}\n}}\n", units.join("\n"));
         let row = |v: &[f64]| v.iter().map(|&x| num(x)).collect::<Vec<_>>().join(", ");
         out += &format!("x0 = np.array([{}])\n", row(&self.x));
         out += &format!("u0 = np.array([{}])\n", row(&self.u));
@@ -176,7 +193,9 @@ impl Linearization {
     /// CSV: one block per matrix (`A`, `B`, `C`, `D`, `M`, `K`, `Cu`), blocks separated by an
     /// empty line. A block's header row is the matrix name followed by its column names; each
     /// row after it starts with the row name. The operating point comes first as the blocks
-    /// `x0`, `u0` and `f0 = f(x0, u0)` (header of names, one row `value`).
+    /// `x0`, `u0` and `f0 = f(x0, u0)` (header of names, one row `value`); the last block,
+    /// `units`, has every state, input and output name in its header and their units in its
+    /// one row `unit`.
     pub fn to_csv(&self) -> String {
         let mut blocks_out = Vec::new();
         for (name, names, values) in [
@@ -195,7 +214,28 @@ impl Linearization {
             }
             blocks_out.push(b);
         }
+        let (names, units): (Vec<&str>, Vec<&str>) = self.signals_with_units().unzip();
+        let mut b = csv_row("units", names.into_iter().map(csv_field));
+        b += &csv_row("unit", units.into_iter().map(csv_field));
+        blocks_out.push(b);
         blocks_out.join("\n")
+    }
+
+    /// Every state, input and output name with its unit, in that order.
+    pub fn signals_with_units(&self) -> impl Iterator<Item = (&str, &str)> {
+        fn pairs<'a>(
+            names: &'a [String],
+            units: &'a [String],
+        ) -> impl Iterator<Item = (&'a str, &'a str)> {
+            let unit = |i: usize| units.get(i).map_or("", String::as_str);
+            names
+                .iter()
+                .enumerate()
+                .map(move |(i, n)| (n.as_str(), unit(i)))
+        }
+        pairs(&self.states, &self.state_units)
+            .chain(pairs(&self.inputs, &self.input_units))
+            .chain(pairs(&self.outputs, &self.output_units))
     }
 
     /// A, B (and C, D when the model has outputs) as aligned tables with the state, input and

@@ -26,6 +26,12 @@ pub struct Linearization {
     pub inputs: Vec<String>,
     /// Output names.
     pub outputs: Vec<String>,
+    /// State units as the spec declares them (`rad`, `ft/s`; empty for none), in state order.
+    pub state_units: Vec<String>,
+    /// Input units, in input order.
+    pub input_units: Vec<String>,
+    /// Output units, in output order.
+    pub output_units: Vec<String>,
     /// `∂f/∂x`, rows of states.
     pub a: Vec<Vec<f64>>,
     /// `∂f/∂u`.
@@ -70,6 +76,7 @@ pub fn linearize(
     }
     let names = |v: &[crate::model::Signal]| v.iter().map(|s| s.name.clone()).collect::<Vec<_>>();
     let (states, inputs, outputs) = (names(&l.states), names(&l.inputs), names(&m.outputs));
+    let units = |v: &[crate::model::Signal]| v.iter().map(|s| s.unit.clone()).collect::<Vec<_>>();
     for (i, v) in x.iter().enumerate() {
         if !v.is_finite() {
             return Err(err(format!("state `{}` is {v}", states[i])));
@@ -124,13 +131,16 @@ pub fn linearize(
         states,
         inputs,
         outputs,
+        state_units: units(&l.states),
+        input_units: units(&l.inputs),
+        output_units: units(&m.outputs),
         nonsmooth: m.nonsmooth.clone(),
     })
 }
 
 impl Linearization {
-    /// The linearization as JSON: names, operating point, and each matrix as an array of rows,
-    /// one row per line.
+    /// The linearization as JSON: names and units (`state_units`, `input_units`,
+    /// `output_units`), operating point, and each matrix as an array of rows, one row per line.
     pub fn to_json(&self) -> String {
         let text = |v: Value| serde_json::to_string(&v).unwrap_or_default();
         let row = |r: &[f64]| text(json!(r.iter().map(|v| v + 0.0).collect::<Vec<f64>>()));
@@ -154,6 +164,9 @@ impl Linearization {
             ("states", &self.states),
             ("inputs", &self.inputs),
             ("outputs", &self.outputs),
+            ("state_units", &self.state_units),
+            ("input_units", &self.input_units),
+            ("output_units", &self.output_units),
         ] {
             out += &format!("  \"{key}\": {},\n", text(json!(names)));
         }

@@ -185,6 +185,20 @@ fn check_matlab(lin: &Linearization) {
     assert_eq!(cell("state_names"), lin.states);
     assert_eq!(cell("input_names"), lin.inputs);
     assert_eq!(cell("output_names"), lin.outputs);
+    assert_eq!(cell("state_units"), lin.state_units);
+    assert_eq!(cell("input_units"), lin.input_units);
+    assert_eq!(cell("output_units"), lin.output_units);
+    for (name, list) in ["State", "Input", "Output"]
+        .iter()
+        .zip(["state", "input", "output"])
+    {
+        assert!(
+            script.contains(&format!(
+                "'{name}Name', {list}_names, '{name}Unit', {list}_units"
+            )),
+            "{script}"
+        );
+    }
     let column = |k: &str| numbers(s[k].trim_start_matches('[').trim_end_matches("]';"));
     assert_eq!(column("x0"), lin.x);
     assert_eq!(column("u0"), lin.u);
@@ -234,7 +248,26 @@ fn csv_blocks_of_the_balloon_read_back_to_its_matrices() {
     let lin = linearization("balloon_pointing");
     let csv = lin.to_csv();
     let mut blocks: HashMap<String, CsvBlock> = HashMap::new();
-    for block in csv.split("\n\n") {
+    let (numeric, units) = csv.rsplit_once("\n\n").unwrap();
+    // The last block: every signal's name, then its unit.
+    let (names, units) = units.split_once('\n').unwrap();
+    let names: Vec<&str> = names.split(',').skip(1).collect();
+    let units: Vec<&str> = units.trim_end().split(',').skip(1).collect();
+    assert_eq!(
+        names,
+        lin.signals_with_units().map(|p| p.0).collect::<Vec<_>>()
+    );
+    assert_eq!(
+        units,
+        lin.signals_with_units().map(|p| p.1).collect::<Vec<_>>()
+    );
+    let unit_of = |n: &str| units[names.iter().position(|m| *m == n).unwrap()];
+    // balloon_pointing.json: a gimbal angle, a torque motor, a pointing angle.
+    assert_eq!(
+        (unit_of("theta_P1"), unit_of("T_A"), unit_of("theta_1")),
+        ("rad", "ft lb", "rad")
+    );
+    for block in numeric.split("\n\n") {
         let mut lines = block.lines();
         let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
         let rows = lines
