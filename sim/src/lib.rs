@@ -5,7 +5,8 @@
 //!   [`Controller`] with a zero-order hold; the controllers and their blocks are in
 //!   [`control`] (saturation, slew limits, anti-windup integrators, PID loops, matrix gains,
 //!   open-loop commands).
-//! * Prescribed inputs as [`Profile`]s ([`profile`]) and step-response numbers ([`summary`]).
+//! * Prescribed inputs as [`Profile`]s ([`profile`]), step-response numbers ([`summary`]) and
+//!   display units for summaries and plots ([`display_units`]).
 //! * Scenario files ([`scenario`](mod@scenario): format, preparation, controllers) run on any
 //!   generated model through a [`PlantFactory`] ([`plant_factory`]; any registered family is
 //!   one as [`GeneratedPlants`](plant_factory::GeneratedPlants)); sweeps and Monte Carlo runs with shards and merging
@@ -26,6 +27,7 @@ pub use gimbalgen_runtime as runtime;
 
 pub mod analysis;
 pub mod control;
+pub mod display_units;
 pub mod hybrid;
 pub mod output;
 pub mod plant_factory;

@@ -1,6 +1,11 @@
 //! [`RunSummary`]: the numbers a control engineer reads off a step or disturbance response —
-//! per signal its peak, overshoot, settling time and final value, and per limited command the
-//! time spent at its limit — and [`compare`], the largest difference between two runs.
+//! per signal the [`Metric`]s asked for (peak, overshoot, settling time, final value, RMS) in
+//! its unit, and per limited command the time spent at its limit — and [`compare`], the
+//! largest difference between two runs.
+//!
+//! Which metrics a signal gets is the scenario's choice ([`SignalRequest::metrics`]): by
+//! default the step metrics (overshoot, settling time) only for a signal with a target (a
+//! step), and peak and final value for every signal.
 //!
 //! Definitions, for a signal `v` sampled at `t_j` with initial value `v₀` and target `r`
 //! (the command, or the final value when none is given), step `s = r − v₀`:
@@ -19,6 +24,50 @@ use crate::hybrid::StopTime;
 use gimbalgen_runtime::Trajectory;
 use std::fmt;
 
+/// One number a summary reports about a signal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// The value of largest magnitude, and its time.
+    Peak,
+    /// Overshoot beyond the target, percent of the step (a step metric).
+    Overshoot,
+    /// When the signal enters the settling band for good (a step metric).
+    SettlingTime,
+    /// The last value.
+    Final,
+    /// The root mean square over the samples (a disturbance response's size).
+    Rms,
+}
+
+impl Metric {
+    /// The metrics of a signal that asks for none: with a target (a step) peak, overshoot,
+    /// settling time and final value; without, peak and final value.
+    pub fn defaults(step: bool) -> Vec<Metric> {
+        if step {
+            vec![
+                Metric::Peak,
+                Metric::Overshoot,
+                Metric::SettlingTime,
+                Metric::Final,
+            ]
+        } else {
+            vec![Metric::Peak, Metric::Final]
+        }
+    }
+
+    /// The names of the numbers it gives for a sweep row (`peak` gives two).
+    fn keys(self) -> &'static [&'static str] {
+        match self {
+            Metric::Peak => &["peak", "peak_time"],
+            Metric::Overshoot => &["overshoot_pct"],
+            Metric::SettlingTime => &["settling_time"],
+            Metric::Final => &["final"],
+            Metric::Rms => &["rms"],
+        }
+    }
+}
+
 /// What to summarize about one signal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SignalRequest {
@@ -26,6 +75,30 @@ pub struct SignalRequest {
     pub name: String,
     /// The value it should reach; `None` takes its final value.
     pub target: Option<f64>,
+    /// What to report, in this order (see [`Metric::defaults`]).
+    pub metrics: Vec<Metric>,
+}
+
+impl SignalRequest {
+    /// A request for `name` with the default metrics for `target` ([`Metric::defaults`]).
+    pub fn new(name: impl Into<String>, target: Option<f64>) -> Self {
+        Self {
+            name: name.into(),
+            target,
+            metrics: Metric::defaults(target.is_some()),
+        }
+    }
+
+    /// The names of the numbers [`RunSummary::metrics`] gives for this signal, in order:
+    /// `<signal>.peak`, `.peak_time`, `.overshoot_pct`, `.settling_time`, `.final`, `.rms`
+    /// for the metrics asked for.
+    pub fn metric_names(&self) -> Vec<String> {
+        self.metrics
+            .iter()
+            .flat_map(|m| m.keys())
+            .map(|k| format!("{}.{k}", self.name))
+            .collect()
+    }
 }
 
 /// The step-response numbers of one signal.
@@ -33,6 +106,10 @@ pub struct SignalRequest {
 pub struct SignalSummary {
     /// The signal.
     pub name: String,
+    /// Its unit (empty for none): every value below is in it.
+    pub unit: String,
+    /// The metrics reported, in order (the others are computed but not shown).
+    pub metrics: Vec<Metric>,
     /// The first value.
     pub initial: f64,
     /// The last value.
@@ -47,6 +124,8 @@ pub struct SignalSummary {
     pub overshoot_percent: f64,
     /// When the signal enters the band for good (s), if it does.
     pub settling_time: Option<f64>,
+    /// The root mean square of the samples.
+    pub rms: f64,
 }
 
 /// Time one limited command spent at its limit.
@@ -54,6 +133,8 @@ pub struct SignalSummary {
 pub struct LimitSummary {
     /// The input.
     pub name: String,
+    /// Its unit (empty for none), the bounds' unit.
+    pub unit: String,
     /// Its bounds.
     pub bounds: (f64, f64),
     /// Total time at a bound (s).
@@ -110,7 +191,10 @@ pub fn summarize(
                     name: r.name.clone(),
                     available: traj.signal_names().collect::<Vec<_>>().join(", "),
                 })?;
-            Ok(signal_summary(&r.name, &traj.t, &values, r.target, band))
+            let mut s = signal_summary(&r.name, &traj.t, &values, r.target, band);
+            s.unit = traj.unit(&r.name).unwrap_or("").to_string();
+            s.metrics = r.metrics.clone();
+            Ok(s)
         })
         .collect::<Result<Vec<_>, _>>()?;
     let limits = limits
@@ -129,6 +213,7 @@ pub fn summarize(
                 .fold(0.0, |sum, dt| sum + dt);
             LimitSummary {
                 name: traj.input_names[i].clone(),
+                unit: traj.input_units.get(i).cloned().unwrap_or_default(),
                 bounds,
                 time_at_limit,
             }
@@ -178,8 +263,11 @@ fn signal_summary(
         .iter()
         .rposition(|x| (x - target).abs() > tolerance)
         .map_or(Some(0), |j| (j + 1 < v.len()).then_some(j + 1));
+    let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
     SignalSummary {
         name: name.to_string(),
+        unit: String::new(),
+        metrics: Metric::defaults(true),
         initial,
         final_value,
         target,
@@ -187,25 +275,30 @@ fn signal_summary(
         peak_time: t[peak_index],
         overshoot_percent,
         settling_time: settled_from.map(|j| t[j]),
+        rms,
     }
 }
 
 impl RunSummary {
     /// The summary as named numbers, in a fixed order (for one row of a sweep): per signal
-    /// `<name>.peak`, `.peak_time`, `.overshoot_pct`, `.settling_time` (NaN when not settled),
-    /// `.final`, then per limit `<input>.time_at_limit`, then per coordinate with end stops
-    /// `<coordinate>.time_at_stops` (at either stop).
+    /// the numbers of its metrics as [`SignalRequest::metric_names`] names them (a settling
+    /// time is NaN when not settled), then per limit `<input>.time_at_limit`, then per
+    /// coordinate with end stops `<coordinate>.time_at_stops` (at either stop).
     pub fn metrics(&self) -> Vec<(String, f64)> {
         let mut out = Vec::new();
         for s in &self.signals {
-            out.push((format!("{}.peak", s.name), s.peak));
-            out.push((format!("{}.peak_time", s.name), s.peak_time));
-            out.push((format!("{}.overshoot_pct", s.name), s.overshoot_percent));
-            out.push((
-                format!("{}.settling_time", s.name),
-                s.settling_time.unwrap_or(f64::NAN),
-            ));
-            out.push((format!("{}.final", s.name), s.final_value));
+            for m in &s.metrics {
+                let values: &[f64] = match m {
+                    Metric::Peak => &[s.peak, s.peak_time],
+                    Metric::Overshoot => &[s.overshoot_percent],
+                    Metric::SettlingTime => &[s.settling_time.unwrap_or(f64::NAN)],
+                    Metric::Final => &[s.final_value],
+                    Metric::Rms => &[s.rms],
+                };
+                for (k, v) in m.keys().iter().zip(values) {
+                    out.push((format!("{}.{k}", s.name), *v));
+                }
+            }
         }
         for l in &self.limits {
             out.push((format!("{}.time_at_limit", l.name), l.time_at_limit));
@@ -218,38 +311,82 @@ impl RunSummary {
 }
 
 impl fmt::Display for RunSummary {
-    /// A table: one line per signal, then one per limited command, then one per coordinate
-    /// with end stops.
+    /// A table: one line per signal with its unit and the metrics it asked for (`-` for one it
+    /// did not, or a value that is not a number), then one line per limited command, then one
+    /// per coordinate with end stops.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(
+        let rms = self
+            .signals
+            .iter()
+            .any(|s| s.metrics.contains(&Metric::Rms));
+        let unit_width = self
+            .signals
+            .iter()
+            .map(|s| s.unit.chars().count())
+            .chain([4])
+            .max()
+            .unwrap_or(4);
+        write!(
             f,
-            "{:<16} {:>13} {:>9} {:>11} {:>13} {:>13}",
+            "{:<16} {:<unit_width$} {:>13} {:>9} {:>11} {:>13} {:>13}",
             "signal",
+            "unit",
             "peak",
             "at [s]",
             "overshoot",
             format!("settle {}%", self.band * 100.0),
             "final"
         )?;
+        if rms {
+            write!(f, " {:>13}", "rms")?;
+        }
+        writeln!(f)?;
         for s in &self.signals {
-            let overshoot = if s.overshoot_percent.is_nan() {
-                "-".to_string()
-            } else {
-                format!("{:.2}%", s.overshoot_percent)
+            let has = |m: Metric| s.metrics.contains(&m);
+            let number = |m: Metric, v: f64| {
+                if has(m) && !v.is_nan() {
+                    format!("{v:.6e}")
+                } else {
+                    "-".into()
+                }
             };
-            let settle = s
-                .settling_time
-                .map_or("not settled".to_string(), |t| format!("{t:.3} s"));
-            writeln!(
+            let peak_time = if has(Metric::Peak) && !s.peak.is_nan() {
+                format!("{:.3}", s.peak_time)
+            } else {
+                "-".into()
+            };
+            let overshoot = if has(Metric::Overshoot) && !s.overshoot_percent.is_nan() {
+                format!("{:.2}%", s.overshoot_percent)
+            } else {
+                "-".into()
+            };
+            let settle = match (has(Metric::SettlingTime), s.settling_time) {
+                (false, _) => "-".into(),
+                (true, None) => "not settled".into(),
+                (true, Some(t)) => format!("{t:.3} s"),
+            };
+            let unit = if s.unit.is_empty() { "-" } else { &s.unit };
+            write!(
                 f,
-                "{:<16} {:>13.6e} {:>9.3} {:>11} {:>13} {:>13.6e}",
-                s.name, s.peak, s.peak_time, overshoot, settle, s.final_value
+                "{:<16} {unit:<unit_width$} {:>13} {peak_time:>9} {overshoot:>11} {settle:>13} {:>13}",
+                s.name,
+                number(Metric::Peak, s.peak),
+                number(Metric::Final, s.final_value),
             )?;
+            if rms {
+                write!(f, " {:>13}", number(Metric::Rms, s.rms))?;
+            }
+            writeln!(f)?;
         }
         for l in &self.limits {
+            let unit = if l.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", l.unit)
+            };
             writeln!(
                 f,
-                "{:<16} at its limit [{}, {}] for {:.3} s",
+                "{:<16} at its limit [{}, {}]{unit} for {:.3} s",
                 l.name, l.bounds.0, l.bounds.1, l.time_at_limit
             )?;
         }

@@ -531,14 +531,8 @@ fn step_response_numbers_equal_the_closed_forms() {
         traj.y.push(vec![y, first]);
     }
     let requests = [
-        SignalRequest {
-            name: "y".into(),
-            target: Some(1.0),
-        },
-        SignalRequest {
-            name: "first".into(),
-            target: Some(1.0),
-        },
+        SignalRequest::new("y", Some(1.0)),
+        SignalRequest::new("first", Some(1.0)),
     ];
     let s = summarize(&traj, &requests, 0.02, &[(0, (-0.5, 0.5))]).unwrap();
     let overshoot = 100.0 * (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
@@ -561,16 +555,5 @@ fn step_response_numbers_equal_the_closed_forms() {
         "{}",
         s.limits[0].time_at_limit
     );
-    assert!(
-        summarize(
-            &traj,
-            &[SignalRequest {
-                name: "zz".into(),
-                target: None
-            }],
-            0.02,
-            &[]
-        )
-        .is_err()
-    );
+    assert!(summarize(&traj, &[SignalRequest::new("zz", None)], 0.02, &[]).is_err());
 }

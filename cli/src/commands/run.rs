@@ -140,7 +140,9 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
     )?;
     writeln!(out, "wrote {}", csv.display())?;
     if !args.no_plots {
-        for path in write_plots(&scenario, traj, &dir)? {
+        // Plots in the scenario's display units; the CSV above stays in the model's.
+        let shown = prepared.display_units().apply(traj);
+        for path in write_plots(&scenario, &shown, &dir)? {
             writeln!(out, "wrote {}", path.display())?;
         }
     }

@@ -11,9 +11,11 @@ use crate::compiled;
 use crate::error::CliError;
 use crate::spec_model::SpecModel;
 use clap::{Args, ValueEnum};
-use gimbalgen_runtime::{Method, Model, SimError, SimOptions, StiffFailure};
+use gimbalgen_runtime::{Method, Model, SimError, SimOptions, StiffFailure, Trajectory};
+use gimbalgen_sim::display_units::DisplayUnits;
 use gimbalgen_sim::{CsvWriter, Decimator, PlotOptions, save_plot};
 use std::cell::Cell;
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -79,6 +81,11 @@ pub struct SimulateArgs {
     /// panel per unit of the states, then per unit of the outputs].
     #[arg(long, value_name = "A,B,C")]
     pub signals: Vec<String>,
+    /// Show a signal in another unit on the plot, e.g. `theta=deg` (repeat for more; only
+    /// between compatible units: rad, deg, arcsec; m, ft, ...). The CSV stays in the model's
+    /// units.
+    #[arg(long, value_name = "NAME=UNIT")]
+    pub display_unit: Vec<String>,
 }
 
 /// The integrators offered.
@@ -139,7 +146,8 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{name}.png")));
     check_plot_format(&plot)?;
-    let panels = panels(args, &runnable)?;
+    let display = display_units(args, model)?;
+    let panels = panels(args, &runnable, &display.apply(&Trajectory::new(model)))?;
 
     let opts = SimOptions {
         max_steps: args.max_steps,
@@ -157,7 +165,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
     // The CSV is created before the run, so an unwritable path is reported at once.
-    let mut writer = CsvWriter::create(&csv, &gimbalgen_runtime::Trajectory::new(model))?;
+    let mut writer = CsvWriter::create(&csv, &Trajectory::new(model))?;
     let mut plotted = Decimator::new(model, 0.0, args.duration, PLOT_COLUMNS);
     // The last sample's time and state, and the energy at the first.
     let mut last: Option<(f64, Vec<f64>, Option<f64>)> = None;
@@ -209,7 +217,12 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         Some(run) => run.trajectory,
         None => plotted.finish(),
     };
-    save_plot(&traj, &panels, &plot, &PlotOptions::default())?;
+    save_plot(
+        &display.apply(&traj),
+        &panels,
+        &plot,
+        &PlotOptions::default(),
+    )?;
 
     writeln!(
         out,
@@ -357,10 +370,30 @@ fn check_plot_format(path: &Path) -> Result<(), CliError> {
     }
 }
 
+/// The `--display-unit NAME=UNIT` conversions, checked against `model`'s signals and units.
+fn display_units(args: &SimulateArgs, model: &dyn Model) -> Result<DisplayUnits, CliError> {
+    let mut wanted = BTreeMap::new();
+    for pair in &args.display_unit {
+        let Some((name, unit)) = pair.split_once('=') else {
+            return Err(CliError::usage(format!(
+                "--display-unit `{pair}`: give NAME=UNIT, e.g. theta=deg"
+            )));
+        };
+        wanted.insert(name.trim().to_string(), unit.trim().to_string());
+    }
+    DisplayUnits::new(&wanted, &Trajectory::new(model), "--display-unit")
+        .map_err(|e| CliError::usage(e.to_string()))
+}
+
 /// The plot panels: from `--signals`, checked against the model's names before the run, or
 /// by default one panel per state unit (angles, rates, a friction torque, ...) and one per
-/// output unit, so each panel's axis has one unit.
-fn panels(args: &SimulateArgs, runnable: &Runnable) -> Result<Vec<Vec<String>>, CliError> {
+/// output unit (the units shown: `shown` has the signals in their display units), so each
+/// panel's axis has one unit.
+fn panels(
+    args: &SimulateArgs,
+    runnable: &Runnable,
+    shown: &Trajectory,
+) -> Result<Vec<Vec<String>>, CliError> {
     let model = runnable.model.as_ref();
     let states: Vec<String> = (0..model.n_states())
         .map(|i| model.state_name(i).to_string())
@@ -370,10 +403,11 @@ fn panels(args: &SimulateArgs, runnable: &Runnable) -> Result<Vec<Vec<String>>, 
         .map(|i| model.output_name(i).to_string())
         .collect();
     if args.signals.is_empty() {
-        let state_units = (0..model.n_states()).map(|i| model.state_unit(i));
-        let output_units = (0..model.n_outputs()).map(|i| model.output_unit(i));
-        let mut panels = by_unit(&states, state_units);
-        panels.extend(by_unit(&outputs, output_units));
+        let mut panels = by_unit(&states, shown.state_units.iter().map(String::as_str));
+        panels.extend(by_unit(
+            &outputs,
+            shown.output_units.iter().map(String::as_str),
+        ));
         return Ok(panels);
     }
     let available: Vec<String> = std::iter::once("t".to_string())

@@ -65,6 +65,11 @@ pub struct Scenario {
     /// What the summary reports.
     #[serde(default)]
     pub summary: SummarySpec,
+    /// Units to show signals in, in the summary and the plots: `{"theta_1": "arcsec"}`; each
+    /// must measure what the signal's model unit does (rad, deg, arcsec; m, ft). The CSV stays
+    /// in the model's units.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub display_units: BTreeMap<String, String>,
     /// The plots to draw.
     #[serde(default)]
     pub plots: Vec<PlotSpec>,
@@ -477,9 +482,15 @@ impl Default for SummarySpec {
 pub struct SummarySignalSpec {
     /// The signal.
     pub signal: String,
-    /// Its target; by default its final value.
+    /// Its target; by default its final value. A target makes the signal a step: its
+    /// default metrics then include overshoot and settling time.
     #[serde(default)]
     pub target: Option<f64>,
+    /// What to report (`peak`, `overshoot`, `settling_time`, `final`, `rms`), in this order;
+    /// by default `peak`, `overshoot`, `settling_time`, `final` with a target and `peak`,
+    /// `final` without.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metrics: Option<Vec<crate::summary::Metric>>,
 }
 
 /// One plot: panels of signals against time.

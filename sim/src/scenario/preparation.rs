@@ -9,11 +9,12 @@ use super::format::{PlantKind, Scenario};
 use super::hybrid_plant::Hybrid;
 use super::stop_when::{StopEvent, StopWhen};
 use crate::control::SignalRef;
+use crate::display_units::DisplayUnits;
 use crate::plant_factory::PlantFactory;
 use crate::profile::Profile;
 use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled_events};
-use crate::summary::{RunSummary, SignalRequest, summarize};
-use gimbalgen_runtime::{Chain, Events, Method, Model, NoEvents};
+use crate::summary::{Metric, RunSummary, SignalRequest, summarize};
+use gimbalgen_runtime::{Chain, Events, Method, Model, NoEvents, Trajectory};
 use std::path::Path;
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
@@ -37,6 +38,8 @@ pub struct Prepared<'f> {
     hybrid: Option<Hybrid>,
     /// The coordinates with impact end stops (whose time at them the summary gives).
     stop_coordinates: Vec<String>,
+    /// The scenario's display units, checked against the run's signals.
+    display: DisplayUnits,
 }
 
 /// The names of a model's states, inputs, outputs and parameters.
@@ -233,24 +236,30 @@ impl<'f> Prepared<'f> {
             ));
         }
         let requests = if scenario.summary.signals.is_empty() {
-            names
-                .outputs
-                .iter()
-                .map(|n| SignalRequest {
-                    name: n.clone(),
-                    target: None,
-                })
+            (names.outputs.iter())
+                .map(|n| SignalRequest::new(n.clone(), None))
                 .collect()
         } else {
-            scenario
-                .summary
-                .signals
-                .iter()
+            (scenario.summary.signals.iter())
                 .map(|s| SignalRequest {
                     name: s.signal.clone(),
                     target: s.target,
+                    metrics: (s.metrics.clone())
+                        .unwrap_or_else(|| Metric::defaults(s.target.is_some())),
                 })
                 .collect()
+        };
+        let display = {
+            let mut signals = match hybrid {
+                None => Trajectory::new(model.as_ref()),
+                Some(h) => h.with(model.as_ref(), |adapter, _, _| Trajectory::new(adapter))?,
+            };
+            let instance = controller.instance();
+            signals.output_names.extend(instance.signal_names());
+            let units = instance.signal_units(&signals);
+            signals.output_units.extend(units);
+            DisplayUnits::new(&scenario.display_units, &signals, "display_units")
+                .map_err(|e| invalid(e.field, e.reason))?
         };
         let band = scenario.summary.band;
         if !(band > 0.0 && band < 1.0) {
@@ -299,7 +308,14 @@ impl<'f> Prepared<'f> {
             requests,
             options,
             names,
+            display,
         })
+    }
+
+    /// The scenario's display units (`display_units`), for its plots: the summary of a run is
+    /// already in them.
+    pub fn display_units(&self) -> &DisplayUnits {
+        &self.display
     }
 
     /// The scenario.
@@ -334,18 +350,11 @@ impl<'f> Prepared<'f> {
 
     /// The names of the numbers [`RunSummary::metrics`] gives for every run, in order.
     pub fn metric_names(&self) -> Vec<String> {
-        let mut out = Vec::new();
-        for r in &self.requests {
-            for m in [
-                "peak",
-                "peak_time",
-                "overshoot_pct",
-                "settling_time",
-                "final",
-            ] {
-                out.push(format!("{}.{m}", r.name));
-            }
-        }
+        let mut out: Vec<String> = self
+            .requests
+            .iter()
+            .flat_map(SignalRequest::metric_names)
+            .collect();
         let controller = self.controller.instance();
         for (c, limit) in controller
             .channels()
@@ -410,6 +419,7 @@ impl<'f> Prepared<'f> {
             &limits,
         )?;
         summary.stops = stops;
+        self.display.apply_summary(&mut summary);
         Ok(ScenarioRun { run, summary })
     }
 
