@@ -7,6 +7,7 @@
 
 use crate::summary::RunSummary;
 use gimbalgen_runtime::Trajectory;
+use gimbalgen_spec::UnitError;
 use std::collections::BTreeMap;
 
 /// Why a display unit cannot be used.
@@ -56,8 +57,17 @@ impl DisplayUnits {
                      it a `unit` in the spec"
                 )));
             }
-            let factor = gimbalgen_spec::conversion_factor(from, to)
-                .map_err(|e| error(format!("cannot show `{name}` ({from}) in `{to}`: {e}")))?;
+            let factor = gimbalgen_spec::conversion_factor(from, to).map_err(|e| {
+                let why = match e {
+                    UnitError::Incompatible { .. } => {
+                        "they measure different quantities; give a unit of the same kind \
+                         (rad, deg, arcsec; m, ft; N m, ft lb; ...)"
+                            .to_string()
+                    }
+                    other => other.to_string(),
+                };
+                error(format!("cannot show `{name}` ({from}) in `{to}`: {why}"))
+            })?;
             conversions.push((name.clone(), to.clone(), factor));
         }
         Ok(Self { conversions })
