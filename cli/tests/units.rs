@@ -11,8 +11,8 @@ use common::{Csv, gimbalgen, spec, temp_dir};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// 1 rad in arcseconds: 180 · 3600 / π.
-const ARCSEC_PER_RAD: f64 = 648_000.0 / std::f64::consts::PI;
+/// 1 rad in arcseconds: 180 · 3600 / π = 206264.806247…
+const ARCSEC_PER_RAD: f64 = 206_264.806_247_096_36;
 
 fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
@@ -164,7 +164,6 @@ fn a_disturbance_run_reports_no_step_metrics_and_shows_angles_in_arcseconds() {
         (peak - want).abs() <= 1e-6 * want.abs(),
         "{peak} arcsec vs {want}"
     );
-    assert!(ARCSEC_PER_RAD - 206_264.806_247_096 < 1e-6);
     // theta_C2 keeps rad and asks for no rms.
     let c2 = out.lines().find(|l| l.starts_with("theta_C2 ")).unwrap();
     assert!(c2.contains(" rad ") && c2.trim_end().ends_with('-'), "{c2}");
