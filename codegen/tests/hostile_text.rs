@@ -1,7 +1,9 @@
-//! Whatever text a spec may hold in its docs, units and names ends up in generated Rust that
-//! parses (syn) and compiles (rustc): comment terminators, backslashes, quotes, braces, tabs,
-//! newlines and non-ASCII letters in every doc and unit; characters rustc would refuse
-//! (control and text-direction characters) are refused by the spec loader instead.
+//! Whatever text a spec may hold in its docs and names ends up in generated Rust that parses
+//! (syn) and compiles (rustc): comment terminators, backslashes, quotes, braces, tabs,
+//! newlines and non-ASCII letters in every doc; characters rustc would refuse (control and
+//! text-direction characters) are refused by the spec loader instead, and so is such text in a
+//! unit (units follow the unit grammar), while the unit symbols with the most punctuation
+//! (`·`, `*`, `/`, `^-2`) reach the module intact.
 
 use gimbalgen_codegen::{DerivedModel, EmitOptions, emit_module};
 use serde_json::{Value, json};
@@ -9,8 +11,11 @@ use serde_json::{Value, json};
 /// Text with everything that could end a comment or a string early, or confuse a printer.
 const HOSTILE: &str = "*/ /* /** */ // \\ \\\\ \" ' `x` #[doc] } { ] [ | --- \t tab\nnext line\n\n# heading θ ω̇ ∑ 🙂 /";
 
-/// The simple pendulum with `HOSTILE` in every doc and unit, and the module path as source.
-fn hostile_spec() -> String {
+/// A unit with every character the unit grammar allows besides letters.
+const PUNCTUATED_UNIT: &str = "kg·m^2 * s^-2 / rad";
+
+/// The simple pendulum with `HOSTILE` in every doc and `unit` in every unit.
+fn spec_with(unit: &str) -> String {
     let text = include_str!("../../model-spec/models/simple_pendulum.json");
     let mut spec: Value = serde_json::from_str(text).unwrap();
     spec["doc"] = json!(HOSTILE);
@@ -18,7 +23,7 @@ fn hostile_spec() -> String {
         for item in spec[list].as_array_mut().unwrap() {
             item["doc"] = json!(HOSTILE);
             if item.get("unit").is_some() {
-                item["unit"] = json!(format!("kg {HOSTILE}"));
+                item["unit"] = json!(unit);
             }
         }
     }
@@ -27,8 +32,14 @@ fn hostile_spec() -> String {
 
 #[test]
 fn hostile_docs_and_units_give_a_module_that_parses_and_compiles() {
-    let spec =
-        gimbalgen_spec::from_str(&hostile_spec(), "hostile.json").unwrap_or_else(|e| panic!("{e}"));
+    let hostile_unit = format!("kg {HOSTILE}");
+    let err = gimbalgen_spec::from_str(&spec_with(&hostile_unit), "hostile.json").unwrap_err();
+    assert!(
+        err.has_path("parameters[0].unit") && err.has_path("outputs[0].unit"),
+        "{err}"
+    );
+    let spec = gimbalgen_spec::from_str(&spec_with(PUNCTUATED_UNIT), "hostile.json")
+        .unwrap_or_else(|e| panic!("{e}"));
     let model = DerivedModel::derive(&spec).unwrap();
     let opts = EmitOptions {
         source: "dir */ with \"quotes\"/hostile.json".into(),
@@ -40,6 +51,10 @@ fn hostile_docs_and_units_give_a_module_that_parses_and_compiles() {
     let code = emit_module(&model, &opts).unwrap();
     syn::parse_file(&code).unwrap_or_else(|e| panic!("{e}\n{code}"));
     assert!(code.contains("next line"), "the docs are in the module");
+    assert!(
+        code.contains(PUNCTUATED_UNIT),
+        "the units are in the module"
+    );
 
     // rustc is stricter than syn (bare carriage returns and direction controls in comments)
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hostile-text");

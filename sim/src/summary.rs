@@ -451,3 +451,63 @@ pub fn compare(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `v = sin(2π t)` over one period, in rad, sampled 1000 times, and an all-NaN output.
+    fn sine() -> Trajectory {
+        let mut traj = Trajectory {
+            state_names: vec!["v".into()],
+            state_units: vec!["rad".into()],
+            output_names: vec!["gone".into()],
+            ..Trajectory::default()
+        };
+        for j in 0..1000 {
+            let t = f64::from(j) / 1000.0;
+            traj.push(t, &[(std::f64::consts::TAU * t).sin()], &[], &[f64::NAN]);
+        }
+        traj
+    }
+
+    #[test]
+    fn a_signal_without_a_target_reports_no_step_metrics() {
+        let request = SignalRequest::new("v", None);
+        let s = summarize(&sine(), std::slice::from_ref(&request), 0.02, &[]).unwrap();
+        let names: Vec<String> = s.metrics().into_iter().map(|(n, _)| n).collect();
+        assert_eq!(names, ["v.peak", "v.peak_time", "v.final"]);
+        assert_eq!(names, request.metric_names());
+        let table = s.to_string();
+        assert!(table.lines().skip(1).all(|l| !l.contains('%')), "{table}");
+        assert!(
+            table
+                .lines()
+                .nth(1)
+                .unwrap()
+                .starts_with("v                rad "),
+            "{table}"
+        );
+        let step = SignalRequest::new("v", Some(0.0));
+        assert_eq!(step.metric_names().len(), 5);
+    }
+
+    #[test]
+    fn rms_is_the_closed_form_and_an_all_nan_column_prints_dashes() {
+        let request = SignalRequest {
+            metrics: vec![Metric::Rms, Metric::Peak, Metric::Final],
+            ..SignalRequest::new("v", None)
+        };
+        let gone = SignalRequest::new("gone", None);
+        let s = summarize(&sine(), &[request, gone], 0.02, &[]).unwrap();
+        // The RMS of a sine over whole periods is 1/√2.
+        assert!((s.signals[0].rms - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-12);
+        let table = s.to_string();
+        let gone = table.lines().find(|l| l.starts_with("gone")).unwrap();
+        assert!(!gone.contains("NaN") && !gone.contains("inf"), "{table}");
+        assert_eq!(
+            gone.split_whitespace().collect::<Vec<_>>(),
+            ["gone", "-", "-", "-", "-", "-", "-", "-"]
+        );
+    }
+}
