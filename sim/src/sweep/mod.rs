@@ -1,0 +1,38 @@
+//! Sweeps: one scenario over a parameter grid or over random parameter draws (Monte Carlo), run
+//! in parallel on all cores with the default feature `parallel` (rayon; `RAYON_NUM_THREADS`
+//! sets how many) and one after another without it, one summary row per run;
+//! [`Shard`]s split the runs over several machines or batch jobs, and [`merge()`] joins their
+//! CSV files again.
+//!
+//! Every run's parameters depend only on the sweep file and the run's index (grid order, or the
+//! seed and the index through [`Rng::for_run`](crate::Rng::for_run)), so shards, thread
+//! counts and reruns give the same rows. Draws perturb the *plant*; the controller keeps the nominal design.
+//!
+//! Memory stays bounded however many runs a sweep has: a [`Plan`] finds a run's values from its
+//! index (a grid's combinations are not listed), [`run_sweep`] runs them in batches and hands
+//! the rows on in run order as each batch finishes, and [`Statistics`] accumulates the
+//! columns' count, mean, standard deviation, min and max without keeping the rows.
+//!
+//! * [`spec`]: the sweep file ([`SweepSpec`], [`Distribution`]);
+//! * [`plan`]: the runs' values from their index ([`Plan`]);
+//! * [`shard`]: which runs one job runs ([`Shard`]);
+//! * [`running`]: running them ([`run_sweep`], [`collect_sweep`]);
+//! * [`table`]: the rows and their CSV ([`SweepTable`], [`SweepRow`]);
+//! * [`statistics`]: the columns' statistics ([`Statistics`], [`ColumnStats`]);
+//! * [`merge`](mod@merge): joining shard files ([`merge()`]).
+
+pub mod merge;
+pub mod plan;
+pub mod running;
+pub mod shard;
+pub mod spec;
+pub mod statistics;
+pub mod table;
+
+pub use merge::{MergeError, merge};
+pub use plan::Plan;
+pub use running::{collect_sweep, run_sweep, thread_count};
+pub use shard::Shard;
+pub use spec::{Distribution, MonteCarloSpec, SweepSpec};
+pub use statistics::{ColumnStats, Statistics, write_statistics_csv};
+pub use table::{SweepRow, SweepTable, write_header, write_row};
