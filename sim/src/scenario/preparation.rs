@@ -14,12 +14,13 @@ use crate::profile::Profile;
 use crate::sampled::{Budget, SampledOptions, SampledRun, simulate_sampled_events};
 use crate::summary::{RunSummary, SignalRequest, summarize};
 use gimbalgen_runtime::{Chain, Events, Method, Model, NoEvents};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
 /// controller built on the nominal parameters.
 pub struct Prepared<'f> {
     scenario: Scenario,
+    base: PathBuf,
     factory: &'f dyn PlantFactory,
     kind: PlantKind,
     nominal: Vec<f64>,
@@ -285,6 +286,7 @@ impl<'f> Prepared<'f> {
         Ok(Self {
             stop_when,
             scenario: scenario.clone(),
+            base: base.to_path_buf(),
             factory,
             kind,
             hybrid,
@@ -307,6 +309,12 @@ impl<'f> Prepared<'f> {
         &self.scenario
     }
 
+    /// `scenario` (another version of this one, e.g. with a sweep's values) prepared like this
+    /// one: on the same plant factory and plant kind, its tables read from the same folder.
+    pub fn with_scenario(&self, scenario: &Scenario) -> Result<Prepared<'f>, ScenarioError> {
+        Prepared::new(scenario, &self.base, self.factory, Some(self.kind))
+    }
+
     /// The plant kind it runs.
     pub fn kind(&self) -> PlantKind {
         self.kind
@@ -320,6 +328,11 @@ impl<'f> Prepared<'f> {
     /// The model's parameter names.
     pub fn param_names(&self) -> &[String] {
         &self.names.params
+    }
+
+    /// The model's state names.
+    pub fn state_names(&self) -> &[String] {
+        &self.names.states
     }
 
     /// The index of parameter `name`; `field` names where it was asked for in errors.

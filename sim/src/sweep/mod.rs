@@ -28,11 +28,13 @@ pub mod shard;
 pub mod spec;
 pub mod statistics;
 pub mod table;
+pub mod variables;
 
 pub use merge::{MergeError, merge};
-pub use plan::Plan;
-pub use running::{collect_sweep, run_sweep, thread_count};
+pub use plan::{Plan, RunSetup};
+pub use running::{collect_sweep, row_of, run_sweep, thread_count};
 pub use shard::Shard;
 pub use spec::{Distribution, MonteCarloSpec, SweepSpec};
 pub use statistics::{ColumnStats, Statistics, write_statistics_csv};
 pub use table::{SweepRow, SweepTable, write_header, write_row};
+pub use variables::Target;

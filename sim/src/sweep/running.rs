@@ -4,7 +4,7 @@
 use super::plan::Plan;
 use super::shard::Shard;
 use super::table::{SweepRow, SweepTable};
-use crate::scenario::{Prepared, ScenarioError};
+use crate::scenario::{Prepared, ScenarioError, ScenarioRun};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
@@ -77,26 +77,50 @@ pub fn collect_sweep(
 
 /// Run `r` of `plan`: its row, with the error if it failed.
 fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sync)) -> SweepRow {
-    let varied = plan.run(r);
-    let mut params = prepared.nominal_params().to_vec();
-    for (&i, &v) in plan.indices.iter().zip(&varied) {
-        params[i] = v;
-    }
-    let result = prepared.run(Some(&params), None);
+    let values = plan.run(r);
+    let result = plan
+        .setup(prepared, &values)
+        .and_then(|setup| setup.prepared().run(Some(&setup.params), None));
     done();
+    row_of(&prepared.metric_names(), r, values, &result)
+}
+
+/// The row of run `r` with the variables' values `values` and the outcome `result`, in the
+/// columns `metrics` (the sweep's: a metric the run does not have, e.g. the time at a limit
+/// its scenario fields removed, is NaN).
+pub fn row_of(
+    metrics: &[String],
+    r: usize,
+    values: Vec<f64>,
+    result: &Result<ScenarioRun, ScenarioError>,
+) -> SweepRow {
     let (metrics, error) = match result {
-        Ok(run) => (
-            run.summary.metrics().into_iter().map(|(_, v)| v).collect(),
-            None,
-        ),
+        Ok(run) => {
+            let got = run.summary.metrics();
+            let same =
+                got.len() == metrics.len() && got.iter().zip(metrics).all(|((n, _), m)| n == m);
+            let values = if same {
+                got.into_iter().map(|(_, v)| v).collect()
+            } else {
+                metrics
+                    .iter()
+                    .map(|m| {
+                        got.iter()
+                            .find(|(n, _)| n == m)
+                            .map_or(f64::NAN, |(_, v)| *v)
+                    })
+                    .collect()
+            };
+            (values, None)
+        }
         Err(e) => (
-            vec![f64::NAN; prepared.metric_names().len()],
+            vec![f64::NAN; metrics.len()],
             Some(format!("run {r} of the sweep: {e}")),
         ),
     };
     SweepRow {
         run: r,
-        params: varied,
+        params: values,
         metrics,
         error,
     }

@@ -78,6 +78,11 @@ impl Distribution {
         }
     }
 
+    /// Whether it draws about the nominal value.
+    pub(super) fn is_relative(&self) -> bool {
+        matches!(self, Self::RelativeUniform(_) | Self::RelativeNormal(_))
+    }
+
     pub(super) fn validate(&self, field: &str) -> Result<(), ScenarioError> {
         let ok = match *self {
             Self::Uniform { low, high } => low.is_finite() && high.is_finite() && low <= high,
