@@ -10,7 +10,7 @@
 //!   generated model through a [`PlantFactory`] ([`plant_factory`]; any registered family is
 //!   one as [`GeneratedPlants`](plant_factory::GeneratedPlants)); sweeps and Monte Carlo runs with shards and merging
 //!   ([`sweep`](mod@sweep)), in parallel with the default feature `parallel`, drawing from
-//!   [`Rng`] ([`random`]).
+//!   [`Rng`] ([`random`]); the JSON Schemas of both files ([`schema`]).
 //! * Trim and linear analysis ([`analysis`]): equilibria by Newton on the exact Jacobians,
 //!   poles and modes, controllability, transmission zeros, frequency responses, margins, step
 //!   and impulse responses of a linearization.
@@ -34,6 +34,7 @@ pub mod random;
 pub mod reports;
 pub mod sampled;
 pub mod scenario;
+pub mod schema;
 pub mod summary;
 pub mod sweep;
 

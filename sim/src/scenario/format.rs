@@ -7,6 +7,7 @@ use super::ScenarioError;
 use crate::profile::{Interval, Profile, ProfileError};
 use gimbalgen_runtime::Method;
 use gimbalgen_spec::{json_from_str, read_text};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -16,9 +17,13 @@ use std::path::{Path, PathBuf};
 pub const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
 /// A scenario file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
+    /// Where the JSON Schema of scenario files is, for editors (e.g.
+    /// `"scenario.schema.json"`); ignored by the tools.
+    #[serde(rename = "$schema", default, skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
     /// Short name, used for output file names.
     pub name: String,
     /// What the scenario shows.
@@ -71,7 +76,7 @@ pub struct Scenario {
 }
 
 /// Nonlinear model or linearization.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PlantKind {
     /// The generated nonlinear model.
@@ -82,7 +87,7 @@ pub enum PlantKind {
 }
 
 /// The plant of a scenario.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlantSpec {
     /// Nonlinear or linear.
@@ -100,7 +105,7 @@ pub struct PlantSpec {
 }
 
 /// The integrator between samples.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "method", rename_all = "snake_case", deny_unknown_fields)]
 pub enum IntegratorSpec {
     /// Adaptive Dormand–Prince 5(4).
@@ -180,7 +185,7 @@ impl IntegratorSpec {
 }
 
 /// A profile of time in a scenario file: a number, or one of the forms below.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ProfileSpec {
     /// `{"step": {"at": 1, "before": 0, "after": 0.003}}`.
@@ -264,7 +269,7 @@ fn default_time_column() -> String {
 }
 
 /// One interval of [`ProfileSpec::Intervals`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct IntervalSpec {
     /// Start (s), inclusive.
@@ -345,7 +350,7 @@ impl ProfileSpec {
 }
 
 /// A number, or the name of a model parameter (its nominal value).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(untagged)]
 pub enum ValueSpec {
     /// A number.
@@ -355,7 +360,7 @@ pub enum ValueSpec {
 }
 
 /// The controller of a scenario.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ControllerSpec {
     /// The balloon report's three-axis pointing law.
@@ -367,7 +372,7 @@ pub enum ControllerSpec {
 }
 
 /// The pointing law's settings; every name (inertias, signals, torques) is given explicitly.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PointingLawSpec {
     /// Gain crossover `WC` (rad/s).
@@ -407,7 +412,7 @@ fn yes() -> bool {
 }
 
 /// One PID loop.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PidLoopSpec {
     /// The plant input driven.
@@ -447,7 +452,7 @@ pub struct PidLoopSpec {
 }
 
 /// What the summary reports.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SummarySpec {
     /// The signals; by default every output of the model.
@@ -472,7 +477,7 @@ impl Default for SummarySpec {
 }
 
 /// One summarized signal.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SummarySignalSpec {
     /// The signal.
@@ -483,7 +488,7 @@ pub struct SummarySignalSpec {
 }
 
 /// One plot: panels of signals against time.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlotSpec {
     /// File name (`.png` or `.svg`), relative to the output folder.

@@ -99,8 +99,18 @@ fn parse_table(text: &str, file: &str) -> Result<SweepTable, MergeError> {
         ));
     }
     let inner = &columns[1..columns.len() - 1];
-    // Metric names are `<signal>.<metric>`; parameter names have no dot.
-    let n_params = inner.iter().take_while(|c| !c.contains('.')).count();
+    // Metric names are `<signal>.<metric>`; a sweep variable is a parameter's name (no dot)
+    // or a path into the scenario, which starts with one of its fields (or `params.`).
+    let fields = crate::schema::scenario_fields();
+    let variable = |c: &&&str| {
+        let c: &str = c;
+        let first = c.split(['.', '[']).next().unwrap_or(c);
+        !c.contains('.')
+            || c.contains('[')
+            || first == "params"
+            || fields.iter().any(|f| f == first)
+    };
+    let n_params = inner.iter().take_while(variable).count();
     let params: Vec<String> = inner[..n_params].iter().map(|s| s.to_string()).collect();
     let metrics: Vec<String> = inner[n_params..].iter().map(|s| s.to_string()).collect();
     let mut rows = Vec::new();
@@ -150,18 +160,22 @@ mod tests {
     #[test]
     fn a_written_table_parses_back_exactly() {
         let table = SweepTable {
-            params: vec!["IP11".into(), "LC".into()],
+            params: vec![
+                "IP11".into(),
+                "initial_state.theta_P1".into(),
+                "controller.pid[0].kp".into(),
+            ],
             metrics: vec!["theta_1.peak".into(), "T_A.time_at_limit".into()],
             rows: vec![
                 SweepRow {
                     run: 3,
-                    params: vec![79.5, 0.1 + 0.2],
+                    params: vec![79.5, 0.1 + 0.2, 3.0],
                     metrics: vec![f64::NAN, 1.25],
                     error: None,
                 },
                 SweepRow {
                     run: 4,
-                    params: vec![1.0, 2.0],
+                    params: vec![1.0, 2.0, 4.0],
                     metrics: vec![f64::NAN, f64::NAN],
                     error: Some("simulation failed: \"x\", y".into()),
                 },

@@ -4,14 +4,19 @@
 use crate::random::Rng;
 use crate::scenario::{MAX_SCENARIO_BYTES, PlantKind, ScenarioError};
 use gimbalgen_spec::{json_from_str, read_text};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// A sweep file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepSpec {
+    /// Where the JSON Schema of sweep files is, for editors (e.g. `"sweep.schema.json"`);
+    /// ignored by the tools.
+    #[serde(rename = "$schema", default, skip_serializing_if = "Option::is_none")]
+    pub schema: Option<String>,
     /// The scenario file, relative to the sweep file.
     pub scenario: PathBuf,
     /// Overrides the scenario's plant kind.
@@ -20,8 +25,10 @@ pub struct SweepSpec {
     /// Random draws.
     #[serde(default)]
     pub monte_carlo: Option<MonteCarloSpec>,
-    /// Every combination of these parameter values (a cartesian grid, the first parameter in
-    /// name order varying slowest).
+    /// Every combination of these values (a cartesian grid, the first variable in name order
+    /// varying slowest). A variable is a plant parameter (`IP11`, or `params.IP11`) or a
+    /// number of the scenario by its field path (`controller.pid[0].kp`, `sample_time`,
+    /// `initial_state.theta_P1`).
     #[serde(default)]
     pub grid: Option<BTreeMap<String, Vec<f64>>>,
     /// Overrides the scenario's `max_steps` (each run's budget of integrator steps).
@@ -33,19 +40,20 @@ pub struct SweepSpec {
 }
 
 /// Monte Carlo draws.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MonteCarloSpec {
     /// Number of runs.
     pub runs: usize,
     /// The seed.
     pub seed: u64,
-    /// The distribution of each varied parameter.
+    /// The distribution of each sweep variable: a plant parameter (`IP11`, or `params.IP11`)
+    /// or a number of the scenario by its field path (`controller.pointing_law.crossover`).
     pub parameters: BTreeMap<String, Distribution>,
 }
 
 /// How a parameter is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Distribution {
     /// Uniform in `[low, high)`.
