@@ -17,6 +17,7 @@ mod assign;
 mod commands;
 mod compiled;
 mod error;
+mod progress;
 mod spec_model;
 
 use clap::Parser;

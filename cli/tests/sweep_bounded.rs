@@ -175,7 +175,7 @@ fn a_sweep_with_failed_runs_fails_unless_allowed_and_leaves_empty_statistics_bla
     assert!(e.contains("--allow-failures"), "{e}");
     assert!(run.stdout.contains("no successful runs"), "{}", run.stdout);
     let stats = std::fs::read_to_string(dir.join("rows_stats.csv")).unwrap();
-    assert!(stats.contains("\nLC,0,,,,\n"), "{stats}");
+    assert!(stats.contains("\nLC,0,,,,,,,,,,exact\n"), "{stats}");
     for bad in ["NaN", "inf"] {
         assert!(!stats.contains(bad), "{stats}");
     }

@@ -2,7 +2,8 @@
 //! its nonlinear equations or their linearization, closed by the scenario's sampled
 //! controller — and writes the trajectory as CSV and the scenario's plots (PNG/SVG), prints the
 //! summary (peak, overshoot, settling time, final value, time at the torque limits), and with
-//! `--compare` runs the other plant too and prints how far the two are apart. A progress bar
+//! `--compare` runs the other plant too and prints how far the two are apart; `--from-sweep
+//! SWEEP --run K` runs run K of a sweep instead (see `sweep`). A progress bar
 //! appears on a terminal when a run takes longer than a second.
 //!
 //! Also home of what `sweep` shares with it: the compiled models' plant factories and the
@@ -23,7 +24,17 @@ use std::time::{Duration, Instant};
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// The scenario file (JSON), e.g. `scenarios/balloon_step.json`.
-    pub scenario: PathBuf,
+    #[arg(required_unless_present = "from_sweep")]
+    pub scenario: Option<PathBuf>,
+    /// Instead of a scenario file, run one run of this sweep file (its draws or grid values,
+    /// by `--run`): its summary is that run's row of the sweep, which is also written to
+    /// `sweep_row.csv` in the output folder.
+    #[arg(long, value_name = "SWEEP", requires = "run",
+          conflicts_with_all = ["scenario", "plant", "compare", "sample_time"])]
+    pub from_sweep: Option<PathBuf>,
+    /// The run of `--from-sweep` (its index, the sweep rows' `run` column).
+    #[arg(long, value_name = "K", requires = "from_sweep")]
+    pub run: Option<usize>,
     /// Run this plant instead of the scenario's.
     #[arg(long, value_enum)]
     pub plant: Option<PlantArg>,
@@ -107,22 +118,54 @@ pub(super) fn base_dir(path: &Path) -> PathBuf {
 
 /// Runs `gimbalgen run`.
 pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (mut scenario, factory) = load(&args.scenario)?;
+    if let Some(sweep) = &args.from_sweep {
+        return super::sweep::rerun(sweep, args, out);
+    }
+    let Some(path) = &args.scenario else {
+        return Err(CliError::usage(
+            "give a scenario file, or --from-sweep SWEEP --run K",
+        ));
+    };
+    let (mut scenario, factory) = load(path)?;
     if let Some(t) = args.sample_time {
         scenario.sample_time = t;
     }
     scenario.max_steps = args.budgets.max_steps.or(scenario.max_steps);
     scenario.max_wall_s = args.budgets.max_wall_s.or(scenario.max_wall_s);
-    let base = base_dir(&args.scenario);
+    let base = base_dir(path);
     let kind = args.plant.map(PlantKind::from);
-    let prepared = Prepared::new(&scenario, &base, factory.as_ref(), kind)
-        .map_err(in_scenario(&args.scenario))?;
-    let result = run_with_progress(&prepared, "run")?;
-    let traj = &result.run.trajectory;
+    let prepared =
+        Prepared::new(&scenario, &base, factory.as_ref(), kind).map_err(in_scenario(path))?;
+    let result = run_with_progress(&prepared, None, "run")?;
     let dir = args
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    write_outputs(&prepared, &result, &dir, args.no_plots, out)?;
+    if args.compare {
+        let other = match prepared.kind() {
+            PlantKind::Nonlinear => PlantKind::Linear,
+            PlantKind::Linear => PlantKind::Nonlinear,
+        };
+        let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
+            .map_err(in_scenario(path))?;
+        let reference = run_with_progress(&prepared_other, None, "comparison run")?;
+        print_comparison(&result, &reference, out)?;
+    }
+    Ok(())
+}
+
+/// Writes the trajectory of `result` (a run of `prepared`) as CSV and its plots into `dir`,
+/// and prints what was run and the summary.
+pub(super) fn write_outputs(
+    prepared: &Prepared<'_>,
+    result: &ScenarioRun,
+    dir: &Path,
+    no_plots: bool,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
+    let scenario = prepared.scenario();
+    let traj = &result.run.trajectory;
     let csv = dir.join(format!("{}.csv", scenario.name));
     save_csv(traj, &csv)?;
     let plant = match prepared.kind() {
@@ -139,36 +182,30 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         result.run.rhs_evaluations
     )?;
     writeln!(out, "wrote {}", csv.display())?;
-    if !args.no_plots {
-        for path in write_plots(&scenario, traj, &dir)? {
+    if !no_plots {
+        for path in write_plots(scenario, traj, dir)? {
             writeln!(out, "wrote {}", path.display())?;
         }
     }
     writeln!(out)?;
     write!(out, "{}", result.summary)?;
-    if args.compare {
-        let other = match prepared.kind() {
-            PlantKind::Nonlinear => PlantKind::Linear,
-            PlantKind::Linear => PlantKind::Nonlinear,
-        };
-        let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
-            .map_err(in_scenario(&args.scenario))?;
-        let reference = run_with_progress(&prepared_other, "comparison run")?;
-        print_comparison(&result, &reference, out)?;
-    }
     Ok(())
 }
 
-/// Runs `prepared` once, with a progress bar on a terminal after a second.
-fn run_with_progress(
+/// Runs `prepared` once on the plant parameters `params` (the nominal ones when `None`), with
+/// a progress bar on a terminal after a second.
+pub(super) fn run_with_progress(
     prepared: &Prepared<'_>,
+    params: Option<&[f64]>,
     label: &'static str,
 ) -> Result<ScenarioRun, CliError> {
     let opts = prepared.options();
     let mut bar = Progress::new(label, opts.t_end - opts.t0, "s", 2);
     let t0 = opts.t0;
     let mut tick = |t: f64| bar.update(t - t0);
-    let result = prepared.run(None, Some(&mut tick)).map_err(scenario_error);
+    let result = prepared
+        .run(params, Some(&mut tick))
+        .map_err(scenario_error);
     bar.finish();
     result
 }

@@ -5,18 +5,22 @@
 //! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
 //! with an error (after writing both files) unless `--allow-failures` is given.
 
-use super::run::{Budgets, Progress, base_dir, factory, in_scenario, scenario_error};
+use super::run::{
+    Budgets, RunArgs, base_dir, factory, in_scenario, run_with_progress, scenario_error,
+    write_outputs,
+};
 use crate::error::CliError;
+use crate::progress::SweepProgress;
 use clap::Args;
+use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
 use gimbalgen_sim::sweep::{
-    ColumnStats, Shard, Statistics, SweepRow, SweepSpec, merge, run_sweep, thread_count,
-    write_header, write_row, write_statistics_csv,
+    ColumnStats, Plan, Shard, Statistics, SweepRow, SweepSpec, merge, row_of, run_sweep,
+    thread_count, write_header, write_row, write_statistics_csv,
 };
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Instant;
 
 /// Arguments of `sweep`.
@@ -74,6 +78,7 @@ impl Tally {
 
 /// Runs `gimbalgen sweep`.
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let rerun = args.sweep.as_ref().filter(|_| args.merge.is_empty());
     let (tally, path) = if args.merge.is_empty() {
         let Some(sweep_path) = &args.sweep else {
             return Err(CliError::usage(
@@ -107,7 +112,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     writeln!(out, "wrote {}", path.display())?;
     writeln!(out, "wrote {}", stats_path.display())?;
     writeln!(out)?;
-    print_statistics(&stats, tally.rows - tally.failures, out)?;
+    print_statistics(&stats, tally.rows - tally.failures, rerun, out)?;
     match tally.first_failure {
         Some(error) if !args.allow_failures => Err(CliError::usage(format!(
             "{} of {} runs failed; the first: {error}. The rows are in {}; \
@@ -120,6 +125,87 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
 }
 
+/// A sweep file with its scenario (the budgets of the command line, the sweep and the scenario
+/// applied) and the scenario's plant factory.
+struct SweepFile {
+    spec: SweepSpec,
+    scenario: Scenario,
+    scenario_path: PathBuf,
+    factory: Box<dyn PlantFactory>,
+}
+
+impl SweepFile {
+    /// Reads the sweep file `path` and its scenario.
+    fn load(path: &Path, budgets: &Budgets) -> Result<Self, CliError> {
+        let spec = SweepSpec::load(path).map_err(scenario_error)?;
+        let scenario_path = base_dir(path).join(&spec.scenario);
+        let mut scenario = Scenario::load(&scenario_path).map_err(scenario_error)?;
+        scenario.max_steps = budgets.max_steps.or(spec.max_steps).or(scenario.max_steps);
+        scenario.max_wall_s = budgets
+            .max_wall_s
+            .or(spec.max_wall_s)
+            .or(scenario.max_wall_s);
+        let factory = factory(&scenario.model)?;
+        Ok(Self {
+            spec,
+            scenario,
+            scenario_path,
+            factory,
+        })
+    }
+
+    /// The scenario prepared and the plan of the runs; errors name the file (`path` is the
+    /// sweep file's).
+    fn prepare(&self, path: &Path) -> Result<(Prepared<'_>, Plan), CliError> {
+        let prepared = Prepared::new(
+            &self.scenario,
+            &base_dir(&self.scenario_path),
+            self.factory.as_ref(),
+            self.spec.plant,
+        )
+        .map_err(in_scenario(&self.scenario_path))?;
+        let plan = self.spec.plan(&prepared).map_err(in_scenario(path))?;
+        Ok((prepared, plan))
+    }
+}
+
+/// `gimbalgen run --from-sweep SWEEP --run K`: run K of the sweep file `path`, written like a
+/// scenario's run, with its row of the sweep in `sweep_row.csv` beside.
+pub(super) fn rerun(path: &Path, args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
+    let file = SweepFile::load(path, &args.budgets)?;
+    let (prepared, plan) = file.prepare(path)?;
+    let k = args.run.unwrap_or(0);
+    if k >= plan.len() {
+        return Err(CliError::usage(format!(
+            "--run {k}: {} has runs 0 to {}",
+            path.display(),
+            plan.len() - 1
+        )));
+    }
+    let values = plan.run(k);
+    let setup = plan.setup(&prepared, &values).map_err(in_scenario(path))?;
+    let name = &file.scenario.name;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(format!("{name}_run{k}")));
+    let result = run_with_progress(setup.prepared(), Some(&setup.params), "run")
+        .map_err(|e| CliError::usage(format!("run {k} of {}: {e}", path.display())))?;
+    let metrics = prepared.metric_names();
+    let row = row_of(&metrics, k, values, Ok(&result));
+    let row_path = dir.join("sweep_row.csv");
+    write_file(&row_path, &|w| {
+        write_header(w, &plan.names, &metrics)?;
+        write_row(w, &row)
+    })?;
+    writeln!(out, "run {k} of {}:", path.display())?;
+    for (name, v) in plan.names.iter().zip(&row.params) {
+        writeln!(out, "  {name} = {v}")?;
+    }
+    writeln!(out, "wrote {}", row_path.display())?;
+    write_outputs(setup.prepared(), &result, &dir, args.no_plots, out)
+}
+
 /// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come.
 fn run_file(
     path: &Path,
@@ -127,29 +213,9 @@ fn run_file(
     out: &mut dyn Write,
 ) -> Result<(Tally, PathBuf), CliError> {
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let spec = SweepSpec::load(path).map_err(scenario_error)?;
-    let base = base_dir(path);
-    let scenario_path = base.join(&spec.scenario);
-    let mut scenario = Scenario::load(&scenario_path).map_err(scenario_error)?;
-    scenario.max_steps = args
-        .budgets
-        .max_steps
-        .or(spec.max_steps)
-        .or(scenario.max_steps);
-    scenario.max_wall_s = args
-        .budgets
-        .max_wall_s
-        .or(spec.max_wall_s)
-        .or(scenario.max_wall_s);
-    let factory = factory(&scenario.model)?;
-    let prepared = Prepared::new(
-        &scenario,
-        &base_dir(&scenario_path),
-        factory.as_ref(),
-        spec.plant,
-    )
-    .map_err(in_scenario(&scenario_path))?;
-    let plan = spec.plan(&prepared).map_err(in_scenario(path))?;
+    let file = SweepFile::load(path, &args.budgets)?;
+    let scenario = &file.scenario;
+    let (prepared, plan) = file.prepare(path)?;
     let selected = plan.shard_len(shard).map_err(in_scenario(path))?;
     let threads = thread_count();
     writeln!(
@@ -182,28 +248,14 @@ fn run_file(
     write_header(&mut w, &plan.names, &metrics).map_err(fail)?;
     let mut tally = Tally::new(&plan.names, &metrics);
     let start = Instant::now();
-    let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs", 0), 0usize));
-    run_sweep(
-        &prepared,
-        &plan,
-        shard,
-        &|| {
-            if let Ok(mut guard) = bar.lock() {
-                let (bar, done) = &mut *guard;
-                *done += 1;
-                bar.update(*done as f64);
-            }
-        },
-        &mut |row| {
-            write_row(&mut w, &row).map_err(fail)?;
-            tally.add(&row);
-            Ok::<_, CliError>(())
-        },
-    )?;
+    let progress = SweepProgress::new(selected);
+    run_sweep(&prepared, &plan, shard, &|| progress.inc(), &mut |row| {
+        write_row(&mut w, &row).map_err(fail)?;
+        tally.add(&row);
+        Ok::<_, CliError>(())
+    })?;
     w.flush().map_err(fail)?;
-    if let Ok(mut guard) = bar.lock() {
-        guard.0.finish();
-    }
+    progress.finish();
     writeln!(
         out,
         "{} runs in {:.2} s ({} failed)",
@@ -214,36 +266,53 @@ fn run_file(
     Ok((tally, rows_path))
 }
 
-/// Prints the statistics; a value a column does not have (no finite values, or for the
-/// standard deviation fewer than two) is left blank, and without a successful run there are
-/// none to print.
+/// Prints the statistics, a value a column does not have (no finite values, or for the
+/// standard deviation fewer than two) as `-`, and how to rerun the run of a column's largest
+/// value (`max run`); without a successful run there are none to print.
 fn print_statistics(
     stats: &[ColumnStats],
     successful: usize,
+    sweep: Option<&PathBuf>,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
     if successful == 0 {
         writeln!(out, "no successful runs: no statistics")?;
         return Ok(());
     }
+    let width = stats.iter().map(|s| s.name.len()).max().unwrap_or(0).max(6);
     writeln!(
         out,
-        "{:<28} {:>6} {:>13} {:>13} {:>13} {:>13}",
-        "column", "count", "mean", "std dev", "min", "max"
+        "{:<width$} {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
+        "column", "count", "mean", "std dev", "min", "p5", "median", "p95", "max", "max run"
     )?;
-    let cell = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.4e}"));
     for s in stats {
         writeln!(
             out,
-            "{:<28} {:>6} {:>13} {:>13} {:>13} {:>13}",
+            "{:<width$} {:>6} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
             s.name,
             s.count,
             cell(s.mean),
             cell(s.std_dev),
             cell(s.min),
-            cell(s.max)
+            cell(s.p5),
+            cell(s.median),
+            cell(s.p95),
+            cell(s.max),
+            s.max_run.map_or("-".to_string(), |r| r.to_string())
         )?;
     }
+    if stats.iter().any(|s| !s.exact_percentiles) {
+        writeln!(
+            out,
+            "(percentiles past the values kept per column are P² estimates)"
+        )?;
+    }
+    let sweep = sweep.map_or("SWEEP".to_string(), |p| p.display().to_string());
+    writeln!(
+        out,
+        "rerun a column's largest (max run K) with: gimbalgen run --from-sweep {sweep} --run K"
+    )?;
     Ok(())
 }
 

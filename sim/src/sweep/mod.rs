@@ -6,22 +6,28 @@
 //!
 //! Every run's parameters depend only on the sweep file and the run's index (grid order, or the
 //! seed and the index through [`Rng::for_run`](crate::Rng::for_run)), so shards, thread
-//! counts and reruns give the same rows. Draws perturb the *plant*; the controller keeps the nominal design.
+//! counts and reruns give the same rows. A plant parameter's draws perturb the *plant* (the
+//! controller keeps the nominal design); a scenario field's draws change the scenario, which is
+//! prepared again for the run.
 //!
 //! Memory stays bounded however many runs a sweep has: a [`Plan`] finds a run's values from its
 //! index (a grid's combinations are not listed), [`run_sweep`] runs them in batches and hands
 //! the rows on in run order as each batch finishes, and [`Statistics`] accumulates the
-//! columns' count, mean, standard deviation, min and max without keeping the rows.
+//! columns' count, mean, standard deviation, extremes (and their runs) and percentiles without
+//! keeping the rows.
 //!
 //! * [`spec`]: the sweep file ([`SweepSpec`], [`Distribution`]);
 //! * [`plan`]: the runs' values from their index ([`Plan`]);
 //! * [`shard`]: which runs one job runs ([`Shard`]);
 //! * [`running`]: running them ([`run_sweep`], [`collect_sweep`]);
 //! * [`table`]: the rows and their CSV ([`SweepTable`], [`SweepRow`]);
-//! * [`statistics`]: the columns' statistics ([`Statistics`], [`ColumnStats`]);
+//! * [`statistics`]: the columns' statistics ([`Statistics`], [`ColumnStats`]), with
+//!   [`percentiles`] in bounded memory;
+//! * [`variables`]: what a sweep varies (a plant parameter, a scenario field by path);
 //! * [`merge`](mod@merge): joining shard files ([`merge()`]).
 
 pub mod merge;
+pub mod percentiles;
 pub mod plan;
 pub mod running;
 pub mod shard;

@@ -82,7 +82,7 @@ fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sy
         .setup(prepared, &values)
         .and_then(|setup| setup.prepared().run(Some(&setup.params), None));
     done();
-    row_of(&prepared.metric_names(), r, values, &result)
+    row_of(&prepared.metric_names(), r, values, result.as_ref())
 }
 
 /// The row of run `r` with the variables' values `values` and the outcome `result`, in the
@@ -92,7 +92,7 @@ pub fn row_of(
     metrics: &[String],
     r: usize,
     values: Vec<f64>,
-    result: &Result<ScenarioRun, ScenarioError>,
+    result: Result<&ScenarioRun, &ScenarioError>,
 ) -> SweepRow {
     let (metrics, error) = match result {
         Ok(run) => {

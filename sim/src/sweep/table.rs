@@ -28,7 +28,11 @@ pub struct SweepRow {
 }
 
 /// Writes the header of a sweep's CSV: `run`, the parameters, the metrics, `error`.
-pub fn write_header<W: Write>(w: &mut W, params: &[String], metrics: &[String]) -> io::Result<()> {
+pub fn write_header<W: Write + ?Sized>(
+    w: &mut W,
+    params: &[String],
+    metrics: &[String],
+) -> io::Result<()> {
     let header: Vec<&str> = std::iter::once("run")
         .chain(params.iter().map(String::as_str))
         .chain(metrics.iter().map(String::as_str))
@@ -38,7 +42,7 @@ pub fn write_header<W: Write>(w: &mut W, params: &[String], metrics: &[String]) 
 }
 
 /// Writes one row of a sweep's CSV.
-pub fn write_row<W: Write>(w: &mut W, row: &SweepRow) -> io::Result<()> {
+pub fn write_row<W: Write + ?Sized>(w: &mut W, row: &SweepRow) -> io::Result<()> {
     write!(w, "{}", row.run)?;
     for v in row.params.iter().chain(&row.metrics) {
         write!(w, ",{v}")?;
