@@ -2,11 +2,11 @@
 //! state) on the compiled balloon model: each row equals a run of the scenario edited by hand;
 //! plant parameters by bare name and as `params.NAME` are the same variable; a path that does
 //! not exist, leads to no number, or gets a value its field does not take is an error naming
-//! the sweep file's field and the valid paths near it.
+//! the sweep file's field and the valid paths near it; shards of a sweep over paths merge.
 
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_sim::scenario::{Prepared, Scenario};
-use gimbalgen_sim::sweep::{Shard, SweepSpec, collect_sweep};
+use gimbalgen_sim::sweep::{Shard, SweepSpec, collect_sweep, merge};
 use std::path::{Path, PathBuf};
 
 fn scenarios() -> PathBuf {
@@ -85,6 +85,24 @@ fn each_row_of_a_grid_over_scenario_fields_is_the_run_of_the_scenario_edited_by_
     }
     // The crossover changes the response: the rows are not all one run.
     assert_ne!(table.rows[0].metrics, table.rows[7].metrics);
+    // Shards of it merge back to the whole, the path columns kept apart from the metrics.
+    let dir = std::env::temp_dir().join(format!("gimbalgen-sweep-fields-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let files: Vec<PathBuf> = (1..=3)
+        .map(|index| {
+            let shard = collect_sweep(&prepared, &plan, Shard { index, count: 3 }, &|| {}).unwrap();
+            let path = dir.join(format!("shard{index}.csv"));
+            shard
+                .write_csv(std::fs::File::create(&path).unwrap())
+                .unwrap();
+            path
+        })
+        .collect();
+    let merged = merge(&files).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(merged.params, table.params);
+    assert_eq!(merged.metrics, table.metrics);
+    assert_eq!(format!("{:?}", merged.rows), format!("{:?}", table.rows));
 }
 
 #[test]
