@@ -175,7 +175,7 @@ impl FieldPath {
         )
     }
 
-    /// Sets the number at this path in `scenario` (checked by [`check`](Self::check)); a whole
+    /// Sets the number at this path in `scenario` (checked when the plan was made); a whole
     /// value is written as an integer, so that integer fields (`max_steps`) take it.
     pub fn set(&self, scenario: &mut Value, value: f64) -> Result<(), String> {
         let number = if value.fract() == 0.0 && value.abs() < 9.0e15 {
