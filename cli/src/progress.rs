@@ -63,11 +63,12 @@ impl SweepProgress {
 
     /// One more run is done.
     pub fn inc(&self) {
-        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
         match &self.shown {
             Shown::Bar(bar) => bar.inc(1),
             Shown::Lines { interval, last } => {
+                // Counted under the lock, so that the lines' counts never go back.
                 let Ok(mut last) = last.lock() else { return };
+                let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
                 if last.elapsed() >= *interval {
                     *last = Instant::now();
                     eprintln!("{}", line(done, self.total, self.start.elapsed()));
