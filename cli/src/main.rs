@@ -17,6 +17,7 @@ mod assign;
 mod commands;
 mod compiled;
 mod error;
+mod progress;
 mod scenario_plants;
 mod spec_model;
 mod spec_plants;

@@ -25,7 +25,9 @@ use gimbalgen_runtime::Trajectory;
 use std::fmt;
 
 /// One number a summary reports about a signal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Metric {
     /// The value of largest magnitude, and its time.

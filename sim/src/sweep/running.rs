@@ -1,0 +1,127 @@
+//! Running a sweep: the runs of a [`Plan`] in batches, in parallel with the feature
+//! `parallel`, their rows handed on in run order ([`run_sweep`], [`collect_sweep`]).
+
+use super::plan::Plan;
+use super::shard::Shard;
+use super::table::{SweepRow, SweepTable};
+use crate::scenario::{Prepared, ScenarioError, ScenarioRun};
+#[cfg(feature = "parallel")]
+use rayon::prelude::*;
+
+/// The number of threads sweeps run on (all cores, or `RAYON_NUM_THREADS`).
+#[cfg(feature = "parallel")]
+pub fn thread_count() -> usize {
+    rayon::current_num_threads()
+}
+
+/// The number of threads sweeps run on: one, without the feature `parallel`.
+#[cfg(not(feature = "parallel"))]
+pub fn thread_count() -> usize {
+    1
+}
+
+/// Runs per batch and thread: a batch runs in parallel, then its rows are handed on in run
+/// order, so at most this many rows per thread wait for a slower one.
+const BATCH_PER_THREAD: usize = 32;
+
+/// Runs the runs of `plan` in `shard` (in parallel with the feature `parallel`), handing each
+/// run's row to `row` in run order as its batch finishes; `done` is called after each run.
+/// Stops at the first error of `row`. Fails on a shard without runs.
+pub fn run_sweep<E: From<ScenarioError>>(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    shard: Shard,
+    done: &(dyn Fn() + Sync),
+    row: &mut dyn FnMut(SweepRow) -> Result<(), E>,
+) -> Result<(), E> {
+    let total = plan.shard_len(shard)?;
+    let batch = BATCH_PER_THREAD * thread_count();
+    let mut start = 0;
+    while start < total {
+        let end = total.min(start + batch);
+        let runs = (start..end).map(|k| shard.index - 1 + k * shard.count);
+        #[cfg(feature = "parallel")]
+        let rows: Vec<SweepRow> = runs
+            .collect::<Vec<_>>()
+            .into_par_iter()
+            .map(|r| run_one(prepared, plan, r, done))
+            .collect();
+        #[cfg(not(feature = "parallel"))]
+        let rows: Vec<SweepRow> = runs.map(|r| run_one(prepared, plan, r, done)).collect();
+        for r in rows {
+            row(r)?;
+        }
+        start = end;
+    }
+    Ok(())
+}
+
+/// [`run_sweep`] into a table in memory (for sweeps of a size that fits).
+pub fn collect_sweep(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    shard: Shard,
+    done: &(dyn Fn() + Sync),
+) -> Result<SweepTable, ScenarioError> {
+    let mut rows = Vec::new();
+    run_sweep(prepared, plan, shard, done, &mut |r| {
+        rows.push(r);
+        Ok::<_, ScenarioError>(())
+    })?;
+    Ok(SweepTable {
+        params: plan.names.clone(),
+        metrics: prepared.metric_names(),
+        rows,
+    })
+}
+
+/// Run `r` of `plan`: its row, with the error if it failed.
+fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sync)) -> SweepRow {
+    let values = plan.run(r);
+    let result = plan
+        .setup(prepared, &values)
+        .and_then(|setup| setup.prepared().run(Some(&setup.params), None));
+    done();
+    row_of(&prepared.metric_names(), r, values, result.as_ref())
+}
+
+/// The row of run `r` with the variables' values `values` and the outcome `result`, in the
+/// columns `metrics` (the sweep's: a metric the run does not have, e.g. the time at a limit
+/// its scenario fields removed, is NaN).
+pub fn row_of(
+    metrics: &[String],
+    r: usize,
+    values: Vec<f64>,
+    result: Result<&ScenarioRun, &ScenarioError>,
+) -> SweepRow {
+    let (metrics, error) = match result {
+        Ok(run) => {
+            let got = run.summary.metrics();
+            let same =
+                got.len() == metrics.len() && got.iter().zip(metrics).all(|((n, _), m)| n == m);
+            let values = if same {
+                got.into_iter().map(|(_, v)| v).collect()
+            } else {
+                metrics
+                    .iter()
+                    .map(|m| {
+                        got.iter()
+                            .find(|(n, _)| n == m)
+                            .map_or(f64::NAN, |(_, v)| *v)
+                    })
+                    .collect()
+            };
+            (values, None)
+        }
+        Err(e) => (
+            vec![f64::NAN; metrics.len()],
+            Some(format!("run {r} of the sweep: {e}")),
+        ),
+    };
+    SweepRow {
+        run: r,
+        params: values,
+        metrics,
+        error,
+    }
+}
