@@ -99,13 +99,17 @@ pub struct PyModel {
 }
 
 /// A 1-d array's values, which must be `n` (the Python layer makes them contiguous `float64`).
-fn values<'a>(a: &'a PyReadonlyArray1<'_, f64>, n: usize, what: &str) -> PyResult<&'a [f64]> {
+fn values<'a>(
+    a: &'a PyReadonlyArray1<'_, f64>,
+    n: usize,
+    (what, noun): (&str, &str),
+) -> PyResult<&'a [f64]> {
     let s = a
         .as_slice()
         .map_err(|e| PyValueError::new_err(format!("{what}: {e}")))?;
     if s.len() != n {
         return Err(PyValueError::new_err(format!(
-            "{what} has {} values; the model has {n}",
+            "{what} has {} values; the model has {n} {noun}",
             s.len()
         )));
     }
@@ -182,7 +186,7 @@ impl PyModel {
     pub fn instance_of(&self, params: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<Arc<Instance>> {
         match params {
             None => self.instance(None),
-            Some(p) => self.instance(Some(values(&p, self.info.params.len(), "params")?)),
+            Some(p) => self.instance(Some(values(&p, self.info.params.len(), ("params", "parameters"))?)),
         }
     }
 
@@ -213,19 +217,19 @@ impl PyModel {
         u: &'a PyReadonlyArray1<'_, f64>,
     ) -> PyResult<(&'a [f64], &'a [f64])> {
         Ok((
-            values(x, self.info.states.len(), "x")?,
-            values(u, self.info.inputs.len(), "u")?,
+            values(x, self.info.states.len(), ("x", "states"))?,
+            values(u, self.info.inputs.len(), ("u", "inputs"))?,
         ))
     }
 
     /// The state's length, checked.
     pub fn state<'a>(&self, x: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
-        values(x, self.info.states.len(), "x0")
+        values(x, self.info.states.len(), ("x0", "states"))
     }
 
     /// The input's length, checked.
     pub fn input<'a>(&self, u: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
-        values(u, self.info.inputs.len(), "u")
+        values(u, self.info.inputs.len(), ("u", "inputs"))
     }
 }
 
