@@ -20,10 +20,7 @@ use std::sync::{Arc, Mutex};
 /// Where a model comes from.
 enum Source {
     /// A spec file, evaluated; its evaluator has the default parameters.
-    Spec {
-        path: String,
-        evaluator: Evaluator,
-    },
+    Spec { path: String, evaluator: Evaluator },
     /// A compiled model of the registry.
     Compiled(&'static dyn ModelFamily),
 }
@@ -122,7 +119,12 @@ pub type Vector<'py> = Bound<'py, PyArray1<f64>>;
 pub type Matrix<'py> = Bound<'py, PyArray2<f64>>;
 
 /// A row-major `rows × cols` matrix as a 2-d array.
-pub fn matrix<'py>(py: Python<'py>, flat: Vec<f64>, rows: usize, cols: usize) -> PyResult<Matrix<'py>> {
+pub fn matrix<'py>(
+    py: Python<'py>,
+    flat: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> PyResult<Matrix<'py>> {
     PyArray1::from_vec(py, flat).reshape([rows, cols])
 }
 
@@ -183,10 +185,17 @@ impl PyModel {
     }
 
     /// [`instance`](Self::instance) of an optional parameter array.
-    pub fn instance_of(&self, params: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<Arc<Instance>> {
+    pub fn instance_of(
+        &self,
+        params: Option<PyReadonlyArray1<'_, f64>>,
+    ) -> PyResult<Arc<Instance>> {
         match params {
             None => self.instance(None),
-            Some(p) => self.instance(Some(values(&p, self.info.params.len(), ("params", "parameters"))?)),
+            Some(p) => self.instance(Some(values(
+                &p,
+                self.info.params.len(),
+                ("params", "parameters"),
+            )?)),
         }
     }
 

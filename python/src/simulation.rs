@@ -75,7 +75,11 @@ fn run(
 }
 
 /// The samples of `rows` (each `width` long) as a `len(rows) × width` array.
-fn rows_matrix<'py>(py: Python<'py>, rows: &[Vec<f64>], width: usize) -> PyResult<Bound<'py, PyAny>> {
+fn rows_matrix<'py>(
+    py: Python<'py>,
+    rows: &[Vec<f64>],
+    width: usize,
+) -> PyResult<Bound<'py, PyAny>> {
     let flat: Vec<f64> = rows.iter().flatten().copied().collect();
     Ok(matrix(py, flat, rows.len(), width)?.into_any())
 }
@@ -207,31 +211,36 @@ pub fn ensemble<'py>(
         .iter()
         .map(|(p, _)| model.bind_fresh(p))
         .collect::<PyResult<Vec<_>>>()?;
-    let outcomes: Vec<Outcome> = py.detach(|| {
-        let work = || {
-            instances
-                .par_iter()
-                .zip(&jobs)
-                .map(|(instance, (_, x0))| {
-                    let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
-                    run(instance.bound.model(), x0, &input, &opts).map_err(|e| e.to_string())
-                })
-                .collect()
-        };
-        match threads {
-            None => Ok(work()),
-            Some(n) => rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
-                .build()
-                .map(|pool| pool.install(work)),
-        }
-    })
-    .map_err(|e| PyValueError::new_err(format!("cannot start {threads:?} threads: {e}")))?;
+    let outcomes: Vec<Outcome> = py
+        .detach(|| {
+            let work = || {
+                instances
+                    .par_iter()
+                    .zip(&jobs)
+                    .map(|(instance, (_, x0))| {
+                        let input = |_t: f64, _x: &[f64], out: &mut [f64]| out.copy_from_slice(&u);
+                        run(instance.bound.model(), x0, &input, &opts).map_err(|e| e.to_string())
+                    })
+                    .collect()
+            };
+            match threads {
+                None => Ok(work()),
+                Some(n) => rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map(|pool| pool.install(work)),
+            }
+        })
+        .map_err(|e| PyValueError::new_err(format!("cannot start {threads:?} threads: {e}")))?;
     stack(py, model, &outcomes)
 }
 
 /// The ensemble's outcomes stacked into arrays.
-fn stack<'py>(py: Python<'py>, model: &PyModel, outcomes: &[Outcome]) -> PyResult<Bound<'py, PyDict>> {
+fn stack<'py>(
+    py: Python<'py>,
+    model: &PyModel,
+    outcomes: &[Outcome],
+) -> PyResult<Bound<'py, PyDict>> {
     let t = outcomes
         .iter()
         .filter_map(|o| o.as_ref().ok())

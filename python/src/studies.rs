@@ -195,10 +195,7 @@ fn sweep_file(path: &Path, shard: Shard, budgets: Budgets) -> Result<SweepTable,
     let spec = SweepSpec::load(path).map_err(|e| e.to_string())?;
     let scenario_path = base_dir(path).join(&spec.scenario);
     let mut scenario = Scenario::load(&scenario_path).map_err(|e| e.to_string())?;
-    scenario.max_steps = budgets
-        .max_steps
-        .or(spec.max_steps)
-        .or(scenario.max_steps);
+    scenario.max_steps = budgets.max_steps.or(spec.max_steps).or(scenario.max_steps);
     scenario.max_wall_s = budgets
         .max_wall_s
         .or(spec.max_wall_s)

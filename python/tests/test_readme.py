@@ -39,6 +39,7 @@ def test_readme_python_example_runs_and_prints_what_it_shows(tmp_path):
             exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
     finally:
         os.chdir(here)
+    assert (tmp_path / "double_pendulum_bode.png").stat().st_size > 0, "no Bode plot written"
     output = [l.strip() for l in printed.getvalue().splitlines()]
     at = 0
     for want in found[k + 1][1]:
