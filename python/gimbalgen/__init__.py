@@ -20,7 +20,7 @@ from ._gimbalgen import (
 )
 from ._model import Model, compiled_models, load, model
 from ._results import Ensemble, Linearization, Trajectory, TrimPoint
-from ._studies import RunResult, SweepResult, run, sweep
+from ._studies import RunResult, SweepResult, merge, run, sweep
 
 __all__ = [
     "Ensemble",
@@ -38,6 +38,7 @@ __all__ = [
     "TrimPoint",
     "compiled_models",
     "load",
+    "merge",
     "model",
     "run",
     "sweep",

@@ -90,7 +90,10 @@ class Model:
     def rhs(self, t, x, u=None, params=None):
         """``xdot = f(t, x, u)``."""
         if type(x) is np.ndarray and u is None and params is None:
-            return self._core.rhs(t, x, self._zero_u)
+            try:  # the fast path: a float64 array as it is
+                return self._core.rhs(t, x, self._zero_u)
+            except (TypeError, ValueError):
+                pass  # another dtype, a strided array or the wrong length: checked below
         return self._core.rhs(t, *self._point(x, u, params))
 
     def jacobians(self, t, x, u=None, params=None):

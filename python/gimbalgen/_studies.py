@@ -80,3 +80,11 @@ def sweep(
         max_steps, max_wall_s,
     )
     return SweepResult(raw, frame if frame is not None else pandas_available())
+
+
+def merge(files, out=None, frame=None):
+    """Merges shard CSV files (written by ``sweep(..., shard=..., out=...)`` or
+    ``gimbalgen sweep --shard``) as ``gimbalgen sweep --merge`` does: a ``SweepResult``; with
+    ``out``, writes the rows and the statistics files it writes."""
+    raw = _gimbalgen.merge([os.fspath(f) for f in files], None if out is None else os.fspath(out))
+    return SweepResult(raw, frame if frame is not None else pandas_available())

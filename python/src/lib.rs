@@ -24,6 +24,7 @@ fn extension(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulation::ensemble, m)?)?;
     m.add_function(wrap_pyfunction!(studies::run, m)?)?;
     m.add_function(wrap_pyfunction!(studies::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(studies::merge, m)?)?;
     m.add("GimbalgenError", py.get_type::<errors::GimbalgenError>())?;
     m.add("SpecError", py.get_type::<errors::SpecError>())?;
     m.add("ParameterError", py.get_type::<errors::ParameterError>())?;

@@ -20,7 +20,10 @@ use std::sync::{Arc, Mutex};
 /// Where a model comes from.
 enum Source {
     /// A spec file, evaluated; its evaluator has the default parameters.
-    Spec { path: String, evaluator: Evaluator },
+    Spec {
+        path: String,
+        evaluator: Box<Evaluator>,
+    },
     /// A compiled model of the registry.
     Compiled(&'static dyn ModelFamily),
 }
@@ -28,7 +31,7 @@ enum Source {
 /// A model with its parameters bound.
 pub enum Backend {
     /// Through the evaluator.
-    Eval(EvalModel),
+    Eval(Box<EvalModel>),
     /// Compiled.
     Compiled(Box<dyn Model + Send + Sync>),
 }
@@ -37,7 +40,7 @@ impl Backend {
     /// The runtime model.
     pub fn model(&self) -> &(dyn Model + Send + Sync) {
         match self {
-            Backend::Eval(m) => m,
+            Backend::Eval(m) => m.as_ref(),
             Backend::Compiled(m) => m.as_ref(),
         }
     }
@@ -150,7 +153,7 @@ impl PyModel {
         }
         let bound = match &self.source {
             Source::Spec { path, evaluator } => {
-                let mut e = evaluator.clone();
+                let mut e = Evaluator::clone(evaluator);
                 e.params = params.to_vec();
                 e.check_params().map_err(|v| {
                     errors::param(format!(
@@ -158,7 +161,7 @@ impl PyModel {
                         v.params.join(", ")
                     ))
                 })?;
-                Backend::Eval(EvalModel::new(e))
+                Backend::Eval(Box::new(EvalModel::new(e)))
             }
             Source::Compiled(family) => {
                 Backend::Compiled(family.instantiate(params).map_err(errors::param)?)
@@ -277,11 +280,11 @@ impl PyModel {
             .collect();
         let source = Source::Spec {
             path: path.to_string(),
-            evaluator,
+            evaluator: Box::new(evaluator),
         };
         let nominal = Instance {
             params: defaults,
-            bound: Backend::Eval(nominal),
+            bound: Backend::Eval(Box::new(nominal)),
         };
         Ok(PyModel::new(source, info, nominal))
     }

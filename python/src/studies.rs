@@ -2,7 +2,8 @@
 //! `gimbalgen sweep` run them (`gimbalgen_sim`'s `Prepared`, `SweepSpec` and `run_sweep`),
 //! with the GIL released: `run` returns the trajectory and the summary, `sweep` the rows
 //! (one per run: its varied parameters, its metrics, its error) and the column statistics,
-//! and writes the same two CSV files as the CLI when given `out`.
+//! and writes the same two CSV files as the CLI when given `out`; `merge` joins shard files
+//! as `gimbalgen sweep --merge` does.
 
 use crate::errors;
 use gimbalgen_sim::plant_factory::GeneratedPlants;
@@ -156,9 +157,35 @@ pub fn sweep<'py>(
             }
         })
         .map_err(errors::scenario)?;
+    table_dict(py, &table, out.as_deref())
+}
+
+/// Merges the shard CSV files `files` (written by `sweep(..., shard=..., out=...)` or
+/// `gimbalgen sweep --shard`) into one table, as `gimbalgen sweep --merge` does: a dict as
+/// `sweep` returns it, and with `out` the rows and statistics files `gimbalgen sweep --merge`
+/// writes.
+#[pyfunction]
+#[pyo3(signature = (files, out=None))]
+pub fn merge<'py>(
+    py: Python<'py>,
+    files: Vec<PathBuf>,
+    out: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let table = py
+        .detach(|| gimbalgen_sim::sweep::merge(&files))
+        .map_err(errors::scenario)?;
+    table_dict(py, &table, out.as_deref())
+}
+
+/// A sweep table as a dict (see [`sweep`]), its files written to `out` when given.
+fn table_dict<'py>(
+    py: Python<'py>,
+    table: &SweepTable,
+    out: Option<&Path>,
+) -> PyResult<Bound<'py, PyDict>> {
     let stats = table.statistics();
-    if let Some(out) = &out {
-        py.detach(|| write_files(&table, &stats, out))
+    if let Some(out) = out {
+        py.detach(|| write_files(table, &stats, out))
             .map_err(errors::scenario)?;
     }
     let d = PyDict::new(py);

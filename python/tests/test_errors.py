@@ -80,3 +80,11 @@ def test_a_bad_scenario_raises_scenario_error_naming_the_file(tmp_path):
     bad.write_text(json.dumps({"name": "bad"}))
     with pytest.raises(gimbalgen.ScenarioError, match="bad.json"):
         gimbalgen.run(bad)
+
+
+def test_arrays_of_other_dtypes_and_strides_are_converted():
+    m = gimbalgen.model("simple_pendulum")
+    want = m.rhs(0.0, np.array([1.0, 0.0]))
+    np.testing.assert_array_equal(m.rhs(0.0, np.array([1, 0])), want)
+    np.testing.assert_array_equal(m.rhs(0.0, np.array([1.0, 9.0, 0.0])[::2]), want)
+    np.testing.assert_array_equal(m.rhs(0.0, [1.0, 0.0]), want)
