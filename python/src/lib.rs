@@ -1,7 +1,7 @@
 //! The extension module `gimbalgen._gimbalgen` of the Python package `gimbalgen`: any spec
-//! through the evaluator and the shipped models compiled ([`model`]), their simulation and
-//! ensembles ([`simulation`]), scenario and sweep files ([`studies`]), and the exceptions
-//! ([`errors`]). The Python layer (`gimbalgen/__init__.py`) adds names, dicts, DataFrames and
+//! through the evaluator and the shipped models compiled (`model`), their simulation and
+//! ensembles (`simulation`), scenario and sweep files (`studies`), and the exceptions
+//! (`errors`). The Python layer (`gimbalgen/__init__.py`) adds names, dicts, DataFrames and
 //! python-control on top.
 
 mod compiled_mass;
