@@ -5,7 +5,7 @@
 //! evaluator without a rebuild, or as the model compiled into `gimbalgen-models` (`simulate`) —
 //! and writes its generated Rust module (`generate`); `linearize`, `equations`, `run` and
 //! `sweep` give the linearization, the equations for review, closed-loop scenarios and
-//! parameter sweeps. Run `gimbalgen --help` for the options.
+//! parameter sweeps; `fmu` builds an FMI 2.0 FMU. Run `gimbalgen --help` for the options.
 //!
 //! It is the one crate that depends on everything: the spec, the code generator and its
 //! evaluator, the compiled models, the runtime and the study crate (gimbalgen-sim).
@@ -17,6 +17,7 @@ mod assign;
 mod commands;
 mod compiled;
 mod error;
+mod fmu_build;
 mod spec_model;
 
 use clap::Parser;

@@ -4,6 +4,7 @@ mod analyze;
 mod check;
 mod equations;
 mod eval;
+mod fmu;
 mod generate;
 mod linearize;
 mod lookup;
@@ -63,6 +64,9 @@ pub enum Command {
     /// Run a sweep file (parameter grid or Monte Carlo) in parallel; write one summary row per
     /// run; `--shard i/N` and `--merge` split and join large sweeps.
     Sweep(sweep::SweepArgs),
+    /// Build an FMI 2.0 FMU (Model Exchange and Co-Simulation) of a spec: modelDescription.xml
+    /// and the generated model compiled for this platform (runs cargo).
+    Fmu(fmu::FmuArgs),
 }
 
 /// Runs `command`, writing its report to `out`.
@@ -78,6 +82,7 @@ pub fn run(command: Command, out: &mut dyn Write) -> Result<(), CliError> {
         Command::Equations(args) => equations::run(&args, out),
         Command::Run(args) => run::run(&args, out),
         Command::Sweep(args) => sweep::run(&args, out),
+        Command::Fmu(args) => fmu::run(&args, out),
     }
 }
 
