@@ -115,6 +115,7 @@ unsafe fn string(s: FmiString) -> Option<String> {
 }
 
 /// `fmi2Instantiate`: a new instance, or null (with a logged reason when there is a logger).
+/// The resource location and `visible` are not needed (no resources, no user interface).
 ///
 /// # Safety
 /// Strings must be NUL-terminated or null; `functions` must be null or valid.
@@ -123,9 +124,7 @@ pub unsafe fn instantiate(
     instance_name: FmiString,
     fmu_type: c_int,
     guid: FmiString,
-    _resource_location: FmiString,
     functions: *const CallbackFunctions,
-    _visible: Boolean,
     logging_on: Boolean,
 ) -> Component {
     if functions.is_null() {

@@ -22,6 +22,9 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($definition:expr) => {
+        /// What this FMU's binary is built from (evaluated where the macro is called).
+        static GIMBALGEN_FMI_DEFINITION: $crate::Definition = $definition;
+
         /// The FMI 2.0 functions of this FMU under their C names (see `gimbalgen_fmi::entry`
         /// for what each checks).
         ///
@@ -36,7 +39,7 @@ macro_rules! export_fmi2 {
             use $crate::instance::Instance;
             use ::std::ffi::c_int;
 
-            static DEFINITION: $crate::Definition = $definition;
+            use super::GIMBALGEN_FMI_DEFINITION as DEFINITION;
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> FmiString {
@@ -51,16 +54,13 @@ macro_rules! export_fmi2 {
                 name: FmiString,
                 fmu_type: c_int,
                 guid: FmiString,
-                resources: FmiString,
+                _resources: FmiString,
                 functions: *const CallbackFunctions,
-                visible: Boolean,
+                _visible: Boolean,
                 logging_on: Boolean,
             ) -> Component {
                 unsafe {
-                    entry::instantiate(
-                        &DEFINITION, name, fmu_type, guid, resources, functions, visible,
-                        logging_on,
-                    )
+                    entry::instantiate(&DEFINITION, name, fmu_type, guid, functions, logging_on)
                 }
             }
             #[unsafe(no_mangle)]

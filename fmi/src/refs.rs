@@ -21,6 +21,9 @@ pub enum Variable {
     Parameter(usize),
 }
 
+/// A group of variables: its size, and how to name its `i`-th.
+type Group = (usize, fn(usize) -> Variable);
+
 /// The sizes of a model's groups of variables, and so its value references.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Layout {
@@ -61,7 +64,7 @@ impl Layout {
     /// The variable value reference `r` refers to, if any.
     pub fn variable(&self, r: u32) -> Option<Variable> {
         let mut r = r as usize;
-        let groups: [(usize, fn(usize) -> Variable); 5] = [
+        let groups: [Group; 5] = [
             (self.states, Variable::State),
             (self.states, Variable::Derivative),
             (self.inputs, Variable::Input),
