@@ -58,10 +58,10 @@ impl Instance {
         }
         let rtol = self.tolerance.unwrap_or(self.def.cosim.rtol);
         let method = self.def.cosim.method(rtol);
-        let (t0, x0, u, first) = (self.t, self.x.clone(), self.u.clone(), self.next_step);
-        let t_end = t0 + h;
-        let model = self.model()?;
-        let (x, next) = integrate(model, method, (t0, &x0), &u, t_end, first)
+        let first = self.next_step;
+        let at = self.bound()?;
+        let (t0, t_end) = (at.t, at.t + h);
+        let (x, next) = integrate(at.model, method, (t0, at.x), at.u, t_end, first)
             .map_err(|e| format!("fmi2DoStep from t = {t0} s over {h} s failed: {e}"))?;
         self.x = x;
         self.t = t_end;

@@ -89,6 +89,14 @@ pub struct Instance {
     pub(crate) next_step: Option<f64>,
 }
 
+/// The bound model and the point it is evaluated at.
+pub(crate) struct Bound<'a> {
+    pub(crate) model: &'a (dyn Model + Send + Sync),
+    pub(crate) t: f64,
+    pub(crate) x: &'a [f64],
+    pub(crate) u: &'a [f64],
+}
+
 /// The variables' names, for messages.
 struct Names {
     states: Vec<String>,
@@ -258,16 +266,21 @@ impl Instance {
         self.phase = phase;
     }
 
-    /// The model with the current parameters, bound now if they changed; fails when they
-    /// break a requirement of the spec.
-    pub(crate) fn model(&mut self) -> Outcome<&(dyn Model + Send + Sync)> {
+    /// The model with the current parameters (bound now if they changed) at the current
+    /// point `(t, x, u)`; fails when the parameters break a requirement of the spec.
+    pub(crate) fn bound(&mut self) -> Outcome<Bound<'_>> {
         if self.model.is_none() {
             let model = self.def.family.instantiate(&self.params).map_err(|e| {
                 format!("the parameter values set are rejected: {e}; set values that meet it")
             })?;
             self.model = Some(model);
         }
-        Ok(self.model.as_deref().expect("bound just above"))
+        Ok(Bound {
+            model: self.model.as_deref().expect("bound just above"),
+            t: self.t,
+            x: &self.x,
+            u: &self.u,
+        })
     }
 
     /// The variable behind value reference `r`, or the error naming it.
@@ -363,15 +376,15 @@ impl Instance {
 
     /// The state derivatives at the current point; fails on a value that is not finite.
     pub(crate) fn derivatives(&mut self, xdot: &mut [f64]) -> Outcome {
-        let (t, x, u) = (self.t, self.x.clone(), self.u.clone());
-        self.model()?.rhs(t, &x, &u, xdot);
+        let b = self.bound()?;
+        b.model.rhs(b.t, b.x, b.u, xdot);
         self.check_finite(xdot, Variable::Derivative)
     }
 
     /// The outputs at the current point; fails on a value that is not finite.
     pub(crate) fn outputs(&mut self, y: &mut [f64]) -> Outcome {
-        let (t, x, u) = (self.t, self.x.clone(), self.u.clone());
-        self.model()?.outputs(t, &x, &u, y);
+        let b = self.bound()?;
+        b.model.outputs(b.t, b.x, b.u, y);
         self.check_finite(y, Variable::Output)
     }
 
@@ -401,10 +414,10 @@ impl Instance {
         let (n, m, p) = (self.layout.states, self.layout.inputs, self.layout.outputs);
         let (mut a, mut b) = (vec![0.0; n * n], vec![0.0; n * m]);
         let (mut c, mut d) = (vec![0.0; p * n], vec![0.0; p * m]);
-        let (t, x, u) = (self.t, self.x.clone(), self.u.clone());
-        let model = self.model()?;
-        let exact = model.jacobians(t, &x, &u, &mut a, &mut b)
-            && model.output_jacobians(t, &x, &u, &mut c, &mut d);
+        let at = self.bound()?;
+        let (model, t, x, u) = (at.model, at.t, at.x, at.u);
+        let exact = model.jacobians(t, x, u, &mut a, &mut b)
+            && model.output_jacobians(t, x, u, &mut c, &mut d);
         if !exact {
             return Err("fmi2GetDirectionalDerivative: this model has no exact Jacobian".into());
         }

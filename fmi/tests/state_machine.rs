@@ -12,15 +12,22 @@ use gimbalgen_test_support::models::Forced;
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::sync::Mutex;
 
-/// `Forced` with parameters `[a, panics]`; `panics != 0` gives a model whose rhs panics.
+/// `Forced` with parameters `[a, fault]`: `fault` 1 gives a model whose rhs panics, 2 one
+/// whose derivative turns NaN from t = 0.05 s.
 struct ForcedFamily;
 
-struct Panicking(Forced);
+struct Faulty(Forced, f64);
 
-impl Model for Panicking {
+impl Model for Faulty {
     gimbalgen_test_support::model_signals!("forced", states: ["x"], inputs: ["force"], outputs: ["x_plus_force"]);
-    fn rhs(&self, _t: f64, _x: &[f64], _u: &[f64], _xdot: &mut [f64]) {
-        panic!("rhs panicked on purpose");
+    fn rhs(&self, t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
+        if self.1 == 1.0 {
+            panic!("rhs panicked on purpose");
+        }
+        self.0.rhs(t, x, u, xdot);
+        if t >= 0.05 {
+            xdot[0] = f64::NAN;
+        }
     }
     fn outputs(&self, t: f64, x: &[f64], u: &[f64], y: &mut [f64]) {
         self.0.outputs(t, x, u, y)
@@ -41,7 +48,7 @@ impl ModelFamily for ForcedFamily {
         ""
     }
     fn param_names(&self) -> &'static [&'static str] {
-        &["a", "panics"]
+        &["a", "fault"]
     }
     fn param_units(&self) -> &'static [&'static str] {
         &["1/s", ""]
@@ -69,7 +76,7 @@ impl ModelFamily for ForcedFamily {
         }
         let model = Forced { a: p[0] };
         Ok(if p[1] != 0.0 {
-            Box::new(Panicking(model))
+            Box::new(Faulty(model, p[1]))
         } else {
             Box::new(model)
         })
@@ -88,13 +95,13 @@ gimbalgen_fmi::export_fmi2!(Definition {
 
 use fmi2::*;
 
-// value references: x 0, der(x) 1, force 2, x_plus_force 3, a 4, panics 5
+// value references: x 0, der(x) 1, force 2, x_plus_force 3, a 4, fault 5
 const X: u32 = 0;
 const DER_X: u32 = 1;
 const FORCE: u32 = 2;
 const Y: u32 = 3;
 const A: u32 = 4;
-const PANICS: u32 = 5;
+const FAULT: u32 = 5;
 
 /// The messages one instance logged, reached through its environment pointer.
 type Messages = Mutex<Vec<(c_int, String)>>;
@@ -232,6 +239,21 @@ fn co_simulation_steps_reproduce_the_exponential_approach() {
             "{}",
             last(&log)
         );
+        // a step whose integration fails: the runtime's message, the state kept
+        assert_eq!(fmi2Reset(c), Status::Ok);
+        assert_eq!(set(c, FAULT, 2.0), Status::Ok);
+        assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
+        assert_eq!(fmi2ExitInitializationMode(c), Status::Ok);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.01, 1), Status::Ok, "{}", last(&log));
+        let before = get(c, X).unwrap();
+        assert_eq!(fmi2DoStep(c, 0.01, 0.1, 1), Status::Error);
+        let message = last(&log);
+        assert!(
+            message.contains("fmi2DoStep from t = 0.01 s over 0.1 s failed"),
+            "{message}"
+        );
+        assert!(message.contains("became NaN"), "{message}");
+        assert_eq!(get(c, X), Ok(before));
         fmi2FreeInstance(c);
     }
 }
@@ -300,7 +322,7 @@ fn bad_calls_return_an_error_with_a_message_and_the_error_state_until_reset() {
             "no exact Jacobian",
         );
         // a panic in the model is caught at the boundary and reported
-        assert_eq!(set(c, PANICS, 1.0), Status::Ok);
+        assert_eq!(set(c, FAULT, 1.0), Status::Ok);
         assert_eq!(fmi2EnterInitializationMode(c), Status::Ok);
         expect(fmi2ExitInitializationMode(c), "rhs panicked on purpose");
         fmi2FreeInstance(c);
