@@ -17,7 +17,8 @@
 //! * Hybrid elements ([`hybrid`]): exact stick–slip friction ([`StickSlip`](hybrid::StickSlip))
 //!   and impact end stops ([`EndStops`](hybrid::EndStops)) run with the runtime's events.
 //! * Output ([`output`]): CSV ([`save_csv`]) and, with the default feature `plot`, PNG/SVG plots
-//!   (`save_plot`).
+//!   (`save_plot`, `save_overlay` for several runs in one figure; a sweep's histograms and
+//!   envelope in `output::histogram` and `output::envelope`).
 //! * The reports' studies ([`reports`]): the balloon report's pointing law and the MICOM
 //!   mirror's base-motion study, the only seed-specific code of the crate.
 #![warn(missing_docs)]
@@ -42,7 +43,7 @@ pub use output::OutputError;
 pub use output::csv::{CsvWriter, save_csv, write_csv};
 pub use output::decimate::Decimator;
 #[cfg(feature = "plot")]
-pub use output::plot::{PlotOptions, save_plot};
+pub use output::plot::{PlotOptions, save_overlay, save_plot};
 pub use plant_factory::PlantFactory;
 pub use profile::Profile;
 pub use random::Rng;

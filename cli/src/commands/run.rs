@@ -2,7 +2,8 @@
 //! its nonlinear equations or their linearization, closed by the scenario's sampled
 //! controller — and writes the trajectory as CSV and the scenario's plots (PNG/SVG), prints the
 //! summary (peak, overshoot, settling time, final value, time at the torque limits), and with
-//! `--compare` runs the other plant too and prints how far the two are apart. A progress bar
+//! `--compare` runs the other plant too, writes its CSV beside the first (`<name>_<plant>.csv`),
+//! overlays both runs in every plot (solid and dashed) and prints how far the two are apart. A progress bar
 //! appears on a terminal when a run takes longer than a second.
 //!
 //! Also home of what `sweep` shares with it: the compiled models' plant factories and the
@@ -14,7 +15,7 @@ use gimbalgen_runtime::Trajectory;
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
 use gimbalgen_sim::summary::compare;
-use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
+use gimbalgen_sim::{PlotOptions, save_csv, save_overlay};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -27,7 +28,8 @@ pub struct RunArgs {
     /// Run this plant instead of the scenario's.
     #[arg(long, value_enum)]
     pub plant: Option<PlantArg>,
-    /// Also run the other plant and print the largest differences of the summarized signals
+    /// Also run the other plant: write its CSV beside the first (`<name>_<plant>.csv`), draw
+    /// both runs in every plot, and print the largest differences of the summarized signals
     /// and of the controller's commands.
     #[arg(long)]
     pub compare: bool,
@@ -125,28 +127,20 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
     let csv = dir.join(format!("{}.csv", scenario.name));
     save_csv(traj, &csv)?;
-    let plant = match prepared.kind() {
-        PlantKind::Nonlinear => "nonlinear",
-        PlantKind::Linear => "linear",
-    };
     writeln!(
         out,
-        "scenario {} on the {plant} plant of {}: {} samples of {} s, {} right-hand-side evaluations",
+        "scenario {} on the {} plant of {}: {} samples of {} s, {} right-hand-side evaluations",
         scenario.name,
+        plant_name(prepared.kind()),
         scenario.model,
         traj.len(),
         scenario.sample_time,
         result.run.rhs_evaluations
     )?;
     writeln!(out, "wrote {}", csv.display())?;
-    if !args.no_plots {
-        for path in write_plots(&scenario, traj, &dir)? {
-            writeln!(out, "wrote {}", path.display())?;
-        }
-    }
-    writeln!(out)?;
-    write!(out, "{}", result.summary)?;
-    if args.compare {
+    // With --compare the other plant runs too, its CSV goes beside the first (named for its
+    // plant), and every plot shows both runs.
+    let reference = if args.compare {
         let other = match prepared.kind() {
             PlantKind::Nonlinear => PlantKind::Linear,
             PlantKind::Linear => PlantKind::Nonlinear,
@@ -154,9 +148,44 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
             .map_err(in_scenario(&args.scenario))?;
         let reference = run_with_progress(&prepared_other, "comparison run")?;
-        print_comparison(&result, &reference, out)?;
+        let csv = dir.join(format!("{}_{}.csv", scenario.name, plant_name(other)));
+        save_csv(&reference.run.trajectory, &csv)?;
+        writeln!(
+            out,
+            "wrote {} (the {} plant)",
+            csv.display(),
+            plant_name(other)
+        )?;
+        Some((reference, other))
+    } else {
+        None
+    };
+    if !args.no_plots {
+        let mut runs = vec![(traj, format!("{} plant", plant_name(prepared.kind())))];
+        if let Some((reference, other)) = &reference {
+            runs.push((
+                &reference.run.trajectory,
+                format!("{} plant", plant_name(*other)),
+            ));
+        }
+        for path in write_plots(&scenario, &runs, &dir)? {
+            writeln!(out, "wrote {}", path.display())?;
+        }
+    }
+    writeln!(out)?;
+    write!(out, "{}", result.summary)?;
+    if let Some((reference, _)) = &reference {
+        print_comparison(&result, reference, out)?;
     }
     Ok(())
+}
+
+/// How the output names a plant kind.
+fn plant_name(kind: PlantKind) -> &'static str {
+    match kind {
+        PlantKind::Nonlinear => "nonlinear",
+        PlantKind::Linear => "linear",
+    }
 }
 
 /// Runs `prepared` once, with a progress bar on a terminal after a second.
@@ -174,22 +203,25 @@ fn run_with_progress(
 }
 
 /// Writes the scenario's plots, or by default one of the outputs and one of the inputs the
-/// controller drives; returns the files written.
+/// controller drives, each with every run of `runs` (trajectory, label) overlaid; returns the
+/// files written.
 fn write_plots(
     scenario: &Scenario,
-    traj: &Trajectory,
+    runs: &[(&Trajectory, String)],
     dir: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut written = Vec::new();
+    let runs: Vec<(&Trajectory, &str)> = runs.iter().map(|(t, l)| (*t, l.as_str())).collect();
     let plot = |file: &str, title: &Option<String>, panels: &[Vec<String>]| {
         let path = dir.join(file);
         let opts = PlotOptions {
             title: Some(title.clone().unwrap_or_else(|| scenario.name.clone())),
             ..PlotOptions::default()
         };
-        save_plot(traj, panels, &path, &opts).map(|()| path)
+        save_overlay(&runs, panels, &path, &opts).map(|()| path)
     };
     if scenario.plots.is_empty() {
+        let traj = runs[0].0;
         let outputs: Vec<String> = traj.output_names.clone();
         let inputs: Vec<String> = traj.input_names.clone();
         let panels = vec![outputs, inputs];

@@ -83,6 +83,8 @@ pub struct LinearPlant {
     state_names: Vec<String>,
     input_names: Vec<String>,
     output_names: Vec<String>,
+    /// The model's state, input and output units, so that plots and CSV files keep them.
+    units: [Vec<String>; 3],
     x0: Vec<f64>,
     u0: Vec<f64>,
     f0: Vec<f64>,
@@ -133,6 +135,11 @@ impl LinearPlant {
             state_names: (0..n).map(|i| model.state_name(i).to_string()).collect(),
             input_names: (0..m).map(|i| model.input_name(i).to_string()).collect(),
             output_names: (0..p).map(|i| model.output_name(i).to_string()).collect(),
+            units: [
+                (0..n).map(|i| model.state_unit(i).to_string()).collect(),
+                (0..m).map(|i| model.input_unit(i).to_string()).collect(),
+                (0..p).map(|i| model.output_unit(i).to_string()).collect(),
+            ],
             x0: x0.to_vec(),
             u0: u0.to_vec(),
             f0,
@@ -229,6 +236,15 @@ impl Model for LinearPlant {
     }
     fn output_name(&self, i: usize) -> &str {
         &self.output_names[i]
+    }
+    fn state_unit(&self, i: usize) -> &str {
+        &self.units[0][i]
+    }
+    fn input_unit(&self, i: usize) -> &str {
+        &self.units[1][i]
+    }
+    fn output_unit(&self, i: usize) -> &str {
+        &self.units[2][i]
     }
 
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {

@@ -1,7 +1,8 @@
 //! [`Decimator`]: a bounded copy of a long run for its plot. The span is cut into time columns
 //! (about two per pixel of a plot's width); a run of at most two samples per column is kept
 //! whole, a longer one as each signal's smallest and largest value per column, so peaks
-//! survive however many samples the run has.
+//! survive however many samples the run has. [`decimate_line`] does the same for one line of a
+//! plot already in memory.
 
 use gimbalgen_runtime::{Model, Trajectory};
 
@@ -110,9 +111,114 @@ impl Decimator {
     }
 }
 
+/// The line through `(t[k], v[k])` for drawing `columns` pixel columns wide over the time
+/// range `range`: cut at non-finite values into segments, and within each segment a column of
+/// more than two samples kept as its smallest and largest value, in time order, so the drawn
+/// line covers the same pixels with at most two points per column.
+pub fn decimate_line(
+    t: &[f64],
+    v: &[f64],
+    range: (f64, f64),
+    columns: usize,
+) -> Vec<Vec<(f64, f64)>> {
+    let columns = columns.max(1);
+    let span = range.1 - range.0;
+    let column = |t: f64| {
+        if span > 0.0 {
+            ((t - range.0) / span * columns as f64)
+                .floor()
+                .clamp(0.0, (columns - 1) as f64) as usize
+        } else {
+            0
+        }
+    };
+    let mut segments = Vec::new();
+    let mut segment: Vec<(f64, f64)> = Vec::new();
+    // The current column's samples: its index, count, first, min, max, last.
+    let mut current: Option<(usize, usize, [(f64, f64); 4])> = None;
+    let flush = |current: &mut Option<(usize, usize, [(f64, f64); 4])>,
+                 segment: &mut Vec<(f64, f64)>| {
+        if let Some((_, n, [first, lo, hi, last])) = current.take() {
+            if n <= 2 {
+                segment.push(first);
+                if n == 2 {
+                    segment.push(last);
+                }
+            } else if lo.0 <= hi.0 {
+                segment.extend([lo, hi]);
+            } else {
+                segment.extend([hi, lo]);
+            }
+        }
+    };
+    for (&t, &v) in t.iter().zip(v) {
+        if !(t.is_finite() && v.is_finite()) {
+            flush(&mut current, &mut segment);
+            if !segment.is_empty() {
+                segments.push(std::mem::take(&mut segment));
+            }
+            continue;
+        }
+        let k = column(t);
+        let p = (t, v);
+        match &mut current {
+            Some((c, n, [_, lo, hi, last])) if *c == k => {
+                *n += 1;
+                if v < lo.1 {
+                    *lo = p;
+                }
+                if v > hi.1 {
+                    *hi = p;
+                }
+                *last = p;
+            }
+            _ => {
+                flush(&mut current, &mut segment);
+                current = Some((k, 1, [p; 4]));
+            }
+        }
+    }
+    flush(&mut current, &mut segment);
+    if !segment.is_empty() {
+        segments.push(segment);
+    }
+    segments
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Decimator;
+    use super::{Decimator, decimate_line};
+
+    #[test]
+    fn a_plot_line_keeps_its_extremes_and_breaks_at_gaps() {
+        // 10,000 samples of a fast sine over 100 columns, a NaN in the middle.
+        let n = 10_000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 / n as f64).collect();
+        let mut v: Vec<f64> = t.iter().map(|t| (700.0 * t).sin()).collect();
+        v[1234] = 3.0;
+        v[5000] = f64::NAN;
+        let segments = decimate_line(&t, &v, (0.0, 1.0), 100);
+        assert_eq!(segments.len(), 2);
+        let points: Vec<(f64, f64)> = segments.concat();
+        assert!(points.len() <= 2 * 100 + 2, "{}", points.len());
+        assert!(points.contains(&(t[1234], 3.0)));
+        let lowest = points.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert!(lowest < -0.999, "{lowest}");
+        assert!(points.windows(2).all(|w| w[1].0 > w[0].0));
+        assert!(segments[0].last().unwrap().0 < 0.5 && segments[1][0].0 > 0.5);
+        // Few samples per column: kept as they are.
+        let few = decimate_line(&t[..50], &v[..50], (0.0, 0.005), 100);
+        assert_eq!(
+            few,
+            vec![
+                t[..50]
+                    .iter()
+                    .copied()
+                    .zip(v[..50].iter().copied())
+                    .collect::<Vec<_>>()
+            ]
+        );
+    }
     use gimbalgen_test_support::models::Oscillator;
 
     #[test]

@@ -1,11 +1,23 @@
 //! Writing trajectories out: CSV files ([`csv`]), a bounded copy of a long run for its plot
-//! ([`decimate`]) and, with the default feature `plot`, PNG/SVG plots (`plot`), and why that
-//! can fail ([`OutputError`]).
+//! ([`decimate`]) and, with the default feature `plot`, PNG/SVG plots (`plot`: time plots and
+//! overlays; `histogram`, `envelope`: a sweep's metrics and runs; drawn through `figure`, with
+//! tick labels from `ticks` and legends laid out by `legend`), and why that can fail
+//! ([`OutputError`]).
 
 pub mod csv;
 pub mod decimate;
 #[cfg(feature = "plot")]
+pub mod envelope;
+#[cfg(feature = "plot")]
+pub(crate) mod figure;
+#[cfg(feature = "plot")]
+pub mod histogram;
+#[cfg(feature = "plot")]
+pub mod legend;
+#[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "plot")]
+pub mod ticks;
 
 use std::path::{Path, PathBuf};
 

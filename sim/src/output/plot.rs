@@ -1,20 +1,26 @@
 //! Plots of chosen signals against time, one panel per group of signals, as PNG or SVG (chosen
-//! by the file extension), through plotters.
+//! by the file extension), through plotters: [`save_plot`] for one run, [`save_overlay`] for
+//! several runs of the same signals in one figure (solid, dashed, ... of the same colour).
 //!
-//! Text is drawn with the DejaVu Sans subset bundled in `assets/` through plotters' pure-Rust
-//! `ab_glyph` renderer, so plotting needs no system fonts and no fontconfig.
+//! Each panel's y axis is titled with its signals' units (the signal's name too when it is
+//! alone), its ticks are labelled by [`AxisLabels`](super::ticks::AxisLabels) (a multiplier
+//! such as `×10⁻⁸` instead of a run of zeros) in a label area as wide as the widest label, and
+//! its legend stands right of the plotting area ([`legend`](super::legend)). Lines are cut to
+//! at most two points per pixel column ([`decimate_line`]) and drawn anti-aliased
+//! ([`figure`](super::figure)).
 
-use super::{OutputError, create_parent};
+use super::OutputError;
+use super::decimate::decimate_line;
+use super::figure::{FONT_FAMILY, Figure, format_of, save_figure};
+use super::legend::{GAP, LegendLayout, SAMPLE, legend_layout};
+use super::ticks::AxisLabels;
 use gimbalgen_runtime::Trajectory;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::ops::Range;
 use std::path::Path;
-use std::sync::OnceLock;
-
-/// The bundled font (DejaVu Sans 2.37, subset; see `assets/README.md`).
-const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans-subset.ttf");
-pub(crate) const FONT_FAMILY: &str = "sans-serif";
 
 /// Line colours, cycled through within a panel (Tableau 10).
 pub(crate) const COLORS: [RGBColor; 10] = [
@@ -51,26 +57,32 @@ impl Default for PlotOptions {
     }
 }
 
-/// The image formats, chosen by file extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Format {
-    Png,
-    Svg,
-}
-
-/// One panel: its signals' names and values.
-struct Panel {
-    names: Vec<String>,
-    values: Vec<Vec<f64>>,
-}
+/// Height of the title band (px).
+pub(crate) const TITLE_HEIGHT: u32 = 40;
+/// Margin around each panel's chart (px).
+pub(crate) const MARGIN: u32 = 10;
+/// Height of the x tick labels and the axis title below a chart (px).
+const X_LABEL_AREA: u32 = 42;
+/// At most this many labelled ticks per axis.
+const X_LABELS: usize = 10;
+const Y_LABELS: usize = 8;
+/// Font sizes (px): title, tick labels, axis titles.
+pub(crate) const TITLE_FONT: u32 = 22;
+pub(crate) const LABEL_FONT: u32 = 14;
+pub(crate) const DESC_FONT: u32 = 16;
+/// Height of one legend row (px).
+const LEGEND_ROW: u32 = 18;
+/// Dash and gap lengths (px) of the second, third, ... run of an overlay.
+const DASHES: [(u32, u32); 3] = [(8, 5), (2, 3), (14, 4)];
 
 /// Plots signals of `traj` against time into `path` (`.png` or `.svg`), creating its folder if
 /// needed.
 ///
 /// `panels` lists the panels from top to bottom, each a list of signal names (states, inputs,
-/// outputs or `t`), drawn in one panel with a legend; the y axis is labelled with the names.
-/// Non-finite values are left out of the lines. Fails on an unknown signal, an empty panel
-/// list or panel, an empty trajectory, an unknown extension, or a write error.
+/// outputs or `t`), drawn in one panel with a legend; the y axis is titled with the signals'
+/// units. Non-finite values break the lines. Fails on an unknown signal, an empty panel list
+/// or panel, an empty trajectory, an unknown extension, an image without area or too large,
+/// or a write error.
 pub fn save_plot<G, S>(
     traj: &Trajectory,
     panels: &[G],
@@ -81,17 +93,36 @@ where
     G: AsRef<[S]>,
     S: AsRef<str>,
 {
+    save_overlay(&[(traj, "")], panels, path, opts)
+}
+
+/// Plots the same signals of several runs (`(trajectory, label)`, e.g. the nonlinear and the
+/// linear plant) in one figure: each signal in one colour, the first run solid, the others
+/// dashed and darker, and the legend says which run is which. The title defaults to the first run's model
+/// name. Fails as [`save_plot`] does, on any run, and without runs.
+pub fn save_overlay<G, S>(
+    runs: &[(&Trajectory, &str)],
+    panels: &[G],
+    path: impl AsRef<Path>,
+    opts: &PlotOptions,
+) -> Result<(), OutputError>
+where
+    G: AsRef<[S]>,
+    S: AsRef<str>,
+{
     let path = path.as_ref();
-    let format = match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("png") => Format::Png,
-        Some(e) if e.eq_ignore_ascii_case("svg") => Format::Svg,
-        _ => {
-            return Err(OutputError::UnsupportedFormat {
-                path: path.to_path_buf(),
-            });
-        }
+    format_of(path)?;
+    let Some((first, _)) = runs.first() else {
+        return Err(OutputError::NothingToPlot {
+            reason: "no runs were given".into(),
+        });
     };
-    let panels = collect_panels(traj, panels)?;
+    let columns = opts.width.max(1) as usize;
+    let t_range = padded_range(
+        runs.iter().flat_map(|(traj, _)| traj.t.iter().copied()),
+        0.0,
+    );
+    let panels = collect_panels(runs, panels, (t_range.start, t_range.end), columns)?;
     if opts.width == 0 || opts.panel_height == 0 {
         return Err(OutputError::NothingToPlot {
             reason: format!(
@@ -100,53 +131,53 @@ where
             ),
         });
     }
-    register_font().map_err(|message| OutputError::Draw {
-        path: path.to_path_buf(),
-        message,
-    })?;
-    create_parent(path)?;
-    // The drawing library reports a file it cannot write in its own debug text: try the
-    // file first, so that the error is the system's, with the path.
-    std::fs::File::create(path).map_err(|source| OutputError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let title = opts.title.clone().unwrap_or_else(|| traj.model.clone());
-    let height = opts
-        .panel_height
-        .saturating_mul(panels.len() as u32)
-        .saturating_add(TITLE_HEIGHT);
-    let size = (opts.width, height);
-    let drawn = match format {
-        Format::Png => draw(
-            BitMapBackend::new(path, size).into_drawing_area(),
-            &title,
-            &traj.t,
-            &panels,
-        ),
-        Format::Svg => draw(
-            SVGBackend::new(path, size).into_drawing_area(),
-            &title,
-            &traj.t,
-            &panels,
-        ),
+    let figure = TimePlot {
+        title: opts.title.clone().unwrap_or_else(|| first.model.clone()),
+        width: opts.width,
+        panel_height: opts.panel_height,
+        runs: if runs.len() > 1 {
+            runs.iter().map(|(_, label)| label.to_string()).collect()
+        } else {
+            Vec::new()
+        },
+        t_range,
+        panels,
     };
-    drawn.map_err(|message| OutputError::Draw {
-        path: path.to_path_buf(),
-        message,
-    })
+    save_figure(&figure, path)
 }
 
-/// Height of the title band (px).
-const TITLE_HEIGHT: u32 = 40;
+/// A time plot ready to draw.
+struct TimePlot {
+    title: String,
+    width: u32,
+    panel_height: u32,
+    /// The runs' labels when there are several (legend entries for the line styles).
+    runs: Vec<String>,
+    t_range: Range<f64>,
+    panels: Vec<Panel>,
+}
 
-/// Looks up every panel's signals; fails on an unknown name or an empty panel.
-fn collect_panels<G, S>(traj: &Trajectory, panels: &[G]) -> Result<Vec<Panel>, OutputError>
+/// One panel: its signals' names and units, and per signal and run the line's segments.
+struct Panel {
+    names: Vec<String>,
+    units: Vec<String>,
+    lines: Vec<Vec<Vec<Vec<(f64, f64)>>>>,
+    y_range: Range<f64>,
+}
+
+/// Looks up every panel's signals in every run; fails on an unknown name, an empty panel or
+/// an empty trajectory.
+fn collect_panels<G, S>(
+    runs: &[(&Trajectory, &str)],
+    panels: &[G],
+    t_range: (f64, f64),
+    columns: usize,
+) -> Result<Vec<Panel>, OutputError>
 where
     G: AsRef<[S]>,
     S: AsRef<str>,
 {
-    if traj.is_empty() {
+    if runs.iter().any(|(traj, _)| traj.is_empty()) {
         return Err(OutputError::NothingToPlot {
             reason: "the trajectory has no samples".into(),
         });
@@ -170,97 +201,301 @@ where
                     reason: format!("panel {} names no signal", p + 1),
                 });
             }
-            let values = names
-                .iter()
-                .map(|name| {
-                    traj.column(name).ok_or_else(|| OutputError::UnknownSignal {
-                        name: name.clone(),
-                        available: traj.signal_names().collect::<Vec<_>>().join(", "),
-                    })
-                })
-                .collect::<Result<_, _>>()?;
-            Ok(Panel { names, values })
+            let mut lines = Vec::new();
+            let mut units = Vec::new();
+            for name in &names {
+                let mut per_run = Vec::new();
+                for (traj, _) in runs {
+                    let values = traj
+                        .column(name)
+                        .ok_or_else(|| OutputError::UnknownSignal {
+                            name: name.clone(),
+                            available: traj.signal_names().collect::<Vec<_>>().join(", "),
+                        })?;
+                    per_run.push(decimate_line(&traj.t, &values, t_range, columns));
+                }
+                units.push(runs[0].0.unit(name).unwrap_or("").to_string());
+                lines.push(per_run);
+            }
+            let y_range = padded_range(
+                lines.iter().flatten().flatten().flatten().map(|p| p.1),
+                0.05,
+            );
+            Ok(Panel {
+                names,
+                units,
+                lines,
+                y_range,
+            })
         })
         .collect()
 }
 
-/// Registers the bundled font with plotters, once per process.
-pub(crate) fn register_font() -> Result<(), String> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT)
-                .map_err(|_| "the bundled font could not be read".to_string())
-        })
-        .clone()
+/// The title of a panel's y axis: the signal's name when it is alone, and in brackets the
+/// multiplier or offset of the labels and the distinct units (`–` for a signal without one
+/// among signals with units). Never the list of all names: those are in the legend.
+pub(crate) fn y_title(names: &[String], units: &[String], annotation: Option<&str>) -> String {
+    let mut distinct: Vec<&str> = Vec::new();
+    let any_unit = units.iter().any(|u| !u.is_empty());
+    for u in units {
+        let u = if u.is_empty() {
+            if !any_unit {
+                continue;
+            }
+            "–"
+        } else {
+            u.as_str()
+        };
+        if !distinct.contains(&u) {
+            distinct.push(u);
+        }
+    }
+    let inner: Vec<String> = annotation
+        .map(str::to_string)
+        .into_iter()
+        .chain((!distinct.is_empty()).then(|| distinct.join(", ")))
+        .collect();
+    let bracket = (!inner.is_empty()).then(|| format!("[{}]", inner.join(" ")));
+    let name = (names.len() == 1).then(|| names[0].clone());
+    name.into_iter()
+        .chain(bracket)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
-/// Draws the title and the panels on `root`, and writes the file.
-fn draw<DB: DrawingBackend>(
-    root: DrawingArea<DB, Shift>,
-    title: &str,
-    t: &[f64],
-    panels: &[Panel],
-) -> Result<(), String> {
-    let fail = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    root.fill(&WHITE).map_err(fail)?;
-    let body = root
-        .titled(title, (FONT_FAMILY, 24).into_font())
-        .map_err(fail)?;
-    let areas = body.split_evenly((panels.len(), 1));
-    let t_range = padded_range(t.iter().copied(), 0.0);
-    let t_span = t_range.end - t_range.start;
-    let t_label = |v: &f64| tick_label(*v, t_span);
-    for (area, panel) in areas.iter().zip(panels) {
-        let y_range = padded_range(panel.values.iter().flatten().copied(), 0.05);
-        let y_span = y_range.end - y_range.start;
-        let y_label = |v: &f64| tick_label(*v, y_span);
-        let mut chart = ChartBuilder::on(area)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(t_range.clone(), y_range)
-            .map_err(fail)?;
-        chart
-            .configure_mesh()
-            .x_desc("t [s]")
-            .y_desc(panel.names.join(", "))
-            .x_label_formatter(&t_label)
-            .y_label_formatter(&y_label)
-            .label_style((FONT_FAMILY, 14))
-            .axis_desc_style((FONT_FAMILY, 16))
-            .draw()
-            .map_err(fail)?;
-        for (i, (name, values)) in panel.names.iter().zip(&panel.values).enumerate() {
-            let color = COLORS[i % COLORS.len()];
-            let points = t
-                .iter()
-                .zip(values)
-                .filter(|(t, v)| t.is_finite() && v.is_finite())
-                .map(|(&t, &v)| (t, v));
-            chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(fail)?
-                .label(name.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
-        }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FONT_FAMILY, 14))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(fail)?;
+/// The labels plotters will draw on `range` with at most `n` ticks.
+pub(crate) fn axis_labels(range: &Range<f64>, n: usize) -> AxisLabels {
+    let ticks = RangedCoordf64::from(range.clone()).key_points(n);
+    AxisLabels::for_ticks(&ticks, (range.start, range.end))
+}
+
+/// Width (px, at scale `s`) of the widest of `texts` in `font`.
+pub(crate) fn widest<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    texts: impl Iterator<Item = String>,
+    font: &TextStyle,
+) -> Result<u32, String> {
+    let mut w = 0;
+    for text in texts {
+        w = w.max(
+            area.estimate_text_size(&text, font)
+                .map_err(|e| e.to_string())?
+                .0,
+        );
     }
-    root.present().map_err(fail)
+    Ok(w)
+}
+
+/// The y label area (px at scale `s`) that holds tick labels `label_width` wide and the axis
+/// title beside them.
+pub(crate) fn y_label_area(label_width: u32, s: u32) -> u32 {
+    label_width + (DESC_FONT + 22) * s
+}
+
+/// The drawing error as text.
+pub(crate) fn fail<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
+    e.to_string()
+}
+
+impl Figure for TimePlot {
+    fn size(&self) -> (u32, u32) {
+        let height = self
+            .panel_height
+            .saturating_mul(self.panels.len() as u32)
+            .saturating_add(TITLE_HEIGHT);
+        (self.width, height)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        s: u32,
+    ) -> Result<(), String> {
+        root.fill(&WHITE).map_err(fail)?;
+        let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
+        let (tw, th) = top.dim_in_pixel();
+        top.draw_text(
+            &self.title,
+            &(FONT_FAMILY, TITLE_FONT * s)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Center)),
+            (tw as i32 / 2, th as i32 / 2),
+        )
+        .map_err(fail)?;
+        let label_font: TextStyle = (FONT_FAMILY, LABEL_FONT * s).into_font().into();
+        let x_labels = axis_labels(&self.t_range, X_LABELS);
+        let y_labels: Vec<AxisLabels> = self
+            .panels
+            .iter()
+            .map(|p| axis_labels(&p.y_range, Y_LABELS))
+            .collect();
+        // One label area and one legend width for all panels, so that their axes line up.
+        let mut label_width = 0;
+        for (panel, labels) in self.panels.iter().zip(&y_labels) {
+            let ticks = RangedCoordf64::from(panel.y_range.clone()).key_points(Y_LABELS);
+            label_width = label_width.max(widest(
+                root,
+                ticks.iter().map(|&v| labels.label(v)),
+                &label_font,
+            )?);
+        }
+        let plot_height = self.panel_height.saturating_sub(2 * MARGIN + X_LABEL_AREA);
+        let mut legend_width = 0;
+        let mut layouts = Vec::new();
+        for panel in &self.panels {
+            let texts = panel.names.iter().chain(&self.runs).cloned();
+            let widths: Vec<u32> = texts
+                .map(|t| widest(root, std::iter::once(t), &label_font).map(|w| w.div_ceil(s)))
+                .collect::<Result<_, _>>()?;
+            let layout = legend_layout(&widths, LEGEND_ROW, plot_height);
+            legend_width = legend_width.max(layout.width);
+            layouts.push(layout);
+        }
+        let areas = body.split_evenly((self.panels.len(), 1));
+        for (((area, panel), labels), layout) in
+            areas.iter().zip(&self.panels).zip(&y_labels).zip(&layouts)
+        {
+            let (w, _) = area.dim_in_pixel();
+            let (chart_area, legend_area) =
+                area.split_horizontally(w.saturating_sub((legend_width + MARGIN) * s));
+            let x_fmt = |v: &f64| x_labels.label(*v);
+            let y_fmt = |v: &f64| labels.label(*v);
+            let annotation = labels.annotation();
+            let title = y_title(&panel.names, &panel.units, annotation.as_deref());
+            let x_title = match x_labels.annotation() {
+                Some(a) => format!("t [{a} s]"),
+                None => "t [s]".to_string(),
+            };
+            let mut chart = ChartBuilder::on(&chart_area)
+                .margin(MARGIN * s)
+                .x_label_area_size(X_LABEL_AREA * s)
+                .y_label_area_size(y_label_area(label_width, s))
+                .build_cartesian_2d(self.t_range.clone(), panel.y_range.clone())
+                .map_err(fail)?;
+            chart
+                .configure_mesh()
+                .x_labels(X_LABELS)
+                .y_labels(Y_LABELS)
+                .x_desc(x_title)
+                .y_desc(title)
+                .x_label_formatter(&x_fmt)
+                .y_label_formatter(&y_fmt)
+                .label_style(label_font.clone())
+                .axis_desc_style((FONT_FAMILY, DESC_FONT * s))
+                .bold_line_style(BLACK.mix(0.12).stroke_width(s))
+                .light_line_style(TRANSPARENT)
+                .axis_style(BLACK.mix(0.8).stroke_width(s))
+                .set_all_tick_mark_size(4 * s)
+                .draw()
+                .map_err(fail)?;
+            for (i, per_run) in panel.lines.iter().enumerate() {
+                let color = COLORS[i % COLORS.len()];
+                for (r, segments) in per_run.iter().enumerate() {
+                    let style = shade(color, r).stroke_width(line_width(s));
+                    for segment in segments {
+                        if r == 0 {
+                            chart
+                                .draw_series(LineSeries::new(segment.iter().copied(), style))
+                                .map_err(fail)?;
+                        } else {
+                            let (dash, gap) = DASHES[(r - 1) % DASHES.len()];
+                            chart
+                                .draw_series(DashedLineSeries::new(
+                                    segment.iter().copied(),
+                                    (dash * s) as i32,
+                                    (gap * s) as i32,
+                                    style,
+                                ))
+                                .map_err(fail)?;
+                        }
+                    }
+                }
+            }
+            draw_legend(&legend_area, panel, &self.runs, layout, &label_font, s)?;
+        }
+        Ok(())
+    }
+}
+
+/// The colour of run `r` of a signal drawn in `color`: the first as it is, the others (dashed)
+/// darker, so that a dashed line stays visible where it lies on the solid one.
+fn shade(color: RGBColor, r: usize) -> RGBColor {
+    if r == 0 {
+        color
+    } else {
+        let dark = |c: u8| (f64::from(c) * 0.6).round() as u8;
+        RGBColor(dark(color.0), dark(color.1), dark(color.2))
+    }
+}
+
+/// Stroke width of the data lines at scale `s`: 1.5 px once averaged down, 2 px in SVG.
+pub(crate) fn line_width(s: u32) -> u32 {
+    if s == 1 { 2 } else { (3 * s).div_ceil(2) }
+}
+
+/// Draws the legend of `panel` (its signals, then the runs' line styles) at the top of
+/// `area`.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    runs: &[String],
+    layout: &LegendLayout,
+    font: &TextStyle,
+    s: u32,
+) -> Result<(), String> {
+    let top = (MARGIN * s) as i32;
+    let frame = (
+        (0, top),
+        (
+            (layout.width * s) as i32 - 1,
+            top + (layout.height * s) as i32,
+        ),
+    );
+    area.draw(&Rectangle::new(
+        [frame.0, frame.1],
+        BLACK.mix(0.25).stroke_width(s),
+    ))
+    .map_err(fail)?;
+    let entries = panel
+        .names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| (n, COLORS[i % COLORS.len()], 0))
+        .chain(runs.iter().enumerate().map(|(r, n)| (n, BLACK, r)));
+    for (k, (text, color, style)) in entries.enumerate() {
+        let (x, y) = layout.entry(k, LEGEND_ROW);
+        let (x, y) = ((x * s) as i32, top + (y * s) as i32);
+        let mid = y + (LEGEND_ROW * s / 2) as i32;
+        let line = color.stroke_width(line_width(s));
+        let len = (SAMPLE * s) as i32;
+        if style == 0 {
+            area.draw(&PathElement::new(vec![(x, mid), (x + len, mid)], line))
+                .map_err(fail)?;
+        } else {
+            let (dash, gap) = DASHES[(style - 1) % DASHES.len()];
+            let (dash, gap) = ((dash * s) as i32, (gap * s) as i32);
+            let mut a = x;
+            while a < x + len {
+                let b = (a + dash).min(x + len);
+                area.draw(&PathElement::new(vec![(a, mid), (b, mid)], line))
+                    .map_err(fail)?;
+                a = b + gap;
+            }
+        }
+        area.draw_text(
+            text,
+            &font.pos(Pos::new(HPos::Left, VPos::Center)),
+            (x + ((SAMPLE + GAP) * s) as i32, mid),
+        )
+        .map_err(fail)?;
+    }
+    Ok(())
 }
 
 /// The range of the finite `values`, widened by `pad` of its length on each side; a single
 /// value or none gives a unit-wide range around it (or around 0).
-fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> Range<f64> {
+pub(crate) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> Range<f64> {
     let (lo, hi) = values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
@@ -277,33 +512,29 @@ fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> Range<f64> {
     lo - pad * span..hi + pad * span
 }
 
-/// A tick label for `v` on an axis spanning `span`: enough decimals for ticks a tenth of the
-/// span apart, no trailing zeros, and no `-0`.
-fn tick_label(v: f64, span: f64) -> String {
-    let decimals = (2.0 - span.log10().floor()).clamp(0.0, 15.0) as usize;
-    let text = format!("{v:.decimals$}");
-    let text = if text.contains('.') {
-        text.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &text
-    };
-    if text.parse::<f64>() == Ok(0.0) {
-        "0".into()
-    } else {
-        text.into()
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::tick_label;
+    use super::y_title;
+
+    fn strings(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
 
     #[test]
-    fn tick_labels_are_short_and_never_negative_zero() {
-        assert_eq!(tick_label(0.30000000000000004, 4.0), "0.3");
-        assert_eq!(tick_label(-1e-17, 2.0), "0");
-        assert_eq!(tick_label(2.0, 4.0), "2");
-        assert_eq!(tick_label(-0.0005, 0.004), "-0.0005");
-        assert_eq!(tick_label(1234567.0, 5e6), "1234567");
+    fn y_titles_come_from_units_never_from_a_list_of_names() {
+        let title = |names: &[&str], units: &[&str], a: Option<&str>| {
+            y_title(&strings(names), &strings(units), a)
+        };
+        assert_eq!(
+            title(&["theta_2"], &["rad"], Some("×10⁻⁸")),
+            "theta_2 [×10⁻⁸ rad]"
+        );
+        let eight: Vec<String> = (0..8).map(|k| format!("q{k}")).collect();
+        let eight: Vec<&str> = eight.iter().map(String::as_str).collect();
+        assert_eq!(title(&eight, &["rad"; 8], None), "[rad]");
+        assert_eq!(title(&["a", "w"], &["rad", "rad/s"], None), "[rad, rad/s]");
+        assert_eq!(title(&["a", "k"], &["rad", ""], None), "[rad, –]");
+        assert_eq!(title(&["a", "k"], &["", ""], None), "");
+        assert_eq!(title(&["k"], &[""], None), "k");
     }
 }
