@@ -12,9 +12,11 @@
 //! index (a grid's combinations are not listed), [`run_sweep`] runs them in batches and hands
 //! the rows on in run order as each batch finishes, and [`Statistics`] accumulates the
 //! columns' count, mean, standard deviation, min and max without keeping the rows.
+//! [`run_sweep_observed`] also hands on something small taken from each run as it finishes
+//! (e.g. its profile for an envelope plot), in run order with its row.
 
 use crate::random::Rng;
-use crate::scenario::{MAX_SCENARIO_BYTES, PlantKind, Prepared, ScenarioError};
+use crate::scenario::{MAX_SCENARIO_BYTES, PlantKind, Prepared, ScenarioError, ScenarioRun};
 use gimbalgen_spec::{json_from_str, read_text};
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
@@ -367,6 +369,20 @@ pub fn run_sweep<E: From<ScenarioError>>(
     done: &(dyn Fn() + Sync),
     row: &mut dyn FnMut(SweepRow) -> Result<(), E>,
 ) -> Result<(), E> {
+    run_sweep_observed(prepared, plan, shard, done, &|_| (), &mut |r, _| row(r))
+}
+
+/// [`run_sweep`], also handing `row` what `observe` takes from each successful run (`None`
+/// for a failed one). `observe` runs on the worker threads as each run finishes; what it
+/// returns waits with the row for its batch, so keep it small.
+pub fn run_sweep_observed<E: From<ScenarioError>, T: Send>(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    shard: Shard,
+    done: &(dyn Fn() + Sync),
+    observe: &(dyn Fn(&ScenarioRun) -> T + Sync),
+    row: &mut dyn FnMut(SweepRow, Option<T>) -> Result<(), E>,
+) -> Result<(), E> {
     let total = plan.shard_len(shard)?;
     let batch = BATCH_PER_THREAD * thread_count();
     let mut start = 0;
@@ -374,15 +390,17 @@ pub fn run_sweep<E: From<ScenarioError>>(
         let end = total.min(start + batch);
         let runs = (start..end).map(|k| shard.index - 1 + k * shard.count);
         #[cfg(feature = "parallel")]
-        let rows: Vec<SweepRow> = runs
+        let rows: Vec<(SweepRow, Option<T>)> = runs
             .collect::<Vec<_>>()
             .into_par_iter()
-            .map(|r| run_one(prepared, plan, r, done))
+            .map(|r| run_one(prepared, plan, r, done, observe))
             .collect();
         #[cfg(not(feature = "parallel"))]
-        let rows: Vec<SweepRow> = runs.map(|r| run_one(prepared, plan, r, done)).collect();
-        for r in rows {
-            row(r)?;
+        let rows: Vec<(SweepRow, Option<T>)> = runs
+            .map(|r| run_one(prepared, plan, r, done, observe))
+            .collect();
+        for (r, observed) in rows {
+            row(r, observed)?;
         }
         start = end;
     }
@@ -408,8 +426,14 @@ pub fn collect_sweep(
     })
 }
 
-/// Run `r` of `plan`: its row, with the error if it failed.
-fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sync)) -> SweepRow {
+/// Run `r` of `plan`: its row, with the error if it failed, and what `observe` takes from it.
+fn run_one<T>(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    r: usize,
+    done: &(dyn Fn() + Sync),
+    observe: &(dyn Fn(&ScenarioRun) -> T + Sync),
+) -> (SweepRow, Option<T>) {
     let varied = plan.run(r);
     let mut params = prepared.nominal_params().to_vec();
     for (&i, &v) in plan.indices.iter().zip(&varied) {
@@ -417,22 +441,25 @@ fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sy
     }
     let result = prepared.run(Some(&params), None);
     done();
-    let (metrics, error) = match result {
+    let (metrics, error, observed) = match result {
         Ok(run) => (
             run.summary.metrics().into_iter().map(|(_, v)| v).collect(),
             None,
+            Some(observe(&run)),
         ),
         Err(e) => (
             vec![f64::NAN; prepared.metric_names().len()],
             Some(format!("run {r} of the sweep: {e}")),
+            None,
         ),
     };
-    SweepRow {
+    let row = SweepRow {
         run: r,
         params: varied,
         metrics,
         error,
-    }
+    };
+    (row, observed)
 }
 
 /// Writes the header of a sweep's CSV: `run`, the parameters, the metrics, `error`.

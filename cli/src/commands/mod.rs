@@ -10,6 +10,7 @@ mod lookup;
 mod run;
 mod simulate;
 mod sweep;
+mod sweep_plots;
 mod trim;
 
 use crate::assign::Assignment;

@@ -2,15 +2,18 @@
 //! draws) in parallel on all cores (`RAYON_NUM_THREADS` to choose), writes one summary row per
 //! run to a CSV file as the runs finish and the statistics of every column to a second one, and
 //! prints them; `--shard i/N` runs only every N-th run (from the i-th), and `--merge` joins the
-//! shard files. Memory stays bounded for any number of runs. A sweep with a failed run exits
-//! with an error (after writing both files) unless `--allow-failures` is given.
+//! shard files. Beside the rows it draws a histogram of every metric and the envelope of one
+//! signal across the runs ([`sweep_plots`](super::sweep_plots)). Memory stays bounded for any
+//! number of runs. A sweep with a failed run exits with an error (after writing its files)
+//! unless `--allow-failures` is given.
 
 use super::run::{Budgets, Progress, base_dir, factory, in_scenario, scenario_error};
+use super::sweep_plots::{EnvelopeFeed, EnvelopeSum, write_sweep_plots};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
 use gimbalgen_sim::sweep::{
-    ColumnStats, Shard, Statistics, SweepRow, SweepSpec, merge, run_sweep, thread_count,
+    ColumnStats, Shard, Statistics, SweepRow, SweepSpec, merge, run_sweep_observed, thread_count,
     write_header, write_row, write_statistics_csv,
 };
 use std::fs::File;
@@ -42,6 +45,22 @@ pub struct SweepArgs {
     /// Exit with success even when runs failed (their rows carry the error).
     #[arg(long)]
     pub allow_failures: bool,
+    /// The signal whose envelope over the runs (min–max band, mean ± 1 std dev, mean) is
+    /// drawn beside the rows as `<rows>_envelope.png` [default: the first summarized signal].
+    #[arg(long, value_name = "SIGNAL")]
+    pub envelope: Option<String>,
+    /// Draw no plots (the metrics' histograms and the envelope).
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// What a sweep (or a merge) leaves for its plots.
+struct Outcome {
+    tally: Tally,
+    rows: PathBuf,
+    metrics: Vec<String>,
+    envelope: Option<(EnvelopeFeed, EnvelopeSum)>,
+    title: String,
 }
 
 /// What the rows of a sweep (or of merged shards) add up to.
@@ -74,7 +93,7 @@ impl Tally {
 
 /// Runs `gimbalgen sweep`.
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (tally, path) = if args.merge.is_empty() {
+    let outcome = if args.merge.is_empty() {
         let Some(sweep_path) = &args.sweep else {
             return Err(CliError::usage(
                 "give a sweep file, or --merge with shard files",
@@ -96,8 +115,21 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let mut tally = Tally::new(&table.params, &table.metrics);
         table.rows.iter().for_each(|r| tally.add(r));
         write_file(&path, &|w| table.write_csv(w))?;
-        (tally, path)
+        Outcome {
+            tally,
+            rows: path,
+            metrics: table.metrics.clone(),
+            envelope: None,
+            title: "merged sweep".into(),
+        }
     };
+    let Outcome {
+        tally,
+        rows: path,
+        metrics,
+        envelope,
+        title,
+    } = outcome;
     let stats = tally.stats.columns();
     let stats_path = path.with_file_name(format!(
         "{}_stats.csv",
@@ -106,6 +138,11 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     write_file(&stats_path, &|w| write_statistics_csv(&stats, w))?;
     writeln!(out, "wrote {}", path.display())?;
     writeln!(out, "wrote {}", stats_path.display())?;
+    if !args.no_plots {
+        for plot in write_sweep_plots(&path, &stats, &metrics, envelope.as_ref(), &title)? {
+            writeln!(out, "wrote {}", plot.display())?;
+        }
+    }
     writeln!(out)?;
     print_statistics(&stats, tally.rows - tally.failures, out)?;
     match tally.first_failure {
@@ -120,12 +157,9 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
 }
 
-/// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come.
-fn run_file(
-    path: &Path,
-    args: &SweepArgs,
-    out: &mut dyn Write,
-) -> Result<(Tally, PathBuf), CliError> {
+/// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come and
+/// folding each run into the envelope.
+fn run_file(path: &Path, args: &SweepArgs, out: &mut dyn Write) -> Result<Outcome, CliError> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(path).map_err(scenario_error)?;
     let base = base_dir(path);
@@ -181,9 +215,21 @@ fn run_file(
     let mut w = create(&rows_path)?;
     write_header(&mut w, &plan.names, &metrics).map_err(fail)?;
     let mut tally = Tally::new(&plan.names, &metrics);
+    let options = prepared.options();
+    let (feed, mut sum) = if args.no_plots {
+        None
+    } else {
+        EnvelopeFeed::new(
+            args.envelope.as_deref(),
+            &metrics,
+            options.t0,
+            options.t_end,
+        )
+    }
+    .unzip();
     let start = Instant::now();
     let bar = Mutex::new((Progress::new("sweep", selected as f64, "runs", 0), 0usize));
-    run_sweep(
+    run_sweep_observed(
         &prepared,
         &plan,
         shard,
@@ -194,9 +240,13 @@ fn run_file(
                 bar.update(*done as f64);
             }
         },
-        &mut |row| {
+        &|run| feed.as_ref().map(|f| f.observe(run)),
+        &mut |row, profile| {
             write_row(&mut w, &row).map_err(fail)?;
             tally.add(&row);
+            if let (Some(sum), Some(Some(p))) = (sum.as_mut(), profile) {
+                sum.add(p);
+            }
             Ok::<_, CliError>(())
         },
     )?;
@@ -211,7 +261,13 @@ fn run_file(
         start.elapsed().as_secs_f64(),
         tally.failures
     )?;
-    Ok((tally, rows_path))
+    Ok(Outcome {
+        tally,
+        rows: rows_path,
+        metrics,
+        envelope: feed.zip(sum),
+        title: format!("sweep of {}", scenario.name),
+    })
 }
 
 /// Prints the statistics; a value a column does not have (no finite values, or for the

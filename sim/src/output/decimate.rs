@@ -134,20 +134,18 @@ pub fn decimate_line(
     };
     let mut segments = Vec::new();
     let mut segment: Vec<(f64, f64)> = Vec::new();
-    // The current column's samples: its index, count, first, min, max, last.
-    let mut current: Option<(usize, usize, [(f64, f64); 4])> = None;
-    let flush = |current: &mut Option<(usize, usize, [(f64, f64); 4])>,
-                 segment: &mut Vec<(f64, f64)>| {
-        if let Some((_, n, [first, lo, hi, last])) = current.take() {
-            if n <= 2 {
-                segment.push(first);
-                if n == 2 {
-                    segment.push(last);
+    let mut current: Option<Pending> = None;
+    let flush = |current: &mut Option<Pending>, segment: &mut Vec<(f64, f64)>| {
+        if let Some(c) = current.take() {
+            if c.count <= 2 {
+                segment.push(c.first);
+                if c.count == 2 {
+                    segment.push(c.last);
                 }
-            } else if lo.0 <= hi.0 {
-                segment.extend([lo, hi]);
+            } else if c.lo.0 <= c.hi.0 {
+                segment.extend([c.lo, c.hi]);
             } else {
-                segment.extend([hi, lo]);
+                segment.extend([c.hi, c.lo]);
             }
         }
     };
@@ -162,19 +160,26 @@ pub fn decimate_line(
         let k = column(t);
         let p = (t, v);
         match &mut current {
-            Some((c, n, [_, lo, hi, last])) if *c == k => {
-                *n += 1;
-                if v < lo.1 {
-                    *lo = p;
+            Some(c) if c.column == k => {
+                c.count += 1;
+                if v < c.lo.1 {
+                    c.lo = p;
                 }
-                if v > hi.1 {
-                    *hi = p;
+                if v > c.hi.1 {
+                    c.hi = p;
                 }
-                *last = p;
+                c.last = p;
             }
             _ => {
                 flush(&mut current, &mut segment);
-                current = Some((k, 1, [p; 4]));
+                current = Some(Pending {
+                    column: k,
+                    count: 1,
+                    first: p,
+                    lo: p,
+                    hi: p,
+                    last: p,
+                });
             }
         }
     }
@@ -183,6 +188,17 @@ pub fn decimate_line(
         segments.push(segment);
     }
     segments
+}
+
+/// The samples of one pixel column of [`decimate_line`] so far: how many, the first, the
+/// smallest, the largest and the last.
+struct Pending {
+    column: usize,
+    count: usize,
+    first: (f64, f64),
+    lo: (f64, f64),
+    hi: (f64, f64),
+    last: (f64, f64),
 }
 
 #[cfg(test)]

@@ -224,13 +224,13 @@ mod tests {
         let (colors, pixels) = palette(&few);
         assert_eq!(colors, vec![1, 2, 3, 4, 5, 6]);
         assert_eq!(pixels, vec![0, 1, 0]);
-        // 256 colours twice each, then one rare colour next to (10, 0, 0).
+        // 256 colours twice each, then one rare colour next to (11, 0, 0).
         let mut many: Vec<u8> = (0..=255u8).flat_map(|v| [v, 0, 0, v, 0, 0]).collect();
         many.extend([11, 1, 0]);
         let (colors, pixels) = palette(&many);
         assert_eq!(colors.len(), 3 * 256);
         let rare = pixels[pixels.len() - 1] as usize;
-        assert_eq!(&colors[3 * rare..3 * rare + 3], &[10, 0, 0]);
+        assert_eq!(&colors[3 * rare..3 * rare + 3], &[11, 0, 0]);
         for (k, &i) in pixels[..512].iter().enumerate() {
             assert_eq!(colors[3 * i as usize], (k / 2) as u8);
         }

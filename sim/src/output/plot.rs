@@ -157,11 +157,14 @@ struct TimePlot {
     panels: Vec<Panel>,
 }
 
+/// A line cut into segments at non-finite values.
+type Segments = Vec<Vec<(f64, f64)>>;
+
 /// One panel: its signals' names and units, and per signal and run the line's segments.
 struct Panel {
     names: Vec<String>,
     units: Vec<String>,
-    lines: Vec<Vec<Vec<Vec<(f64, f64)>>>>,
+    lines: Vec<Vec<Segments>>,
     y_range: Range<f64>,
 }
 
