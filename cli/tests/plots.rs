@@ -113,6 +113,15 @@ fn run_compare_keeps_both_csvs_and_overlays_both_plants_in_each_plot() {
         );
         assert!(!single.contains(&format!("\n{label}\n")));
     }
+    // The linear plant keeps the model's units: the y axes are titled by them.
+    assert!(
+        single.contains("\n[×10⁻³ rad]\n"),
+        "no unit on the angles' axis"
+    );
+    assert!(
+        single.contains("\n[ft lb]\n"),
+        "no unit on the torques' axis"
+    );
     let first_colour = |s: &str| s.matches("stroke=\"#1F77B4\"").count();
     assert_eq!(first_colour(&svg), first_colour(&single));
     assert!(svg.matches("stroke=\"#13476C\"").count() > 10);
