@@ -1,13 +1,14 @@
 //! Plots of chosen signals against time, one panel per group of signals, as PNG or SVG (chosen
 //! by the file extension), through plotters: [`save_plot`] for one run, [`save_overlay`] for
-//! several runs of the same signals in one figure (solid, dashed, ... of the same colour).
+//! several runs of the same signals in one figure (each signal in its colour, the first run
+//! solid, the others dashed and darker).
 //!
 //! Each panel's y axis is titled with its signals' units (the signal's name too when it is
-//! alone), its ticks are labelled by [`AxisLabels`](super::ticks::AxisLabels) (a multiplier
+//! alone), its ticks are labelled by [`super::ticks::AxisLabels`] (a multiplier
 //! such as `×10⁻⁸` instead of a run of zeros) in a label area as wide as the widest label, and
 //! its legend stands right of the plotting area ([`legend`](super::legend)). Lines are cut to
-//! at most two points per pixel column ([`decimate_line`]) and drawn anti-aliased
-//! ([`figure`](super::figure)).
+//! at most two points per pixel column ([`decimate_line`]) and drawn anti-aliased (a PNG at
+//! twice its size, averaged down).
 
 use super::OutputError;
 use super::decimate::decimate_line;
