@@ -2,8 +2,9 @@
 //! its nonlinear equations or their linearization, closed by the scenario's sampled
 //! controller — and writes the trajectory as CSV and the scenario's plots (PNG/SVG), prints the
 //! summary (peak, overshoot, settling time, final value, time at the torque limits), and with
-//! `--compare` runs the other plant too and prints how far the two are apart; `--from-sweep
-//! SWEEP --run K` runs run K of a sweep instead (see `sweep`). A progress bar
+//! `--compare` runs the other plant too, writes its CSV beside the first (`<name>_<plant>.csv`),
+//! overlays both runs in every plot (solid and dashed) and prints how far the two are apart;
+//! `--from-sweep SWEEP --run K` runs run K of a sweep instead (see `sweep`). A progress bar
 //! appears on a terminal when a run takes longer than a second.
 //!
 //! The scenario's `model` is a compiled model's name or a spec path: a spec without a matching
@@ -20,7 +21,7 @@ use gimbalgen_runtime::Trajectory;
 use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{PlantKind, Prepared, Scenario, ScenarioError, ScenarioRun};
 use gimbalgen_sim::summary::compare;
-use gimbalgen_sim::{PlotOptions, save_csv, save_plot};
+use gimbalgen_sim::{PlotOptions, save_csv, save_overlay};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -166,25 +167,45 @@ pub fn run(args: &RunArgs, out: &mut dyn Write) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
-    write_outputs(&prepared, &result, &dir, args.no_plots, out)?;
-    if args.compare {
+    // With --compare the other plant runs too: its CSV goes beside the first (named for its
+    // plant), and every plot shows both runs.
+    let reference = if args.compare {
         let other = match prepared.kind() {
             PlantKind::Nonlinear => PlantKind::Linear,
             PlantKind::Linear => PlantKind::Nonlinear,
         };
         let prepared_other = Prepared::new(&scenario, &base, factory.as_ref(), Some(other))
             .map_err(in_scenario(path))?;
-        let reference = run_with_progress(&prepared_other, None, "comparison run")?;
-        print_comparison(&result, &reference, out)?;
+        Some((
+            run_with_progress(&prepared_other, None, "comparison run")?,
+            other,
+        ))
+    } else {
+        None
+    };
+    let compared = reference.as_ref().map(|(run, kind)| (run, *kind));
+    write_outputs(&prepared, &result, compared, &dir, args.no_plots, out)?;
+    if let Some((reference, _)) = &reference {
+        print_comparison(&result, reference, out)?;
     }
     Ok(())
 }
 
+/// How the output names a plant kind.
+fn plant_name(kind: PlantKind) -> &'static str {
+    match kind {
+        PlantKind::Nonlinear => "nonlinear",
+        PlantKind::Linear => "linear",
+    }
+}
+
 /// Writes the trajectory of `result` (a run of `prepared`) as CSV and its plots into `dir`,
-/// and prints what was run and the summary.
+/// and prints what was run and the summary; a `reference` run (of the other plant, `--compare`)
+/// gets its CSV beside, named for its plant, and is drawn in every plot too.
 pub(super) fn write_outputs(
     prepared: &Prepared<'_>,
     result: &ScenarioRun,
+    reference: Option<(&ScenarioRun, PlantKind)>,
     dir: &Path,
     no_plots: bool,
     out: &mut dyn Write,
@@ -193,10 +214,7 @@ pub(super) fn write_outputs(
     let traj = &result.run.trajectory;
     let csv = dir.join(format!("{}.csv", scenario.name));
     save_csv(traj, &csv)?;
-    let plant = match prepared.kind() {
-        PlantKind::Nonlinear => "nonlinear",
-        PlantKind::Linear => "linear",
-    };
+    let plant = plant_name(prepared.kind());
     writeln!(
         out,
         "scenario {} on the {plant} plant of {}: {} samples of {} s, {} right-hand-side evaluations",
@@ -207,10 +225,26 @@ pub(super) fn write_outputs(
         result.run.rhs_evaluations
     )?;
     writeln!(out, "wrote {}", csv.display())?;
+    if let Some((other, kind)) = reference {
+        let csv = dir.join(format!("{}_{}.csv", scenario.name, plant_name(kind)));
+        save_csv(&other.run.trajectory, &csv)?;
+        writeln!(
+            out,
+            "wrote {} (the {} plant)",
+            csv.display(),
+            plant_name(kind)
+        )?;
+    }
     if !no_plots {
-        // Plots in the scenario's display units; the CSV above stays in the model's.
-        let shown = prepared.display_units().apply(traj);
-        for path in write_plots(scenario, &shown, dir)? {
+        // Plots in the scenario's display units; the CSVs above stay in the model's.
+        let units = prepared.display_units();
+        let mut runs = vec![(units.apply(traj), format!("{plant} plant"))];
+        if let Some((other, kind)) = reference {
+            let label = format!("{} plant", plant_name(kind));
+            runs.push((units.apply(&other.run.trajectory), label));
+        }
+        let runs: Vec<(&Trajectory, String)> = runs.iter().map(|(t, l)| (t, l.clone())).collect();
+        for path in write_plots(scenario, &runs, dir)? {
             writeln!(out, "wrote {}", path.display())?;
         }
     }
@@ -241,19 +275,21 @@ pub(super) fn run_with_progress(
 /// controller drives; returns the files written.
 fn write_plots(
     scenario: &Scenario,
-    traj: &Trajectory,
+    runs: &[(&Trajectory, String)],
     dir: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
     let mut written = Vec::new();
+    let runs: Vec<(&Trajectory, &str)> = runs.iter().map(|(t, l)| (*t, l.as_str())).collect();
     let plot = |file: &str, title: &Option<String>, panels: &[Vec<String>]| {
         let path = dir.join(file);
         let opts = PlotOptions {
             title: Some(title.clone().unwrap_or_else(|| scenario.name.clone())),
             ..PlotOptions::default()
         };
-        save_plot(traj, panels, &path, &opts).map(|()| path)
+        save_overlay(&runs, panels, &path, &opts).map(|()| path)
     };
     if scenario.plots.is_empty() {
+        let traj = runs[0].0;
         let outputs: Vec<String> = traj.output_names.clone();
         let inputs: Vec<String> = traj.input_names.clone();
         let panels = vec![outputs, inputs];

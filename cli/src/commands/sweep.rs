@@ -9,13 +9,14 @@ use super::run::{
     Budgets, ModelChoice, RunArgs, base_dir, in_scenario, run_with_progress, scenario_error,
     write_outputs,
 };
+use super::sweep_plots::{EnvelopeFeed, EnvelopeSum, write_sweep_plots};
 use crate::error::CliError;
 use crate::progress::SweepProgress;
 use clap::Args;
 use gimbalgen_sim::plant_factory::PlantFactory;
 use gimbalgen_sim::scenario::{Prepared, Scenario};
 use gimbalgen_sim::sweep::{
-    ColumnStats, Plan, Shard, Statistics, SweepRow, SweepSpec, merge, row_of, run_sweep,
+    ColumnStats, Plan, Shard, Statistics, SweepRow, SweepSpec, merge, row_of, run_sweep_observed,
     thread_count, write_header, write_row, write_statistics_csv,
 };
 use std::fs::File;
@@ -49,6 +50,22 @@ pub struct SweepArgs {
     /// The model to run it on, over the scenario's.
     #[command(flatten)]
     pub model: ModelChoice,
+    /// The signal whose envelope over the runs (min–max band, mean ± 1 std dev, mean) is
+    /// drawn beside the rows as `<rows>_envelope.png` [default: the first summarized signal].
+    #[arg(long, value_name = "SIGNAL")]
+    pub envelope: Option<String>,
+    /// Draw no plots (the metrics' histograms and the envelope).
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// What a sweep (or a merge) leaves for its plots.
+struct Outcome {
+    tally: Tally,
+    rows: PathBuf,
+    metrics: Vec<String>,
+    envelope: Option<(EnvelopeFeed, EnvelopeSum)>,
+    title: String,
 }
 
 /// What the rows of a sweep (or of merged shards) add up to.
@@ -82,7 +99,7 @@ impl Tally {
 /// Runs `gimbalgen sweep`.
 pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     let rerun = args.sweep.as_ref().filter(|_| args.merge.is_empty());
-    let (tally, path) = if args.merge.is_empty() {
+    let outcome = if args.merge.is_empty() {
         let Some(sweep_path) = &args.sweep else {
             return Err(CliError::usage(
                 "give a sweep file, or --merge with shard files",
@@ -104,8 +121,21 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
         let mut tally = Tally::new(&table.params, &table.metrics);
         table.rows.iter().for_each(|r| tally.add(r));
         write_file(&path, &|w| table.write_csv(w))?;
-        (tally, path)
+        Outcome {
+            tally,
+            rows: path,
+            metrics: table.metrics.clone(),
+            envelope: None,
+            title: "merged sweep".into(),
+        }
     };
+    let Outcome {
+        tally,
+        rows: path,
+        metrics,
+        envelope,
+        title,
+    } = outcome;
     let stats = tally.stats.columns();
     let stats_path = path.with_file_name(format!(
         "{}_stats.csv",
@@ -114,6 +144,11 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> Result<(), CliError> {
     write_file(&stats_path, &|w| write_statistics_csv(&stats, w))?;
     writeln!(out, "wrote {}", path.display())?;
     writeln!(out, "wrote {}", stats_path.display())?;
+    if !args.no_plots {
+        for plot in write_sweep_plots(&path, &stats, &metrics, envelope.as_ref(), &title)? {
+            writeln!(out, "wrote {}", plot.display())?;
+        }
+    }
     writeln!(out)?;
     print_statistics(&stats, tally.rows - tally.failures, rerun, out)?;
     match tally.first_failure {
@@ -206,15 +241,12 @@ pub(super) fn rerun(path: &Path, args: &RunArgs, out: &mut dyn Write) -> Result<
         writeln!(out, "  {name} = {v}")?;
     }
     writeln!(out, "wrote {}", row_path.display())?;
-    write_outputs(setup.prepared(), &result, &dir, args.no_plots, out)
+    write_outputs(setup.prepared(), &result, None, &dir, args.no_plots, out)
 }
 
-/// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come.
-fn run_file(
-    path: &Path,
-    args: &SweepArgs,
-    out: &mut dyn Write,
-) -> Result<(Tally, PathBuf), CliError> {
+/// Runs the sweep file at `path` (its shard `--shard`), writing the rows as they come and
+/// folding each run into the envelope.
+fn run_file(path: &Path, args: &SweepArgs, out: &mut dyn Write) -> Result<Outcome, CliError> {
     let shard = args.shard.unwrap_or(Shard::ALL);
     let file = SweepFile::load(path, &args.budgets, &args.model)?;
     let scenario = &file.scenario;
@@ -250,13 +282,35 @@ fn run_file(
     let mut w = create(&rows_path)?;
     write_header(&mut w, &plan.names, &metrics).map_err(fail)?;
     let mut tally = Tally::new(&plan.names, &metrics);
+    let options = prepared.options();
+    let (feed, mut sum) = if args.no_plots {
+        None
+    } else {
+        EnvelopeFeed::new(
+            args.envelope.as_deref(),
+            &metrics,
+            options.t0,
+            options.t_end,
+        )
+    }
+    .unzip();
     let start = Instant::now();
     let progress = SweepProgress::new(selected);
-    run_sweep(&prepared, &plan, shard, &|| progress.inc(), &mut |row| {
-        write_row(&mut w, &row).map_err(fail)?;
-        tally.add(&row);
-        Ok::<_, CliError>(())
-    })?;
+    run_sweep_observed(
+        &prepared,
+        &plan,
+        shard,
+        &|| progress.inc(),
+        &|run| feed.as_ref().map(|f| f.observe(run)),
+        &mut |row, profile| {
+            write_row(&mut w, &row).map_err(fail)?;
+            tally.add(&row);
+            if let (Some(sum), Some(Some(p))) = (sum.as_mut(), profile) {
+                sum.add(p);
+            }
+            Ok::<_, CliError>(())
+        },
+    )?;
     w.flush().map_err(fail)?;
     progress.finish();
     writeln!(
@@ -266,7 +320,13 @@ fn run_file(
         start.elapsed().as_secs_f64(),
         tally.failures
     )?;
-    Ok((tally, rows_path))
+    Ok(Outcome {
+        tally,
+        rows: rows_path,
+        metrics,
+        envelope: feed.zip(sum),
+        title: format!("sweep of {}", scenario.name),
+    })
 }
 
 /// Prints the statistics, a value a column does not have (no finite values, or for the

@@ -38,7 +38,7 @@ pub mod variables;
 
 pub use merge::{MergeError, merge};
 pub use plan::{Plan, RunSetup};
-pub use running::{collect_sweep, row_of, run_sweep, thread_count};
+pub use running::{collect_sweep, row_of, run_sweep, run_sweep_observed, thread_count};
 pub use shard::Shard;
 pub use spec::{Distribution, MonteCarloSpec, SweepSpec};
 pub use statistics::{ColumnStats, Statistics, write_statistics_csv};

@@ -1,5 +1,7 @@
 //! Running a sweep: the runs of a [`Plan`] in batches, in parallel with the feature
-//! `parallel`, their rows handed on in run order ([`run_sweep`], [`collect_sweep`]).
+//! `parallel`, their rows handed on in run order ([`run_sweep`], [`collect_sweep`]);
+//! [`run_sweep_observed`] also hands on something small taken from each run as it finishes
+//! (e.g. its profile for an envelope plot), in run order with its row.
 
 use super::plan::Plan;
 use super::shard::Shard;
@@ -34,6 +36,20 @@ pub fn run_sweep<E: From<ScenarioError>>(
     done: &(dyn Fn() + Sync),
     row: &mut dyn FnMut(SweepRow) -> Result<(), E>,
 ) -> Result<(), E> {
+    run_sweep_observed(prepared, plan, shard, done, &|_| (), &mut |r, _| row(r))
+}
+
+/// [`run_sweep`], also handing `row` what `observe` takes from each successful run (`None`
+/// for a failed one). `observe` runs on the worker threads as each run finishes; what it
+/// returns waits with the row for its batch, so keep it small.
+pub fn run_sweep_observed<E: From<ScenarioError>, T: Send>(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    shard: Shard,
+    done: &(dyn Fn() + Sync),
+    observe: &(dyn Fn(&ScenarioRun) -> T + Sync),
+    row: &mut dyn FnMut(SweepRow, Option<T>) -> Result<(), E>,
+) -> Result<(), E> {
     let total = plan.shard_len(shard)?;
     let batch = BATCH_PER_THREAD * thread_count();
     let mut start = 0;
@@ -41,15 +57,17 @@ pub fn run_sweep<E: From<ScenarioError>>(
         let end = total.min(start + batch);
         let runs = (start..end).map(|k| shard.index - 1 + k * shard.count);
         #[cfg(feature = "parallel")]
-        let rows: Vec<SweepRow> = runs
+        let rows: Vec<(SweepRow, Option<T>)> = runs
             .collect::<Vec<_>>()
             .into_par_iter()
-            .map(|r| run_one(prepared, plan, r, done))
+            .map(|r| run_one(prepared, plan, r, done, observe))
             .collect();
         #[cfg(not(feature = "parallel"))]
-        let rows: Vec<SweepRow> = runs.map(|r| run_one(prepared, plan, r, done)).collect();
-        for r in rows {
-            row(r)?;
+        let rows: Vec<(SweepRow, Option<T>)> = runs
+            .map(|r| run_one(prepared, plan, r, done, observe))
+            .collect();
+        for (r, observed) in rows {
+            row(r, observed)?;
         }
         start = end;
     }
@@ -75,14 +93,24 @@ pub fn collect_sweep(
     })
 }
 
-/// Run `r` of `plan`: its row, with the error if it failed.
-fn run_one(prepared: &Prepared<'_>, plan: &Plan, r: usize, done: &(dyn Fn() + Sync)) -> SweepRow {
+/// Run `r` of `plan`: its row, with the error if it failed, and what `observe` takes from it.
+fn run_one<T>(
+    prepared: &Prepared<'_>,
+    plan: &Plan,
+    r: usize,
+    done: &(dyn Fn() + Sync),
+    observe: &(dyn Fn(&ScenarioRun) -> T + Sync),
+) -> (SweepRow, Option<T>) {
     let values = plan.run(r);
     let result = plan
         .setup(prepared, &values)
         .and_then(|setup| setup.prepared().run(Some(&setup.params), None));
     done();
-    row_of(&prepared.metric_names(), r, values, result.as_ref())
+    let observed = result.as_ref().ok().map(observe);
+    (
+        row_of(&prepared.metric_names(), r, values, result.as_ref()),
+        observed,
+    )
 }
 
 /// The row of run `r` with the variables' values `values` and the outcome `result`, in the
