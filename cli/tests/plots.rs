@@ -45,7 +45,8 @@ fn every_shipped_scenarios_plots_are_under_100_kb() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap_or_default();
         // Sweep files name a scenario instead of a model.
-        if path.extension().is_none_or(|e| e != "json") || !text.contains("\"model\"") {
+        let schema = path.to_string_lossy().ends_with(".schema.json");
+        if schema || path.extension().is_none_or(|e| e != "json") || !text.contains("\"model\"") {
             continue;
         }
         let out = dir.join(path.file_stem().unwrap());
@@ -163,11 +164,7 @@ fn sweep_draws_a_histogram_of_every_metric_and_an_envelope() {
         ],
     )
     .ok();
-    for file in [
-        "rows_envelope.png",
-        "rows_histograms.png",
-        "rows_histograms_2.png",
-    ] {
+    for file in ["rows_envelope.png", "rows_histograms.png"] {
         assert!(
             run.stdout.contains(&format!("wrote out/{file}\n")),
             "{}",
@@ -181,21 +178,25 @@ fn sweep_draws_a_histogram_of_every_metric_and_an_envelope() {
     let stats = std::fs::read_to_string(dir.join("out/rows_stats.csv")).unwrap();
     let metrics = stats
         .lines()
-        .filter(|l| l.contains('.') && l.split(',').nth(1).is_none_or(|c| c != "0"))
+        .filter(|l| {
+            let mut cells = l.split(',');
+            let metric = cells.next().is_some_and(|c| c.contains('.'));
+            metric && cells.next().is_none_or(|c| c != "0")
+        })
         .count();
-    assert!(metrics > 24, "{metrics}");
     let rows_of_charts = |n: usize| n.div_ceil(4) as u32;
+    let page = |n: usize| (350 * n.min(4) as u32, 40 + 250 * rows_of_charts(n));
     assert_eq!(
         png_size(&dir.join("out/rows_histograms.png")),
-        (1400, 40 + 250 * 6)
+        page(metrics.min(24))
     );
-    assert_eq!(
-        png_size(&dir.join("out/rows_histograms_2.png")),
-        (
-            350 * (metrics - 24).min(4) as u32,
-            40 + 250 * rows_of_charts(metrics - 24)
-        )
-    );
+    let second = dir.join("out/rows_histograms_2.png");
+    if metrics > 24 {
+        assert!(run.stdout.contains("wrote out/rows_histograms_2.png\n"));
+        assert_eq!(png_size(&second), page(metrics - 24));
+    } else {
+        assert!(!second.exists(), "{metrics} metrics fit one page");
+    }
     assert_eq!(png_size(&dir.join("out/rows_envelope.png")), (1000, 420));
 }
 

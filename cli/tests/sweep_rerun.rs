@@ -85,7 +85,8 @@ fn statistics_print_percentiles_and_a_dash_for_what_a_column_lacks() {
     let dir = temp_dir("sweep-rerun-stats");
     std::fs::write(
         dir.join("open.json"),
-        r#"{ "name": "open", "model": "balloon_pointing", "duration": 0.1, "sample_time": 0.05 }"#,
+        r#"{ "name": "open", "model": "balloon_pointing", "duration": 0.1, "sample_time": 0.05,
+              "summary": { "signals": [{ "signal": "theta_1", "metrics": ["peak", "overshoot"] }] } }"#,
     )
     .unwrap();
     std::fs::write(
@@ -112,7 +113,7 @@ fn statistics_print_percentiles_and_a_dash_for_what_a_column_lacks() {
             "4.5000e2", "3"
         ]
     );
-    // An overshoot of a signal without a step: no finite values.
+    // The overshoot of a signal at rest (no step to overshoot): no finite values.
     let empty = out
         .lines()
         .find(|l| l.split_whitespace().nth(1) == Some("0"))
@@ -128,7 +129,8 @@ fn progress_in_a_log_is_a_line_per_interval() {
     let dir = temp_dir("sweep-rerun-progress");
     std::fs::write(
         dir.join("open.json"),
-        r#"{ "name": "open", "model": "balloon_pointing", "duration": 0.1, "sample_time": 0.05 }"#,
+        r#"{ "name": "open", "model": "balloon_pointing", "duration": 0.1, "sample_time": 0.05,
+              "summary": { "signals": [{ "signal": "theta_1", "metrics": ["peak", "overshoot"] }] } }"#,
     )
     .unwrap();
     std::fs::write(

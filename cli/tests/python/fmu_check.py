@@ -50,7 +50,8 @@ def check(ok, what):
 
 def read_csv(path):
     with open(path) as f:
-        header = f.readline().strip().split(",")
+        # columns are labelled with their units, `t [s]`: keep the names
+        header = [h.split(" [")[0] for h in f.readline().strip().split(",")]
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     return header, data
 
