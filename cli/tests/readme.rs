@@ -84,6 +84,10 @@ fn every_readme_command_runs_and_every_shown_output_is_what_it_prints() {
     let dir = temp_dir("readme");
     copy_dir(&top().join("model-spec"), &dir.join("model-spec"));
     copy_dir(&top().join("scenarios"), &dir.join("scenarios"));
+    copy_dir(
+        &top().join("examples/walkthrough"),
+        &dir.join("examples/walkthrough"),
+    );
 
     let mut last_output: Option<(usize, String)> = None;
     let mut ran = 0;
