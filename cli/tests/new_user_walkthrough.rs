@@ -169,6 +169,14 @@ fn a_new_spec_goes_from_check_to_a_monte_carlo_sweep_without_a_rebuild() {
     assert!((numbers[1] - lo).abs() < 1e-4 * lo, "{shown} vs {lo} rad/s");
     let bode = dir.join("analysis/elevation_stage_T_el_elevation_bode.png");
     assert!(std::fs::metadata(&bode).unwrap().len() > 1000);
+    // The CSV files carry units: the responses are the elevation's, in rad.
+    let responses =
+        std::fs::read_to_string(dir.join("analysis/elevation_stage_T_el_elevation_response.csv"))
+            .unwrap();
+    assert_eq!(
+        responses.lines().next(),
+        Some("t [s],step [rad],impulse [rad]")
+    );
 
     // run: the PID step, through the evaluator (no compiled model has this spec).
     let step = gimbalgen(&dir, ["run", "elevation_step.json", "--out", "step"]).ok();

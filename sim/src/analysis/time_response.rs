@@ -64,9 +64,15 @@ pub fn time_response(
     Ok(out)
 }
 
-/// Step and impulse responses on the same times as CSV: `t [s],step,impulse`.
-pub fn to_csv(step: &TimeResponse, impulse: &TimeResponse) -> String {
-    let mut out = String::from("t [s],step,impulse\n");
+/// Step and impulse responses on the same times as CSV: `t [s],step [unit],impulse [unit]`,
+/// the output (in its `unit`) after a unit step (1 input unit from `t = 0`) and a unit impulse
+/// (of area 1 input unit times 1 s); a bare column name where the output has no unit.
+pub fn to_csv(step: &TimeResponse, impulse: &TimeResponse, unit: &str) -> String {
+    let column = |name: &str| match unit {
+        "" => name.to_string(),
+        unit => format!("{name} [{unit}]"),
+    };
+    let mut out = format!("t [s],{},{}\n", column("step"), column("impulse"));
     for ((t, s), i) in step.t.iter().zip(&step.y).zip(&impulse.y) {
         out += &format!("{t:?},{s:?},{i:?}\n");
     }
@@ -96,5 +102,17 @@ mod tests {
             assert!((i.y[k] - (w * t).sin() / w).abs() < 1e-12);
         }
         assert!(time_response(&sys, Excitation::Step, 0.0, 10).is_err());
+    }
+
+    #[test]
+    fn the_csv_labels_the_responses_with_the_output_unit() {
+        let r = TimeResponse {
+            t: vec![0.0, 0.5],
+            y: vec![0.0, 0.25],
+        };
+        let csv = to_csv(&r, &r, "rad");
+        assert_eq!(csv.lines().next(), Some("t [s],step [rad],impulse [rad]"));
+        assert_eq!(csv.lines().nth(2), Some("0.5,0.25,0.25"));
+        assert!(to_csv(&r, &r, "").starts_with("t [s],step,impulse\n"));
     }
 }
