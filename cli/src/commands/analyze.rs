@@ -356,10 +356,7 @@ fn channel(
     let step = time_response(&siso, Excitation::Step, h, args.steps).map_err(bad_time)?;
     let impulse = time_response(&siso, Excitation::Impulse, h, args.steps).map_err(bad_time)?;
     let response_csv = stem.with_file_name(format!("{}_{from}_{to}_response.csv", lin.model));
-    super::linearize::write_file(
-        &response_csv,
-        &time_response::to_csv(&step, &impulse, &unit),
-    )?;
+    super::linearize::write_file(&response_csv, &time_response::to_csv(&step, &impulse, unit))?;
     text += &format!(
         "  wrote {} ({} frequencies, {} to {} rad/s) and {}\n",
         bode_csv.display(),
