@@ -8,10 +8,9 @@
 //! takes effect), as does a spec no compiled model has; a missing spec, an unknown name and bad
 //! parameter values give the errors they should (the last the compiled model's).
 //!
-//! Shortened to keep the test modest (the evaluator runs about 8× slower than compiled): a
-//! scenario with more than 1,000 samples runs its first 1,000 (the MICOM scenarios: 0.5 s of
-//! their 2 s, one period of the 2 Hz base motion with its two rate reversals, where the
-//! stick–slip bearings stick), and a sweep file's Monte Carlo runs 24 of its draws.
+//! Every scenario runs whole (the MICOM ones, 4,001 samples at 2 kHz, take a few seconds through
+//! the evaluator, about 8× slower than compiled); a sweep file's Monte Carlo runs 24 of its
+//! draws, to keep the test modest.
 
 mod common;
 
@@ -54,18 +53,6 @@ fn shipped() -> (Files, Files) {
 
 fn write_json(path: &Path, value: &Value) {
     std::fs::write(path, serde_json::to_string_pretty(value).unwrap()).unwrap();
-}
-
-/// `scenario` cut to its first 1,000 samples (see the module doc).
-fn shortened(mut scenario: Value) -> Value {
-    let (duration, dt) = (
-        scenario["duration"].as_f64().unwrap(),
-        scenario["sample_time"].as_f64().unwrap(),
-    );
-    if duration / dt > 1000.0 {
-        scenario["duration"] = json!(1000.0 * dt);
-    }
-    scenario
 }
 
 /// `scenario` with its `model` replaced by the path of the model's shipped spec.
@@ -168,7 +155,7 @@ fn every_shipped_scenario_runs_the_same_through_the_evaluator() {
     for (stem, scenario) in scenarios {
         let dir = temp_dir(&format!("evaluator-backed-{stem}"));
         let name = scenario["name"].as_str().unwrap().to_string();
-        let compiled = shortened(scenario.clone());
+        let compiled = scenario.clone();
         write_json(&dir.join("compiled.json"), &compiled);
         write_json(&dir.join("evaluated.json"), &on_spec(compiled.clone()));
         let c = gimbalgen(&dir, ["run", "compiled.json", "--no-plots", "-o", "c"]).ok();
@@ -233,7 +220,7 @@ fn every_shipped_sweep_runs_the_same_through_the_evaluator() {
         let scenario = scenarios
             .iter()
             .find(|(s, _)| format!("{s}.json") == file)
-            .map(|(_, j)| shortened(j.clone()))
+            .map(|(_, j)| j.clone())
             .unwrap();
         write_json(&dir.join("compiled.json"), &scenario);
         write_json(&dir.join("evaluated.json"), &on_spec(scenario));
