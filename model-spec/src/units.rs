@@ -141,7 +141,7 @@ pub enum UnitError {
     /// A symbol not in the vocabulary.
     #[error("unknown unit `{symbol}`{within}{hint}; known units: {known}; {UNIT_GRAMMAR}")]
     UnknownSymbol {
-        /// ` in `<the whole unit string>`` when it is more than the symbol, or empty.
+        /// The whole unit string as `in ...` (quoted) when it is more than the symbol; else empty.
         within: String,
         /// The symbol not understood.
         symbol: String,
