@@ -1,4 +1,4 @@
-//! [`Zoh`]: the exact step of a [`LinearPlant`] over one sample interval with its inputs held
+//! The exact step of a [`LinearPlant`] over one sample interval with its inputs held
 //! — the zero-order-hold discretization python-control's `c2d(sys, T, 'zoh')` and MATLAB's
 //! `c2d` compute, here of the affine plant
 //!
