@@ -111,7 +111,8 @@ def test_simulate_equals_cli_simulate_csv(name, compiled, method, cli, tmp_path)
         "--csv", csv_path, "--plot", tmp_path / "run.svg", *inputs)
     header, rows = read_csv(csv_path)
     traj = m.simulate(2.0, inputs=u, method=method, output_interval=0.05, frame=False)
-    assert header == ["t"] + traj.names
+    # the CSV labels each column with its unit, `t [s]`: the names come first
+    assert [h.split(" [")[0] for h in header] == ["t"] + traj.names
     assert len(traj) == len(rows) == 41
     close(traj.t, rows[:, 0], 1e-10)
     close(np.hstack([traj.x, traj.u, traj.y]), rows[:, 1:], 1e-10)

@@ -25,10 +25,12 @@ def blocks(text):
 
 def test_readme_python_example_runs_and_prints_what_it_shows(tmp_path):
     found = blocks((ROOT / "README.md").read_text())
-    python = [k for k, (info, _) in enumerate(found) if info == "python"]
-    assert len(python) == 1, "one ```python block expected in README.md"
+    # The package's example: the ```python block followed by its ```text output (the FMU
+    # section's FMPy snippet has no output block of its own).
+    python = [k for k, (info, _) in enumerate(found[:-1])
+              if info == "python" and found[k + 1][0] == "text output"]
+    assert len(python) == 1, "one ```python block with a ```text output block expected in README.md"
     k = python[0]
-    assert found[k + 1][0] == "text output", "the ```python block is followed by its output"
     code = "\n".join(found[k][1])
     printed = io.StringIO()
     here = os.getcwd()
