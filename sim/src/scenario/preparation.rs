@@ -475,6 +475,13 @@ impl<'f> Prepared<'f> {
         Ok(ScenarioRun { run, summary })
     }
 
+    /// The scenario's input profiles at `t` into `u` (0 for an input without one).
+    fn exogenous(&self, t: f64, u: &mut [f64]) {
+        for (ui, p) in u.iter_mut().zip(&self.inputs) {
+            *ui = p.as_ref().map_or(0.0, |p| p.value(t));
+        }
+    }
+
     /// One sampled run of the linear plant `plant`, stepped as the scenario's integrator says
     /// (exactly, for `exact_zoh`).
     fn run_linear(
@@ -482,12 +489,7 @@ impl<'f> Prepared<'f> {
         plant: &LinearPlant,
         progress: Option<&mut dyn FnMut(f64)>,
     ) -> Result<SampledRun, ScenarioError> {
-        let profiles = &self.inputs;
-        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
-            for (ui, p) in u.iter_mut().zip(profiles) {
-                *ui = p.as_ref().map_or(0.0, |p| p.value(t));
-            }
-        };
+        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| self.exogenous(t, u);
         let mut controller = self.controller.instance();
         Ok(simulate_sampled_linear(
             plant,
@@ -507,12 +509,7 @@ impl<'f> Prepared<'f> {
         hybrid: &dyn Events,
         progress: Option<&mut dyn FnMut(f64)>,
     ) -> Result<SampledRun, ScenarioError> {
-        let profiles = &self.inputs;
-        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
-            for (ui, p) in u.iter_mut().zip(profiles) {
-                *ui = p.as_ref().map_or(0.0, |p| p.value(t));
-            }
-        };
+        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| self.exogenous(t, u);
         let mut controller = self.controller.instance();
         let stop = self.stop_when.as_ref().map(|c| StopEvent::new(c, plant));
         let both;
