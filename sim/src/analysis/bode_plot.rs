@@ -6,13 +6,12 @@ use super::margins::Margins;
 use crate::output::OutputError;
 use crate::output::figure::{FONT_FAMILY, Figure, save_figure};
 use crate::output::plot::{
-    COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_FONT, TITLE_HEIGHT, axis_labels, fail, line_width,
-    widest, y_label_area,
+    COLORS, DESC_FONT, LABEL_FONT, MARGIN, axis_labels, fail, line_width, titled, widest,
+    y_label_area,
 };
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// At most this many labelled ticks on each y axis.
@@ -59,18 +58,7 @@ impl Figure for Bode<'_> {
         s: u32,
     ) -> Result<(), String> {
         let points = self.points;
-        root.fill(&WHITE).map_err(fail)?;
-        let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
-        let (tw, th) = top.dim_in_pixel();
-        top.draw_text(
-            self.title,
-            &(FONT_FAMILY, TITLE_FONT * s)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-            (tw as i32 / 2, th as i32 / 2),
-        )
-        .map_err(fail)?;
+        let body = titled(root, self.title, s)?;
         let (upper, lower) = body.split_vertically(body.dim_in_pixel().1 / 2);
         let (w0, w1) = (points[0].omega, points[points.len() - 1].omega);
         let panels = [

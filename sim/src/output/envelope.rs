@@ -10,8 +10,8 @@ use super::OutputError;
 use super::figure::{FONT_FAMILY, Figure, save_figure};
 use super::legend::{GAP, SAMPLE, legend_layout};
 use super::plot::{
-    COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_FONT, TITLE_HEIGHT, axis_labels, fail, line_width,
-    padded_range, widest, y_label_area, y_title,
+    COLORS, DESC_FONT, LABEL_FONT, MARGIN, axis_labels, fail, line_width, padded_range, titled,
+    widest, y_label_area, y_title,
 };
 use gimbalgen_runtime::Trajectory;
 use plotters::coord::Shift;
@@ -225,18 +225,7 @@ impl Figure for EnvelopePlot<'_> {
         s: u32,
     ) -> Result<(), String> {
         let env = self.envelope;
-        root.fill(&WHITE).map_err(fail)?;
-        let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
-        let (tw, th) = top.dim_in_pixel();
-        top.draw_text(
-            self.title,
-            &(FONT_FAMILY, TITLE_FONT * s)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-            (tw as i32 / 2, th as i32 / 2),
-        )
-        .map_err(fail)?;
+        let body = titled(root, self.title, s)?;
         // Runs of consecutive bins with values.
         let mut runs_of_bins: Vec<Vec<Drawn>> = vec![Vec::new()];
         for k in 0..env.bins.len() {

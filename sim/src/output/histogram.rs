@@ -5,13 +5,12 @@
 use super::OutputError;
 use super::figure::{FONT_FAMILY, Figure, save_figure};
 use super::plot::{
-    COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_FONT, TITLE_HEIGHT, axis_labels, fail,
-    padded_range, widest, y_label_area,
+    COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_HEIGHT, axis_labels, fail, padded_range, titled,
+    widest, y_label_area,
 };
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Counts of one metric's values in equal bins over a range.
@@ -113,18 +112,7 @@ impl Figure for Grid<'_> {
         root: &DrawingArea<DB, Shift>,
         s: u32,
     ) -> Result<(), String> {
-        root.fill(&WHITE).map_err(fail)?;
-        let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
-        let (tw, th) = top.dim_in_pixel();
-        top.draw_text(
-            self.title,
-            &(FONT_FAMILY, TITLE_FONT * s)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-            (tw as i32 / 2, th as i32 / 2),
-        )
-        .map_err(fail)?;
+        let body = titled(root, self.title, s)?;
         let columns = self.histograms.len().min(COLUMNS);
         let rows = self.histograms.len().div_ceil(COLUMNS);
         let cells = body.split_evenly((rows, columns));

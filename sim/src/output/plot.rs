@@ -296,6 +296,28 @@ pub(crate) fn y_label_area(label_width: u32, s: u32) -> u32 {
     label_width + (DESC_FONT + 22) * s
 }
 
+/// Fills `root` white and draws `title` centred in its top [`TITLE_HEIGHT`] (times the
+/// supersampling `s`); returns the area below, for the figure's body.
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    s: u32,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    root.fill(&WHITE).map_err(fail)?;
+    let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
+    let (tw, th) = top.dim_in_pixel();
+    top.draw_text(
+        title,
+        &(FONT_FAMILY, TITLE_FONT * s)
+            .into_font()
+            .color(&BLACK)
+            .pos(Pos::new(HPos::Center, VPos::Center)),
+        (tw as i32 / 2, th as i32 / 2),
+    )
+    .map_err(fail)?;
+    Ok(body)
+}
+
 /// The drawing error as text.
 pub(crate) fn fail<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
     e.to_string()
@@ -315,18 +337,7 @@ impl Figure for TimePlot {
         root: &DrawingArea<DB, Shift>,
         s: u32,
     ) -> Result<(), String> {
-        root.fill(&WHITE).map_err(fail)?;
-        let (top, body) = root.split_vertically(TITLE_HEIGHT * s);
-        let (tw, th) = top.dim_in_pixel();
-        top.draw_text(
-            &self.title,
-            &(FONT_FAMILY, TITLE_FONT * s)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Center, VPos::Center)),
-            (tw as i32 / 2, th as i32 / 2),
-        )
-        .map_err(fail)?;
+        let body = titled(root, &self.title, s)?;
         let label_font: TextStyle = (FONT_FAMILY, LABEL_FONT * s).into_font().into();
         let x_labels = axis_labels(&self.t_range, X_LABELS);
         let y_labels: Vec<AxisLabels> = self
