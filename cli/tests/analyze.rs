@@ -34,8 +34,15 @@ fn the_hanging_pendulum_has_its_closed_form_poles_response_and_step() {
     );
     let bode = Csv::read(&dir.join("out/simple_pendulum_tau_theta_bode.csv"));
     assert_eq!(
-        bode.header[..4],
-        ["omega [rad/s]", "f [Hz]", "magnitude [dB]", "phase [deg]"]
+        bode.header,
+        [
+            "omega [rad/s]",
+            "f [Hz]",
+            "magnitude [dB]",
+            "phase [deg]",
+            "re [rad/N/m]",
+            "im [rad/N/m]"
+        ]
     );
     assert_eq!(bode.rows.len(), 400);
     for r in &bode.rows {

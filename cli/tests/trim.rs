@@ -206,7 +206,11 @@ fn a_free_wheel_under_a_constant_torque_has_no_equilibrium() {
         run.stderr
     );
     // θ'' = τ / I_zz = 5 rad/s² whatever the state.
-    assert!(run.stderr.contains("d/dt theta_dot = 5"), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("d/dt theta_dot = 5 rad/s^2"),
+        "{}",
+        run.stderr
+    );
     // Without the torque, every angle at rest is one.
     gimbalgen(&dir, ["trim", "wheel.json"]).ok();
 }

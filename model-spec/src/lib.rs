@@ -78,5 +78,5 @@ pub use resolved::{
 pub use schema::json_schema;
 pub use suggest::did_you_mean;
 pub use types::*;
-pub use units::{UNIT_GRAMMAR, Unit, UnitError, conversion_factor, parse_unit};
+pub use units::{UNIT_GRAMMAR, Unit, UnitError, conversion_factor, parse_unit, quotient};
 pub use validate::{parameter_values, validate};

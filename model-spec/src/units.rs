@@ -170,17 +170,68 @@ pub enum UnitError {
 
 /// Parses `text` by the grammar of [`UNIT_GRAMMAR`].
 pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
-    let malformed = |problem: &str| UnitError::Malformed {
-        text: text.to_string(),
-        problem: problem.to_string(),
-    };
     let mut unit = Unit {
         scale: 1.0,
         dimension: NONE,
     };
+    for (symbol, exponent) in factors(text)? {
+        let scale = SYMBOLS
+            .iter()
+            .find(|(s, _, _)| *s == symbol)
+            .map_or(1.0, |&(_, scale, _)| scale);
+        unit.scale *= scale.powi(exponent);
+        for (d, s) in unit.dimension.iter_mut().zip(dimension_of(symbol)) {
+            *d += s * exponent as i8;
+        }
+    }
+    Ok(unit)
+}
+
+/// The unit of `num` divided by `den`, written by the grammar with like symbols combined:
+/// `quotient("rad", "s")` is `rad/s`, `quotient("rad/s", "s")` is `rad/s^2`,
+/// `quotient("rad", "N m")` is `rad/N/m`, and `quotient("", "s")` is `1/s`. It names the unit of
+/// a state's derivative (`d/dt θ` in `rad/s`) and of a transfer function's gain.
+pub fn quotient(num: &str, den: &str) -> Result<String, UnitError> {
+    let mut combined: Vec<(&str, i32)> = Vec::new();
+    let inverted = factors(den)?.into_iter().map(|(s, p)| (s, -p));
+    for (symbol, power) in factors(num)?.into_iter().chain(inverted) {
+        match combined.iter_mut().find(|(s, _)| *s == symbol) {
+            Some((_, p)) => *p += power,
+            None => combined.push((symbol, power)),
+        }
+    }
+    let written = |s: &str, p: i32| match p {
+        1 => s.to_string(),
+        p => format!("{s}^{p}"),
+    };
+    let above: Vec<String> = combined
+        .iter()
+        .filter(|(_, p)| *p > 0)
+        .map(|&(s, p)| written(s, p))
+        .collect();
+    let below: String = combined
+        .iter()
+        .filter(|(_, p)| *p < 0)
+        .map(|&(s, p)| format!("/{}", written(s, -p)))
+        .collect();
+    Ok(match (above.is_empty(), below.is_empty()) {
+        (true, true) => String::new(),
+        (true, false) => format!("1{below}"),
+        _ => format!("{}{below}", above.join(" ")),
+    })
+}
+
+/// The factors of `text` as (symbol, signed power) in written order, each symbol known; `1` and
+/// the empty string have none.
+fn factors(text: &str) -> Result<Vec<(&'static str, i32)>, UnitError> {
+    let malformed = |problem: &str| UnitError::Malformed {
+        text: text.to_string(),
+        problem: problem.to_string(),
+    };
+    let mut out = Vec::new();
     let trimmed = text.trim();
     if trimmed.is_empty() || trimmed == "1" {
-        return Ok(unit);
+        return Ok(out);
     }
     // Split into (sign, factor) pairs: `/` makes the next factor's sign negative.
     let spaced = trimmed.replace(['*', '·'], " ").replace('/', " / ");
@@ -206,13 +257,12 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
                 (s, p)
             }
         };
-        let exponent = sign * power;
         if symbol == "1" {
             if power != 1 {
                 return Err(malformed("`1` takes no power"));
             }
         } else {
-            let Some(&(_, scale, _)) = SYMBOLS.iter().find(|(s, _, _)| *s == symbol) else {
+            let Some(&(known, _, _)) = SYMBOLS.iter().find(|(s, _, _)| *s == symbol) else {
                 return Err(UnitError::UnknownSymbol {
                     within: if symbol == trimmed {
                         String::new()
@@ -228,10 +278,7 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
                         .join(", "),
                 });
             };
-            unit.scale *= scale.powi(exponent);
-            for (d, s) in unit.dimension.iter_mut().zip(dimension_of(symbol)) {
-                *d += s * exponent as i8;
-            }
+            out.push((known, sign * power));
         }
         sign = 1;
         expect_factor = false;
@@ -239,7 +286,7 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
     if expect_factor {
         return Err(malformed("it ends in `/`"));
     }
-    Ok(unit)
+    Ok(out)
 }
 
 /// The factor that turns a value in `from` into the same quantity in `to` (`rad` → `arcsec`:
@@ -336,6 +383,39 @@ mod tests {
             e.starts_with("unknown unit `Nm` (did you mean `N m`?)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_quotient_is_written_by_the_grammar_and_means_the_division() {
+        for (num, den, written) in [
+            ("rad", "s", "rad/s"),
+            ("rad/s", "s", "rad/s^2"),
+            ("ft/s^2", "s", "ft/s^3"),
+            ("", "s", "1/s"),
+            ("1", "s", "1/s"),
+            ("rad", "N m", "rad/N/m"),
+            ("rad", "N m/rad", "rad^2/N/m"),
+            ("N m", "N m", ""),
+            ("kg m^2", "s", "kg m^2/s"),
+        ] {
+            let q = quotient(num, den).unwrap();
+            assert_eq!(q, written, "{num} / ({den})");
+            // What it means, by the parser: the scales and dimensions divide.
+            let (a, b, c) = (
+                parse_unit(num).unwrap(),
+                parse_unit(den).unwrap(),
+                parse_unit(&q).unwrap(),
+            );
+            assert!(close(c.scale, a.scale / b.scale), "{q}");
+            let dims: Vec<i8> = a
+                .dimension
+                .iter()
+                .zip(b.dimension)
+                .map(|(x, y)| x - y)
+                .collect();
+            assert_eq!(c.dimension.to_vec(), dims, "{q}");
+        }
+        assert!(quotient("rad", "sec").is_err());
     }
 
     #[test]

@@ -338,7 +338,15 @@ fn channel(
     let response = frequency_response(&siso, &grid).map_err(analysis_error)?;
     let stem = args.output_dir.join(format!("{}_{from}_{to}", lin.model));
     let bode_csv = stem.with_file_name(format!("{}_{from}_{to}_bode.csv", lin.model));
-    super::linearize::write_file(&bode_csv, &frequency::to_csv(&response))?;
+    // The gain's unit, output over input; unknown units (not in the vocabulary) as written.
+    let gain_unit = gimbalgen_spec::quotient(unit, in_unit).unwrap_or_else(|_| {
+        if in_unit.is_empty() {
+            unit.to_string()
+        } else {
+            format!("({unit})/({in_unit})")
+        }
+    });
+    super::linearize::write_file(&bode_csv, &frequency::to_csv(&response, &gain_unit))?;
     let bode_png = stem.with_file_name(format!("{}_{from}_{to}_bode.png", lin.model));
     gimbalgen_sim::analysis::bode_plot::save_bode(
         &response,

@@ -149,7 +149,10 @@ pub fn solve(
             let rates: Vec<String> = nonzero
                 .iter()
                 .take(4)
-                .map(|&i| format!("d/dt {} = {}", states[i], sig(best.residual[i])))
+                .map(|&i| {
+                    let unit = rate_unit(&layout.states[i].unit);
+                    format!("d/dt {} = {}{unit}", states[i], sig(best.residual[i]))
+                })
                 .collect();
             let at: Vec<String> = states
                 .iter()
@@ -236,10 +239,23 @@ pub fn run(args: &TrimArgs, out: &mut dyn Write) -> Result<(), CliError> {
     }
     text += "residual f(x, u), each state's derivative:\n";
     for (i, s) in layout.states.iter().enumerate() {
-        text += &format!("  d/dt {:<lead$}  {}\n", s.name, sig(point.residual[i]));
+        let unit = rate_unit(&s.unit);
+        text += &format!(
+            "  d/dt {:<lead$}  {}{unit}\n",
+            s.name,
+            sig(point.residual[i])
+        );
     }
     out.write_all(text.as_bytes())?;
     Ok(())
+}
+
+/// The unit of a state's derivative, with a leading space: ` rad/s` for a state in `rad`.
+/// A unit outside the vocabulary (which validation has refused) gives ` (…)/s`.
+fn rate_unit(state_unit: &str) -> String {
+    let rate =
+        gimbalgen_spec::quotient(state_unit, "s").unwrap_or_else(|_| format!("({state_unit})/s"));
+    format!(" {rate}")
 }
 
 /// A number to 12 significant digits (see [`digits`]).

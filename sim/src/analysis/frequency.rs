@@ -72,9 +72,12 @@ pub fn frequency_response(
     Ok(out)
 }
 
-/// The response as CSV: `omega [rad/s],f [Hz],magnitude [dB],phase [deg],re,im`.
-pub fn to_csv(points: &[FrequencyPoint]) -> String {
-    let mut out = String::from("omega [rad/s],f [Hz],magnitude [dB],phase [deg],re,im\n");
+/// The response as CSV: `omega [rad/s],f [Hz],magnitude [dB],phase [deg],re [u],im [u]`, where
+/// `u` is the gain's unit (the output's over the input's, e.g. `rad/N/m`).
+pub fn to_csv(points: &[FrequencyPoint], gain_unit: &str) -> String {
+    let mut out = format!(
+        "omega [rad/s],f [Hz],magnitude [dB],phase [deg],re [{gain_unit}],im [{gain_unit}]\n"
+    );
     for p in points {
         out += &format!(
             "{:?},{:?},{:?},{:?},{:?},{:?}\n",
