@@ -1,9 +1,10 @@
-//! The binary of an FMU and its archive, for `gimbalgen fmu`: writes a small crate (the
-//! generated model module from the codegen `Builder`, and a `lib.rs` that exports the FMI
-//! functions with `gimbalgen_fmi::export_fmi2!`) into the build folder, builds it as a
-//! `cdylib` with cargo — against the source tree's `runtime/` and `fmi/` crates by path,
-//! offline when cargo's cache has what it needs, into one target folder that later builds
-//! reuse — and zips `modelDescription.xml` and the binary into the `.fmu`.
+//! The binaries of FMUs and their archives, for `gimbalgen fmu`: writes a small crate per
+//! model (the generated model module from the codegen `Builder`, and a `lib.rs` that exports
+//! the FMI functions with `gimbalgen_fmi::export_fmi2!`) into one cargo workspace in the build
+//! folder, builds them as `cdylib`s in one cargo run — against the source tree's `runtime/`
+//! and `fmi/` crates by path, offline when cargo's cache has what it needs, into one target
+//! folder that later builds reuse, so the runtime and the FMI layer compile once — and zips
+//! `modelDescription.xml` and each binary into its `.fmu`.
 
 use crate::error::CliError;
 use gimbalgen_fmi::{CoSimulation, CosimMethod};
@@ -11,7 +12,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// What to build.
+/// One model to build.
 #[derive(Debug, Clone)]
 pub struct BuildPlan {
     /// The spec file.
@@ -22,7 +23,14 @@ pub struct BuildPlan {
     pub guid: String,
     /// The Co-Simulation integrator.
     pub cosim: CoSimulation,
-    /// Where the crate and cargo's target folder go.
+}
+
+/// Where models are built: one cargo workspace whose members are the models' crates, so one
+/// `cargo build` compiles the runtime and the FMI layer once for all of them and the models'
+/// crates side by side.
+#[derive(Debug, Clone)]
+pub struct BuildSite {
+    /// Where the workspace, the crates and cargo's target folder go.
     pub build_dir: PathBuf,
     /// The gimbalgen source tree (with `runtime/`, `fmi/` and `Cargo.lock`).
     pub source_dir: PathBuf,
@@ -58,10 +66,24 @@ fn platform() -> Result<(&'static str, &'static str, &'static str), CliError> {
     }
 }
 
-/// Writes the crate and builds it; returns the library.
-pub fn build(plan: &BuildPlan) -> Result<Built, CliError> {
+/// Writes one file unless it already holds `text` (so cargo need not rebuild).
+fn write(path: &Path, text: &str) -> Result<(), CliError> {
+    if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
+        return Ok(());
+    }
+    std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")))
+        .and_then(|()| std::fs::write(path, text))
+        .map_err(|source| CliError::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+}
+
+/// Writes the models' crates and their workspace, and builds them in one cargo run; returns
+/// the libraries in the order of `plans`.
+pub fn build(site: &BuildSite, plans: &[BuildPlan]) -> Result<Vec<Built>, CliError> {
     let (folder, prefix, ext) = platform()?;
-    let source = &plan.source_dir;
+    let source = &site.source_dir;
     for needed in ["runtime/Cargo.toml", "fmi/Cargo.toml", "Cargo.lock"] {
         if !source.join(needed).is_file() {
             return Err(CliError::usage(format!(
@@ -71,28 +93,27 @@ pub fn build(plan: &BuildPlan) -> Result<Built, CliError> {
             )));
         }
     }
-    let id = &plan.identifier;
-    let crate_dir = plan.build_dir.join("crates").join(id);
-    let generated = crate_dir.join("src").join("generated");
-    let write = |path: &Path, text: &str| -> Result<(), CliError> {
-        if std::fs::read_to_string(path).is_ok_and(|old| old == text) {
-            return Ok(()); // unchanged: cargo need not rebuild
-        }
-        std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")))
-            .and_then(|()| std::fs::write(path, text))
-            .map_err(|source| CliError::Write {
-                path: path.to_path_buf(),
-                source,
-            })
-    };
-    gimbalgen_codegen::Builder::new()
-        .spec_as(&plan.spec, id)
-        .out_dir(&generated)
-        .cargo_output(false)
-        .generate()?;
-    write(&crate_dir.join("Cargo.toml"), &manifest(id, source))?;
-    write(&crate_dir.join("src").join("lib.rs"), &lib_rs(plan))?;
-    let lock = crate_dir.join("Cargo.lock");
+    // Absolute: the generated `models.rs` names its modules' files by `#[path]`, which rustc
+    // reads relative to models.rs itself.
+    let build_dir = std::path::absolute(&site.build_dir).map_err(|source| CliError::Write {
+        path: site.build_dir.clone(),
+        source,
+    })?;
+    for plan in plans {
+        let crate_dir = build_dir.join("crates").join(&plan.identifier);
+        gimbalgen_codegen::Builder::new()
+            .spec_as(&plan.spec, &plan.identifier)
+            .out_dir(crate_dir.join("src").join("generated"))
+            .cargo_output(false)
+            .generate()?;
+        write(
+            &crate_dir.join("Cargo.toml"),
+            &manifest(&plan.identifier, source),
+        )?;
+        write(&crate_dir.join("src").join("lib.rs"), &lib_rs(plan))?;
+    }
+    write(&build_dir.join("Cargo.toml"), &workspace_manifest(plans))?;
+    let lock = build_dir.join("Cargo.lock");
     if !lock.exists() {
         // The workspace's versions (thiserror, ...), which cargo's cache already holds.
         std::fs::copy(source.join("Cargo.lock"), &lock).map_err(|source| CliError::Write {
@@ -100,16 +121,46 @@ pub fn build(plan: &BuildPlan) -> Result<Built, CliError> {
             source,
         })?;
     }
-    let target = plan.build_dir.join("target");
-    cargo_build(&crate_dir, &target)?;
-    Ok(Built {
-        library: target.join("release").join(format!("{prefix}{id}.{ext}")),
-        archive_path: format!("binaries/{folder}/{id}.{ext}"),
-    })
+    let target = build_dir.join("target");
+    cargo_build(&build_dir, plans, &target)?;
+    Ok(plans
+        .iter()
+        .map(|plan| Built {
+            library: target
+                .join("release")
+                .join(format!("{prefix}{}.{ext}", plan.identifier)),
+            archive_path: format!("binaries/{folder}/{}.{ext}", plan.identifier),
+        })
+        .collect())
 }
 
-/// The crate's manifest: a `cdylib` named after the model, the runtime and the FMI layer by
-/// path, and a release profile tuned for build time.
+/// The workspace around the models' crates, with a release profile tuned for build time.
+fn workspace_manifest(plans: &[BuildPlan]) -> String {
+    let members: Vec<String> = plans
+        .iter()
+        .map(|p| format!("{:?}", format!("crates/{}", p.identifier)))
+        .collect();
+    format!(
+        r#"# Written by `gimbalgen fmu`: the crates of the FMUs it built last. Do not edit.
+[workspace]
+resolver = "3"
+members = [{}]
+
+# opt-level 2: as fast as 3 on the generated straight-line code (balloon_pointing, 2,000 s of
+# Co-Simulation: 0.28 s at 2, 0.32 s at 3, 0.27 s at 1, within noise) and it built in half the
+# time of 3 (21 s against 43 s); codegen units let the cores share the large generated code.
+[profile.release]
+opt-level = 2
+codegen-units = 16
+debug = false
+incremental = false
+"#,
+        members.join(", ")
+    )
+}
+
+/// A model crate's manifest: a `cdylib` named after the model, the runtime and the FMI layer
+/// by path.
 fn manifest(id: &str, source: &Path) -> String {
     let path = |krate: &str| {
         let p = std::fs::canonicalize(source.join(krate)).unwrap_or_else(|_| source.join(krate));
@@ -131,18 +182,6 @@ path = "src/lib.rs"
 [dependencies]
 gimbalgen-runtime = {{ path = {} }}
 gimbalgen-fmi = {{ path = {} }}
-
-# Its own workspace, not a member of any around it.
-[workspace]
-
-# opt-level 2: as fast as 3 on the generated straight-line code (balloon_pointing, 2,000 s of
-# Co-Simulation: 0.28 s at 2, 0.32 s at 3, 0.27 s at 1, within noise) and it built in half the
-# time of 3 (21 s against 43 s); codegen units let the cores share the large generated code.
-[profile.release]
-opt-level = 2
-codegen-units = 16
-debug = false
-incremental = false
 "#,
         path("runtime"),
         path("fmi"),
@@ -178,9 +217,9 @@ gimbalgen_fmi::export_fmi2!(gimbalgen_fmi::Definition {{
     )
 }
 
-/// `cargo build --release` of the crate: offline first (every crate it needs is in cargo's
-/// cache once gimbalgen itself was built), then online if that fails.
-fn cargo_build(crate_dir: &Path, target: &Path) -> Result<(), CliError> {
+/// `cargo build --release` of the models' crates: offline first (every crate they need is in
+/// cargo's cache once gimbalgen itself was built), then online if that fails.
+fn cargo_build(workspace: &Path, plans: &[BuildPlan], target: &Path) -> Result<(), CliError> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let run = |offline: bool| {
         let mut cmd = Command::new(&cargo);
@@ -189,11 +228,14 @@ fn cargo_build(crate_dir: &Path, target: &Path) -> Result<(), CliError> {
             .arg("--lib")
             .arg("--quiet")
             .arg("--manifest-path")
-            .arg(crate_dir.join("Cargo.toml"))
+            .arg(workspace.join("Cargo.toml"))
             .arg("--target-dir")
             .arg(target)
             .env_remove("CARGO_TARGET_DIR")
             .env_remove("CARGO_BUILD_TARGET");
+        for plan in plans {
+            cmd.arg("-p").arg(format!("fmu-{}", plan.identifier));
+        }
         if offline {
             cmd.arg("--offline");
         }
@@ -216,8 +258,8 @@ fn cargo_build(crate_dir: &Path, target: &Path) -> Result<(), CliError> {
     }
     let stderr = String::from_utf8_lossy(&second.stderr);
     Err(CliError::usage(format!(
-        "cargo could not build the FMU's binary in `{}`:\n{}",
-        crate_dir.display(),
+        "cargo could not build the FMUs' binaries in `{}`:\n{}",
+        workspace.display(),
         stderr.trim_end()
     )))
 }

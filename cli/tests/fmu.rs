@@ -19,7 +19,33 @@ fn a_hybrid_spec_is_refused_naming_the_element_and_the_smooth_alternative() {
     );
     assert!(run.stderr.contains("stick-slip"), "{}", run.stderr);
     assert!(run.stderr.contains("micom_mirror.json"), "{}", run.stderr);
+    assert!(run.stderr.contains("gimbalgen simulate"), "{}", run.stderr);
     assert!(!dir.join("m.fmu").exists());
+    // among several specs too, before any is built
+    let smooth = common::spec("simple_pendulum").display().to_string();
+    let run = gimbalgen(&dir, ["fmu", &smooth, &spec, "--out-dir", "fmus"]).failed();
+    assert!(run.stderr.contains("stick-slip"), "{}", run.stderr);
+    assert!(!dir.join("fmus").exists());
+}
+
+#[test]
+fn several_specs_go_into_a_folder_each_under_its_own_name() {
+    let dir = temp_dir("fmu-several");
+    let a = spec("simple_pendulum").display().to_string();
+    let b = spec("double_pendulum").display().to_string();
+    let run = gimbalgen(&dir, ["fmu", &a, &b, "-o", "m.fmu"]).failed();
+    assert!(
+        run.stderr.contains("2 specs were given") && run.stderr.contains("--out-dir"),
+        "{}",
+        run.stderr
+    );
+    let run = gimbalgen(&dir, ["fmu", &a, &a, "--out-dir", "fmus"]).failed();
+    assert!(
+        run.stderr.contains("both name the model `simple_pendulum`"),
+        "{}",
+        run.stderr
+    );
+    assert!(!dir.join("fmus").exists() && !dir.join("m.fmu").exists());
 }
 
 #[test]

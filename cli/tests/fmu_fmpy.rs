@@ -1,19 +1,20 @@
-//! `gimbalgen fmu` checked by FMPy (`tests/python/fmu_check.py`): the FMUs of simple_pendulum,
-//! double_pendulum, balloon_pointing and micom_mirror pass `fmpy.validation.validate_fmu` with
-//! nothing reported; `fmpy.simulate_fmu` in Model Exchange (FMPy's CVode, rtol 1e-10) and in
-//! Co-Simulation (the FMU's Dopri5, or Rosenbrock for the stiff MICOM mirror, at FMPy's
-//! tolerance 1e-10) reproduce `gimbalgen simulate`'s trajectory of the same constant inputs
-//! (Dopri5, rtol 1e-11, atol 1e-13, through the evaluator: an independent path) to 1e-6
-//! relative to each signal's largest magnitude; `fmi2GetDirectionalDerivative` equals the
-//! Jacobian `gimbalgen linearize` exports to 1e-12; and on the pendulum, bad calls (null
-//! pointers, an unknown value reference, a wrong size, calls in the wrong state or interface,
-//! a parameter the spec rejects, a wrong GUID) give fmi2Error with a logged message, no crash.
+//! `gimbalgen fmu` checked by FMPy (`tests/python/fmu_check.py`): the FMUs of every shipped
+//! spec but the hybrid one (micom_mirror_stick_slip, refused by design: tests/fmu.rs) pass
+//! `fmpy.validation.validate_fmu` with nothing reported; `fmpy.simulate_fmu` in Model Exchange
+//! (FMPy's CVode, rtol 1e-10, 1e-12 for LuGre) and in Co-Simulation (the FMU's Dopri5, or Rosenbrock for the
+//! stiff ones — LuGre and Dahl friction, the MICOM mirror's smoothed Coulomb friction — at
+//! FMPy's tolerance 1e-10) reproduce `gimbalgen simulate`'s trajectory of the same constant
+//! inputs (the same method, rtol 1e-11, atol 1e-13, through the evaluator: an independent
+//! path) to 1e-6 relative to each signal's largest magnitude (at least 1);
+//! `fmi2GetDirectionalDerivative` equals the Jacobian `gimbalgen linearize` exports to 1e-12;
+//! and on the pendulum, bad calls (null pointers, an unknown value reference, a wrong size,
+//! calls in the wrong state or interface, a parameter the spec rejects, a wrong GUID) give
+//! fmi2Error with a logged message, no crash.
 //!
-//! The four models stand for the eleven shipped specs: the smallest, a two-body chain, the
-//! largest smooth one (16 states) and a stiff one with prescribed base motion (27 inputs). The
-//! FMUs share one cargo target folder (kept between runs in `CARGO_TARGET_TMPDIR`), so only the
-//! first run compiles the runtime and the FMI layer; the hybrid micom_mirror_stick_slip is
-//! refused by design (tests/fmu.rs).
+//! The ten FMUs are built by two `gimbalgen fmu` runs (one per Co-Simulation method), each one
+//! cargo run over a workspace of the models' crates, into one target folder kept between test
+//! runs in `CARGO_TARGET_TMPDIR`: the runtime and the FMI layer compile once, the models' crates
+//! side by side. The test prints the build time.
 //!
 //! Python comes from `$GIMBALGEN_PYTHON` (`.ci/run` creates a venv with pinned FMPy and sets
 //! it); without it the test prints that it is skipped and passes.
@@ -33,22 +34,28 @@ struct Case {
     inputs: &'static [&'static str],
     duration: f64,
     output_interval: f64,
-    /// `gimbalgen fmu --cs-method`.
-    cs_method: &'static str,
-    /// The runtime reference's `simulate --method`.
+    /// `gimbalgen fmu --cs-method`, and the runtime reference's `simulate --method`.
     method: &'static str,
+    /// FMPy's `relative_tolerance` (its CVode's absolute tolerance is this times the states'
+    /// nominal values, 1; the FMU's own integrator takes 1/100 of it).
+    fmu_rtol: f64,
     /// Whether to feed this FMU the bad calls, and the parameter to set negative.
     bad_calls: Option<&'static str>,
 }
 
-const CASES: [Case; 4] = [
+/// Every shipped spec but the hybrid one, with inputs that move it: the stiff ones (LuGre and
+/// Dahl friction, the smoothed Coulomb friction of the MICOM mirror) on Rosenbrock. LuGre's
+/// bristle deflection z is about 1e-5 rad and its friction sigma0 z with sigma0 = 1e5, so an
+/// absolute error of 1e-10 in z (CVode's at rtol 1e-10) is 1e-5 in the friction output: that
+/// FMU runs at rtol 1e-12.
+const CASES: [Case; 10] = [
     Case {
         model: "simple_pendulum",
         inputs: &["tau=0.1"],
         duration: 3.0,
         output_interval: 0.05,
-        cs_method: "dopri5",
         method: "dopri5",
+        fmu_rtol: 1e-10,
         bad_calls: Some("m"),
     },
     Case {
@@ -56,8 +63,44 @@ const CASES: [Case; 4] = [
         inputs: &[],
         duration: 2.0,
         output_interval: 0.05,
-        cs_method: "dopri5",
         method: "dopri5",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "azel_gimbal",
+        inputs: &["phi_R_dot=0.1", "T_az=0.05", "T_el=0.02"],
+        duration: 2.0,
+        output_interval: 0.05,
+        method: "dopri5",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "gimbal_chain",
+        inputs: &[],
+        duration: 1.0,
+        output_interval: 0.02,
+        method: "dopri5",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "pivot_accel_pendulum",
+        inputs: &["a_x=1.0"],
+        duration: 3.0,
+        output_interval: 0.05,
+        method: "dopri5",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "rate_gyro",
+        inputs: &["Omega=0.5"],
+        duration: 2.0,
+        output_interval: 0.05,
+        method: "dopri5",
+        fmu_rtol: 1e-10,
         bad_calls: None,
     },
     Case {
@@ -65,8 +108,26 @@ const CASES: [Case; 4] = [
         inputs: &["T_E=0.01"],
         duration: 2.0,
         output_interval: 0.05,
-        cs_method: "dopri5",
         method: "dopri5",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "balloon_pointing_dahl",
+        inputs: &["T_A=0.02", "T_E=0.01"],
+        duration: 2.0,
+        output_interval: 0.05,
+        method: "rosenbrock",
+        fmu_rtol: 1e-10,
+        bad_calls: None,
+    },
+    Case {
+        model: "lugre_wheel",
+        inputs: &["tau=2.0"],
+        duration: 1.0,
+        output_interval: 0.01,
+        method: "rosenbrock",
+        fmu_rtol: 1e-12,
         bad_calls: None,
     },
     Case {
@@ -74,8 +135,8 @@ const CASES: [Case; 4] = [
         inputs: &["T_mP=0.01", "phi_E=0.05"],
         duration: 0.5,
         output_interval: 0.01,
-        cs_method: "rosenbrock",
         method: "rosenbrock",
+        fmu_rtol: 1e-10,
         bad_calls: None,
     },
 ];
@@ -88,30 +149,36 @@ fn fmus_of_shipped_models_validate_and_reproduce_the_runtime_in_fmpy() {
     };
     let dir = temp_dir("fmu-fmpy");
     let build_dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu-build");
+    // One `gimbalgen fmu` (so one cargo run) per Co-Simulation method, all in one build folder.
+    let started = Instant::now();
+    for method in ["dopri5", "rosenbrock"] {
+        let mut args = vec!["fmu".to_string()];
+        args.extend(
+            CASES
+                .iter()
+                .filter(|c| c.method == method)
+                .map(|c| spec(c.model).display().to_string()),
+        );
+        args.extend([
+            "--out-dir".to_string(),
+            dir.display().to_string(),
+            "--cs-method".to_string(),
+            method.to_string(),
+            "--build-dir".to_string(),
+            build_dir.display().to_string(),
+        ]);
+        let run = gimbalgen(&dir, &args).ok();
+        print!("{}", run.stdout);
+    }
+    println!(
+        "built {} FMUs in {:.1} s",
+        CASES.len(),
+        started.elapsed().as_secs_f64()
+    );
     let mut cases = Vec::new();
     for case in CASES {
         let spec = spec(case.model).display().to_string();
         let fmu = dir.join(format!("{}.fmu", case.model));
-        let started = Instant::now();
-        gimbalgen(
-            &dir,
-            [
-                "fmu",
-                &spec,
-                "-o",
-                &fmu.display().to_string(),
-                "--cs-method",
-                case.cs_method,
-                "--build-dir",
-                &build_dir.display().to_string(),
-            ],
-        )
-        .ok();
-        println!(
-            "built {}.fmu in {:.1} s",
-            case.model,
-            started.elapsed().as_secs_f64()
-        );
         let csv = dir.join(format!("{}.csv", case.model));
         let mut args: Vec<String> = [
             "simulate",
@@ -158,7 +225,7 @@ fn fmus_of_shipped_models_validate_and_reproduce_the_runtime_in_fmpy() {
             "inputs": inputs,
             "stop_time": case.duration,
             "output_interval": case.output_interval,
-            "fmu_rtol": 1e-10,
+            "fmu_rtol": case.fmu_rtol,
             "traj_rtol": 1e-6,
             "jac_rtol": 1e-12,
             "bad_calls": case.bad_calls.is_some(),
@@ -189,7 +256,11 @@ fn fmus_of_shipped_models_validate_and_reproduce_the_runtime_in_fmpy() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(stdout.contains("\n0 failed checks"), "{stdout}");
-    // every check ran: 4 models × (validate, 2 × 3 trajectory checks, Jacobian) + 19 bad calls
+    // every check ran: 10 models × (validate, 2 × 3 trajectory checks, Jacobian) + 19 bad calls
     let passed = stdout.lines().filter(|l| l.starts_with("ok ")).count();
-    assert_eq!(passed, 4 * 8 + 19, "not every check ran:\n{stdout}");
+    assert_eq!(
+        passed,
+        CASES.len() * 8 + 19,
+        "not every check ran:\n{stdout}"
+    );
 }

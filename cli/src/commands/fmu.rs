@@ -10,7 +10,7 @@
 
 use super::derive;
 use crate::error::CliError;
-use crate::fmu_build::{self, BuildPlan};
+use crate::fmu_build::{self, BuildPlan, BuildSite};
 use clap::{Args, ValueEnum};
 use gimbalgen_codegen::DerivedModel;
 use gimbalgen_fmi::description::{ModelInfo, Signal, Sparsity};
@@ -23,11 +23,21 @@ use std::time::Instant;
 /// Arguments of `fmu`.
 #[derive(Debug, Args)]
 pub struct FmuArgs {
-    /// The spec file (JSON).
-    pub spec: PathBuf,
-    /// The FMU to write [default: out/<model>.fmu]; its folder is created if needed.
-    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    /// The spec files (JSON): one FMU each, all built in one cargo run.
+    #[arg(required = true, num_args = 1..)]
+    pub specs: Vec<PathBuf>,
+    /// The FMU to write, for one spec [default: out/<model>.fmu]; its folder is created if
+    /// needed.
+    #[arg(
+        short = 'o',
+        long = "output",
+        value_name = "FILE",
+        conflicts_with = "out_dir"
+    )]
     pub output: Option<PathBuf>,
+    /// The folder to write each spec's `<model>.fmu` into [default: out].
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
     /// The integrator of fmi2DoStep (Co-Simulation): dopri5, or rosenbrock for stiff models.
     #[arg(long, value_enum, default_value_t = CosimName::Dopri5)]
     pub cs_method: CosimName,
@@ -40,7 +50,7 @@ pub struct FmuArgs {
         allow_negative_numbers = true
     )]
     pub rtol: f64,
-    /// Where the FMU's crate is written and built (cargo's target folder is kept there, so
+    /// Where the FMUs' crates are written and built (cargo's target folder is kept there, so
     /// later builds reuse the compiled runtime) [default: .fmu-build beside the output].
     #[arg(long, value_name = "DIR")]
     pub build_dir: Option<PathBuf>,
@@ -59,6 +69,14 @@ pub enum CosimName {
     Rosenbrock,
 }
 
+/// One spec's FMU, described and planned, before the build.
+struct Prepared {
+    model: DerivedModel,
+    info: ModelInfo,
+    output: PathBuf,
+    plan: BuildPlan,
+}
+
 /// Runs `fmu`.
 pub fn run(args: &FmuArgs, out: &mut dyn Write) -> Result<(), CliError> {
     if !(args.rtol.is_finite() && args.rtol > 0.0 && args.rtol < 1.0) {
@@ -67,10 +85,13 @@ pub fn run(args: &FmuArgs, out: &mut dyn Write) -> Result<(), CliError> {
             args.rtol
         )));
     }
+    if args.output.is_some() && args.specs.len() > 1 {
+        return Err(CliError::usage(format!(
+            "-o names one FMU and {} specs were given: write them into a folder with --out-dir",
+            args.specs.len()
+        )));
+    }
     let started = Instant::now();
-    let (spec, model) = derive(&args.spec)?;
-    refuse_hybrid(&args.spec, &spec)?;
-    let identifier = identifier(&model.name);
     let cosim = CoSimulation {
         method: match args.cs_method {
             CosimName::Dopri5 => CosimMethod::Dopri5,
@@ -79,30 +100,28 @@ pub fn run(args: &FmuArgs, out: &mut dyn Write) -> Result<(), CliError> {
         rtol: args.rtol,
         atol_per_rtol: 1e-2,
     };
-    let text = gimbalgen_spec::read_text(&args.spec, gimbalgen_spec::MAX_SPEC_BYTES, "a spec file")
-        .map_err(|e| CliError::usage(format!("cannot read `{}`: {e}", args.spec.display())))?;
-    let info = model_info(&model, &identifier, guid(&identifier, &text), cosim);
-    info.check_names()
-        .map_err(|e| CliError::usage(format!("{}: {e}", args.spec.display())))?;
-    let output = args
-        .output
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/{identifier}.fmu")));
-    if output.extension().is_none_or(|e| e != "fmu") {
-        return Err(CliError::usage(format!(
-            "-o {}: an FMU's file name ends in .fmu",
-            output.display()
-        )));
+    let mut prepared: Vec<Prepared> = Vec::new();
+    for path in &args.specs {
+        let one = prepare(args, path, cosim)?;
+        if let Some(other) = prepared
+            .iter()
+            .find(|p| p.plan.identifier == one.plan.identifier)
+        {
+            return Err(CliError::usage(format!(
+                "{} and {} both name the model `{}`, and one build holds one binary of each \
+                 name: build them in separate runs",
+                other.plan.spec.display(),
+                path.display(),
+                one.plan.identifier
+            )));
+        }
+        prepared.push(one);
     }
-    let folder = match output.parent() {
+    let folder = match prepared[0].output.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let plan = BuildPlan {
-        spec: args.spec.clone(),
-        identifier: identifier.clone(),
-        guid: info.guid.clone(),
-        cosim,
+    let site = BuildSite {
         build_dir: args
             .build_dir
             .clone()
@@ -112,28 +131,67 @@ pub fn run(args: &FmuArgs, out: &mut dyn Write) -> Result<(), CliError> {
             .clone()
             .unwrap_or_else(fmu_build::default_source_dir),
     };
-    let built = fmu_build::build(&plan)?;
-    fmu_build::package(&output, &info.to_xml(), &built)?;
-    let layout = info.layout();
-    writeln!(
-        out,
-        "wrote {}: FMI 2.0 Model Exchange and Co-Simulation FMU of `{}` ({} states, {} inputs, \
-         {} outputs, {} parameters; fmi2DoStep: {} rtol {:e}), binary {}, in {:.1} s",
-        output.display(),
-        model.name,
-        layout.states,
-        layout.inputs,
-        layout.outputs,
-        layout.parameters,
-        match cosim.method {
-            CosimMethod::Dopri5 => "dopri5",
-            CosimMethod::Rosenbrock => "rosenbrock",
-        },
-        cosim.rtol,
-        built.archive_path,
-        started.elapsed().as_secs_f64()
-    )?;
+    let plans: Vec<BuildPlan> = prepared.iter().map(|p| p.plan.clone()).collect();
+    let built = fmu_build::build(&site, &plans)?;
+    let seconds = started.elapsed().as_secs_f64();
+    for (one, built) in prepared.iter().zip(&built) {
+        fmu_build::package(&one.output, &one.info.to_xml(), built)?;
+        let layout = one.info.layout();
+        writeln!(
+            out,
+            "wrote {}: FMI 2.0 Model Exchange and Co-Simulation FMU of `{}` ({} states, {} \
+             inputs, {} outputs, {} parameters; fmi2DoStep: {} rtol {:e}), binary {}, in {:.1} s",
+            one.output.display(),
+            one.model.name,
+            layout.states,
+            layout.inputs,
+            layout.outputs,
+            layout.parameters,
+            match cosim.method {
+                CosimMethod::Dopri5 => "dopri5",
+                CosimMethod::Rosenbrock => "rosenbrock",
+            },
+            cosim.rtol,
+            built.archive_path,
+            seconds
+        )?;
+    }
     Ok(())
+}
+
+/// Derives one spec, refuses a hybrid one, and describes its FMU.
+fn prepare(args: &FmuArgs, path: &Path, cosim: CoSimulation) -> Result<Prepared, CliError> {
+    let (spec, model) = derive(path)?;
+    refuse_hybrid(path, &spec)?;
+    let identifier = identifier(&model.name);
+    let text = gimbalgen_spec::read_text(path, gimbalgen_spec::MAX_SPEC_BYTES, "a spec file")
+        .map_err(|e| CliError::usage(format!("cannot read `{}`: {e}", path.display())))?;
+    let info = model_info(&model, &identifier, guid(&identifier, &text), cosim);
+    info.check_names()
+        .map_err(|e| CliError::usage(format!("{}: {e}", path.display())))?;
+    let output = match (&args.output, &args.out_dir) {
+        (Some(file), _) => file.clone(),
+        (None, Some(dir)) => dir.join(format!("{identifier}.fmu")),
+        (None, None) => PathBuf::from(format!("out/{identifier}.fmu")),
+    };
+    if output.extension().is_none_or(|e| e != "fmu") {
+        return Err(CliError::usage(format!(
+            "-o {}: an FMU's file name ends in .fmu",
+            output.display()
+        )));
+    }
+    let plan = BuildPlan {
+        spec: path.to_path_buf(),
+        identifier,
+        guid: info.guid.clone(),
+        cosim,
+    };
+    Ok(Prepared {
+        model,
+        info,
+        output,
+        plan,
+    })
 }
 
 /// Fails on a hybrid element: its modes switch at events, which these FMUs do not have.
@@ -151,7 +209,8 @@ fn refuse_hybrid(path: &Path, spec: &Spec) -> Result<(), CliError> {
              gimbalgen-sim's adapters drive; an FMU of gimbalgen fmu has no events, so it cannot \
              carry it. Build the FMU of a smooth variant instead: Coulomb friction smoothed as \
              `-C tanh(rate/eps)` (as model-spec/models/micom_mirror.json does), or an end stop \
-             with `stiffness` (a spring-damper contact)",
+             with `stiffness` (a spring-damper contact); or run the exact model with \
+             `gimbalgen simulate` or `gimbalgen run`, which drive its events",
             path.display()
         )));
     }
