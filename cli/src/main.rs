@@ -20,7 +20,7 @@ mod error;
 mod fmu_build;
 mod progress;
 mod scenario_plants;
-mod spec_model;
+mod spec_params;
 mod spec_plants;
 
 use clap::Parser;

@@ -3,7 +3,7 @@
 //!
 //! It lives in the CLI because `gimbalgen-sim` does not depend on the code generator (and
 //! should not: a program that runs only compiled models needs none of it), while the CLI has
-//! both. Each run gets its own [`SpecModel`], with its own scratch memory, so the runs of a
+//! both. Each run gets its own [`EvalModel`], with its own scratch memory, so the runs of a
 //! sweep on different threads share only the factory, which is read-only. The linearization
 //! comes from the evaluator's exact Jacobians, as [`GeneratedPlants`] takes it from a compiled
 //! model's, and parameter values are checked by [`Evaluator::check_params`] and reported as the
@@ -12,7 +12,7 @@
 //!
 //! [`GeneratedPlants`]: gimbalgen_sim::plant_factory::GeneratedPlants
 
-use crate::spec_model::SpecModel;
+use gimbalgen_codegen::EvalModel;
 use gimbalgen_codegen::Evaluator;
 use gimbalgen_codegen::expr::Tape;
 use gimbalgen_runtime::{
@@ -80,7 +80,7 @@ impl SpecPlants {
     }
 
     /// The model with `params` bound, once they meet the spec's requirements.
-    fn model(&self, params: &[f64]) -> Result<SpecModel, ParamError> {
+    fn model(&self, params: &[f64]) -> Result<EvalModel, ParamError> {
         if params.len() != self.param_names.len() {
             return Err(ParamCount {
                 model: self.name,
@@ -92,7 +92,7 @@ impl SpecPlants {
         let mut evaluator = self.evaluator.clone();
         evaluator.params = params.to_vec();
         match evaluator.check_params() {
-            Ok(()) => Ok(SpecModel::new(evaluator)),
+            Ok(()) => Ok(EvalModel::new(evaluator)),
             Err(_) => Err(self.broken(&evaluator).into()),
         }
     }

@@ -15,6 +15,8 @@
 //! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize()`] gives the
 //!   numeric A, B, C, D and descriptor form at an operating point, [`export`] writes them for
 //!   MATLAB/Octave, python-control and spreadsheets; [`report`] builds the equations report.
+//!   With the `runtime-model` feature, `EvalModel` is an evaluator as gimbalgen-runtime's
+//!   `Model` (the CLI's and the Python package's way to run a spec without a rebuild).
 //!
 //! ```
 //! use gimbalgen_codegen::{DerivedModel, Evaluator};
@@ -40,6 +42,8 @@ pub mod admissible;
 pub mod builder;
 pub mod emit;
 pub mod error;
+#[cfg(feature = "runtime-model")]
+pub mod eval_model;
 pub mod evaluator;
 pub mod export;
 pub mod expr;
@@ -57,6 +61,8 @@ pub use admissible::ParamViolation;
 pub use builder::{Builder, GeneratedModel};
 pub use emit::{EmitOptions, MAX_EMIT_OPS, emit_module};
 pub use error::CodegenError;
+#[cfg(feature = "runtime-model")]
+pub use eval_model::EvalModel;
 pub use evaluator::{Evaluator, Workspace};
 pub use linearize::{Linearization, linearize};
 pub use model::DerivedModel;

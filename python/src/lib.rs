@@ -6,7 +6,6 @@
 
 mod compiled_mass;
 mod errors;
-mod eval_model;
 mod model;
 mod simulation;
 mod studies;

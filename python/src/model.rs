@@ -6,7 +6,7 @@
 //! (`gimbalgen/__init__.py`); here every argument is positional and in the model's order.
 
 use crate::errors;
-use crate::eval_model::EvalModel;
+use gimbalgen_codegen::EvalModel;
 use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_runtime::{Model, ModelFamily};
 use gimbalgen_sim::analysis::trim::{TrimFailure, TrimProblem, trim};
@@ -234,6 +234,18 @@ impl PyModel {
         ))
     }
 
+    /// [`point`](Self::point) and the instance of `params` ([`instance_of`](Self::instance_of)):
+    /// what every function of one point starts with.
+    fn at<'a>(
+        &self,
+        x: &'a PyReadonlyArray1<'_, f64>,
+        u: &'a PyReadonlyArray1<'_, f64>,
+        params: Option<PyReadonlyArray1<'_, f64>>,
+    ) -> PyResult<(&'a [f64], &'a [f64], Arc<Instance>)> {
+        let (x, u) = self.point(x, u)?;
+        Ok((x, u, self.instance_of(params)?))
+    }
+
     /// The state's length, checked.
     pub fn state<'a>(&self, x: &'a PyReadonlyArray1<'_, f64>) -> PyResult<&'a [f64]> {
         values(x, self.info.states.len(), ("x0", "states"))
@@ -400,8 +412,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Vector<'py>> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         let mut xdot = vec![0.0; x.len()];
         i.bound.model().rhs(t, x, u, &mut xdot);
         Ok(PyArray1::from_vec(py, xdot))
@@ -417,8 +428,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         let (ns, ni) = (x.len(), u.len());
         let (mut a, mut b) = (vec![0.0; ns * ns], vec![0.0; ns * ni]);
         i.bound.model().jacobians(t, x, u, &mut a, &mut b);
@@ -435,8 +445,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         let (ns, ni, no) = (x.len(), u.len(), self.info.outputs.len());
         let (mut c, mut d) = (vec![0.0; no * ns], vec![0.0; no * ni]);
         i.bound.model().output_jacobians(t, x, u, &mut c, &mut d);
@@ -453,8 +462,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Vector<'py>> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         let mut y = vec![0.0; self.info.outputs.len()];
         i.bound.model().outputs(t, x, u, &mut y);
         Ok(PyArray1::from_vec(py, y))
@@ -469,8 +477,7 @@ impl PyModel {
         u: PyReadonlyArray1<'_, f64>,
         params: Option<PyReadonlyArray1<'_, f64>>,
     ) -> PyResult<f64> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         Ok(i.bound.model().energy(t, x, u))
     }
 
@@ -484,8 +491,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Matrix<'py>> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         let n = self.info.n_speeds;
         let m = match (&i.bound, &self.source) {
             (Backend::Eval(e), _) => Some(e.mass_matrix(t, x, u)),
@@ -515,8 +521,7 @@ impl PyModel {
         u: PyReadonlyArray1<'py, f64>,
         params: Option<PyReadonlyArray1<'py, f64>>,
     ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
-        let (x, u) = self.point(&x, &u)?;
-        let i = self.instance_of(params)?;
+        let (x, u, i) = self.at(&x, &u, params)?;
         if let (Backend::Eval(e), Source::Spec { path, .. }) = (&i.bound, &self.source) {
             e.evaluator()
                 .check_point(t, x, u, &format!("at this operating point (t = {t})"))

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{Evaluated, wheel};
+use common::{evaluated, wheel};
 use gimbalgen_runtime::{EventOptions, Method, Model, SimOptions, simulate_events, zero_input};
 use gimbalgen_sim::hybrid::{EndStops, Stop};
 use std::f64::consts::PI;
@@ -47,7 +47,7 @@ fn a_pendulum_bounces_on_its_end_stop_with_the_restitution_ratio_at_closed_form_
     let stop = format!(
         r#"{{ "type": "end_stop", "coordinate": "theta", "limits": [0.0, 3.0], "restitution": {e} }}"#
     );
-    let plant = Evaluated::new(&pendulum(theta0, &stop));
+    let plant = evaluated(&pendulum(theta0, &stop));
     let omega0 = 9.80665f64.sqrt();
     // From the bottom a swing of amplitude A (sin(A/2) = k) returns after half its period,
     // 2 K(k)/ω₀; the first impact is a quarter period after the release. An impact at speed
@@ -120,7 +120,7 @@ fn a_pendulum_bounces_on_its_end_stop_with_the_restitution_ratio_at_closed_form_
 #[test]
 fn a_pendulum_with_no_restitution_comes_to_rest_at_its_stop_and_the_time_there_is_counted() {
     let stop = r#"{ "type": "end_stop", "coordinate": "theta", "limits": [0.0, 3.0], "restitution": 0.0 }"#;
-    let plant = Evaluated::new(&pendulum(1.0, stop));
+    let plant = evaluated(&pendulum(1.0, stop));
     let stops = EndStops::new(&plant, 0.0).unwrap();
     let opts = SimOptions::new(0.0, 2.0, Method::dopri5(1e-12, 1e-14)).with_output_interval(0.01);
     let run = simulate_events(
@@ -150,7 +150,7 @@ fn a_pendulum_with_no_restitution_comes_to_rest_at_its_stop_and_the_time_there_i
 fn a_stiff_contact_stop_returns_the_pendulum_with_the_energy_it_hit_with() {
     let stop =
         r#"{ "type": "end_stop", "coordinate": "theta", "limits": [0.0, 3.0], "stiffness": 1e5 }"#;
-    let plant = Evaluated::new(&pendulum(1.0, stop));
+    let plant = evaluated(&pendulum(1.0, stop));
     let opts = SimOptions::new(0.0, 1.0, Method::dopri5(1e-10, 1e-12));
     let traj =
         gimbalgen_runtime::simulate(&plant, &plant.initial_state(), &zero_input, &opts).unwrap();

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Evaluated, wheel};
+use common::{evaluated, wheel};
 use gimbalgen_runtime::{
     Chain, Direction, EventOptions, EventTrajectory, Events, InputFn, Method, Model, Response,
     SimOptions, simulate_events,
@@ -44,7 +44,7 @@ fn run(
 #[test]
 fn a_body_under_a_ramped_torque_stays_exactly_still_until_breakaway() {
     let (j, rate, fs, fk) = (0.1, 0.2, 0.5, 0.3);
-    let plant = Evaluated::new(&wheel(j, 0.0, FRICTION));
+    let plant = evaluated(&wheel(j, 0.0, FRICTION));
     let t_b = fs / rate;
     for (name, method) in methods() {
         let hybrid = StickSlip::new(&plant).unwrap();
@@ -127,7 +127,7 @@ fn the_stick_slip_oscillator_runs_into_its_closed_form_limit_cycle() {
     let first = fs / (k * w);
     let r = (((fs - fk) / k).powi(2) + (w / omega).powi(2)).sqrt();
     let peak = w + r * omega;
-    let plant = Evaluated::new(&wheel(j, k, FRICTION));
+    let plant = evaluated(&wheel(j, k, FRICTION));
     let input = |t: f64, _: &[f64], u: &mut [f64]| {
         u[0] = 0.0;
         u[1] = w * t;
@@ -208,7 +208,7 @@ fn with_equal_static_and_kinetic_friction_the_tanh_law_approaches_the_hybrid_one
     let t_end = 12.0;
     let method = Method::rosenbrock(1e-9, 1e-12);
     let exact = r#"{ "type": "stick_slip", "coordinate": "theta", "static": 0.3, "kinetic": 0.3 }"#;
-    let plant = Evaluated::new(&wheel(j, k, exact));
+    let plant = evaluated(&wheel(j, k, exact));
     let hybrid = StickSlip::new(&plant).unwrap();
     let reference = run(&hybrid, &hybrid, &input, method, t_end);
     let theta = reference.trajectory.final_state().unwrap()[0];
@@ -218,7 +218,7 @@ fn with_equal_static_and_kinetic_friction_the_tanh_law_approaches_the_hybrid_one
         let coulomb = format!(
             r#"{{ "type": "coulomb", "coordinate": "theta", "torque": {f}, "smoothing": {eps} }}"#
         );
-        let smooth = Evaluated::new(&wheel(j, k, &coulomb));
+        let smooth = evaluated(&wheel(j, k, &coulomb));
         let run = run(&smooth, &gimbalgen_runtime::NoEvents, &input, method, t_end);
         let err = (run.trajectory.final_state().unwrap()[0] - theta).abs();
         println!(

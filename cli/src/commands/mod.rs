@@ -16,7 +16,7 @@ mod trim;
 
 use crate::assign::Assignment;
 use crate::error::CliError;
-use crate::spec_model::set_params;
+use crate::spec_params::set_params;
 use clap::{Parser, Subcommand};
 use gimbalgen_codegen::{DerivedModel, Evaluator};
 use gimbalgen_spec::Spec;

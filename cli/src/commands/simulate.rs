@@ -9,8 +9,8 @@ use super::evaluator;
 use crate::assign::PointArgs;
 use crate::compiled;
 use crate::error::CliError;
-use crate::spec_model::SpecModel;
 use clap::{Args, ValueEnum};
+use gimbalgen_codegen::EvalModel;
 use gimbalgen_runtime::{Method, Model, SimError, SimOptions, StiffFailure, Trajectory};
 use gimbalgen_sim::display_units::DisplayUnits;
 use gimbalgen_sim::{CsvWriter, Decimator, PlotOptions, save_plot};
@@ -336,7 +336,7 @@ fn from_spec(args: &SimulateArgs) -> Result<Runnable, CliError> {
         .as_ref()
         .ok_or_else(|| CliError::usage("give a spec file or --model NAME"))?;
     let (_, eval) = evaluator(path, &args.point.params)?;
-    let model = SpecModel::new(eval);
+    let model = EvalModel::new(eval);
     Ok(Runnable {
         model: Box::new(model),
         kind: "evaluator",

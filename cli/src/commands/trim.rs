@@ -8,8 +8,8 @@ use super::lookup::flags;
 use super::{check_time, evaluator};
 use crate::assign::PointArgs;
 use crate::error::CliError;
-use crate::spec_model::SpecModel;
 use clap::Args;
+use gimbalgen_codegen::EvalModel;
 use gimbalgen_codegen::Evaluator;
 use gimbalgen_sim::analysis::trim::{TrimFailure, TrimPoint, TrimProblem, trim};
 use std::io::Write;
@@ -130,7 +130,7 @@ pub fn solve(
         tolerance: choice.tolerance,
         ..TrimProblem::new(t, x.to_vec(), u.to_vec())
     };
-    let model = SpecModel::new(eval.clone());
+    let model = EvalModel::new(eval.clone());
     trim(&model, &problem).map_err(|failure| match failure {
         TrimFailure::NoEquilibrium { best, nonzero } => {
             let listed = |names: &[&str], flags: &[bool]| {

@@ -1,8 +1,12 @@
-//! [`EvalModel`]: a spec's [`Evaluator`] as a runtime [`Model`] that threads can share (its
-//! scratch memory behind a mutex, so one instance serves a Python caller and the ensemble
-//! runs each have their own), with the mass matrix the evaluator also computes.
+//! [`EvalModel`]: a spec's [`Evaluator`] as a runtime [`Model`], so any spec runs through the
+//! runtime's integrators without a rebuild — the CLI's `simulate`, `trim`, scenario runs and
+//! sweeps of a spec, and the Python package's `load(spec)`. Threads can share one (its scratch
+//! memory sits behind a mutex, uncontended when each thread or run has its own instance).
+//!
+//! Behind the `runtime-model` feature: it is the one place codegen depends on
+//! gimbalgen-runtime (the runtime itself stays free of codegen).
 
-use gimbalgen_codegen::{Evaluator, Workspace};
+use crate::{Evaluator, Workspace};
 use gimbalgen_runtime::Model;
 use std::sync::{Mutex, MutexGuard};
 
@@ -121,5 +125,56 @@ impl Model for EvalModel {
     }
     fn initial_state(&self) -> Vec<f64> {
         self.evaluator.model.layout.initial.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::DerivedModel;
+
+    fn pendulum() -> EvalModel {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../model-spec/models/simple_pendulum.json");
+        let spec = gimbalgen_spec::load(&path).unwrap();
+        EvalModel::new(Evaluator::new(DerivedModel::derive(&spec).unwrap()))
+    }
+
+    #[test]
+    fn pendulum_rhs_and_jacobians_are_the_closed_form() {
+        // m l² θ̈ = -m g l sin θ + τ, with m = 1 kg, l = 1 m (the spec's defaults)
+        let model = pendulum();
+        let (theta, omega, tau, g) = (0.3f64, 0.7, 0.2, 9.80665);
+        let mut f = [f64::NAN; 2];
+        model.rhs(0.0, &[theta, omega], &[tau], &mut f);
+        assert!((f[0] - omega).abs() < 1e-15 && (f[1] - (-g * theta.sin() + tau)).abs() < 1e-13);
+        let (mut a, mut b) = ([f64::NAN; 4], [f64::NAN; 2]);
+        assert!(model.jacobian(0.0, &[theta, omega], &[tau], &mut a));
+        assert!(model.input_jacobian(0.0, &[theta, omega], &[tau], &mut b));
+        let expected = [0.0, 1.0, -g * theta.cos(), 0.0];
+        for (got, want) in a.iter().zip(expected) {
+            assert!((got - want).abs() < 1e-13, "{a:?} vs {expected:?}");
+        }
+        assert_eq!(b, [0.0, 1.0]);
+        assert_eq!(model.mass_matrix(0.0, &[theta, omega], &[tau]), [1.0]);
+        assert_eq!((model.state_name(0), model.state_unit(0)), ("theta", "rad"));
+    }
+
+    #[test]
+    fn threads_share_one_model() {
+        let model = pendulum();
+        let mut serial = [0.0; 2];
+        model.rhs(0.0, &[1.0, 0.0], &[0.0], &mut serial);
+        std::thread::scope(|s| {
+            for _ in 0..2 {
+                s.spawn(|| {
+                    for _ in 0..1000 {
+                        let mut f = [0.0; 2];
+                        model.rhs(0.0, &[1.0, 0.0], &[0.0], &mut f);
+                        assert_eq!(f, serial);
+                    }
+                });
+            }
+        });
     }
 }
