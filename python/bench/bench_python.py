@@ -3,11 +3,17 @@
 the double pendulum's rhs written by hand in numpy (checked equal to the model's first) and
 integrated by ``scipy.integrate.solve_ivp`` — measured in the same run. Prints a table.
 
+The ensemble rows also give the process's CPU time over the wall time (all threads): about
+the thread count when the runs are parallel and the cores free, and the same for 1 and 2
+threads when the runs are parallel but the machine is loaded (the process gets its share of
+the cores either way), which wall-clock runs/s alone cannot tell from runs that serialize.
+
     python python/bench/bench_python.py [--runs N]
 """
 
 import argparse
 import pathlib
+import resource
 import time
 
 import numpy as np
@@ -40,6 +46,12 @@ def numpy_rhs(p):
         return np.array([w1, w2, a1, a2])
 
     return f
+
+
+def cpu_seconds():
+    """The process's user and system CPU time, all threads."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
 
 
 def per_call(f, args, n):
@@ -89,29 +101,29 @@ def main():
     t_end, rtol, atol = 10.0, 1e-8, 1e-10
     print()
     print(f"ensemble: {runs} runs of {t_end} s, rtol {rtol}, atol {atol}, final state only")
-    print(f"{'':44} {'runs/s':>12} {'time':>10}")
+    print(f"{'':44} {'runs/s':>12} {'time':>10} {'CPU/wall':>9}")
     results = {}
     for label, m in (("compiled", compiled), ("evaluator", evaluated)):
         for threads in (1, 2):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), cpu_seconds()
             ens = m.ensemble(sets, t_end, rtol=rtol, atol=atol, threads=threads)
-            took = time.perf_counter() - start
+            took, cpu = time.perf_counter() - start, cpu_seconds() - cpu
             assert all(e is None for e in ens.errors)
             results[(label, threads)] = ens.x[:, -1]
             print(f"{'gimbalgen ' + label + ', ' + str(threads) + ' thread(s)':44} "
-                  f"{runs / took:>12.1f} {took:>9.3f}s")
+                  f"{runs / took:>12.1f} {took:>9.3f}s {cpu / took:>9.2f}")
     np.testing.assert_array_equal(results[("compiled", 1)], results[("compiled", 2)])
     base_runs = max(1, runs // 20)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), cpu_seconds()
     finals = []
     for p in sets[:base_runs]:
         f = numpy_rhs({**compiled.param_defaults, **p})
         sol = solve_ivp(f, (0.0, t_end), compiled.initial_state, method="RK45",
                         rtol=rtol, atol=atol)
         finals.append(sol.y[:, -1])
-    took = time.perf_counter() - start
+    took, cpu = time.perf_counter() - start, cpu_seconds() - cpu
     print(f"{'scipy solve_ivp RK45 + numpy rhs (1 thread)':44} {base_runs / took:>12.1f} "
-          f"{took:>9.3f}s  ({base_runs} runs)")
+          f"{took:>9.3f}s {cpu / took:>9.2f}  ({base_runs} runs)")
     diff = np.max(np.abs(np.array(finals) - results[("compiled", 1)][:base_runs]))
     print(f"largest final-state difference, gimbalgen vs scipy: {diff:.2e}")
 
