@@ -222,11 +222,9 @@ fn sweep_file(path: &Path, shard: Shard, budgets: Budgets) -> Result<SweepTable,
     let spec = SweepSpec::load(path).map_err(|e| e.to_string())?;
     let scenario_path = base_dir(path).join(&spec.scenario);
     let mut scenario = Scenario::load(&scenario_path).map_err(|e| e.to_string())?;
-    scenario.max_steps = budgets.max_steps.or(spec.max_steps).or(scenario.max_steps);
-    scenario.max_wall_s = budgets
-        .max_wall_s
-        .or(spec.max_wall_s)
-        .or(scenario.max_wall_s);
+    spec.apply_to(&mut scenario);
+    scenario.max_steps = budgets.max_steps.or(scenario.max_steps);
+    scenario.max_wall_s = budgets.max_wall_s.or(scenario.max_wall_s);
     let factory = plants(&scenario.model)?;
     let prepared = Prepared::new(&scenario, &base_dir(&scenario_path), &factory, spec.plant)
         .map_err(in_file(&scenario_path))?;

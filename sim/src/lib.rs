@@ -26,6 +26,7 @@
 
 pub use gimbalgen_runtime as runtime;
 
+pub mod aligned;
 pub mod analysis;
 pub mod control;
 pub mod display_units;

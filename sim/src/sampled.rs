@@ -13,10 +13,13 @@
 //!
 //! With Dormand–Prince each interval is a fresh integration from `t_k` (tolerances as asked),
 //! whose first step is the step the last interval ended with; with RK4 each interval is cut into
-//! equal steps no longer than the one asked for. A [`LinearPlant`] may instead be stepped
-//! exactly ([`IntervalMethod::ExactZoh`], [`simulate_sampled_linear`]): one matrix exponential
-//! per sample time, then a matrix–vector product per sample (see [`crate::zoh`]).
+//! equal steps no longer than the one asked for. [`IntervalMethod::Rk4Aligned`] takes a fixed
+//! number of RK4 steps per interval with nothing allocated or adapted per interval (see
+//! [`crate::aligned`]; no events). A [`LinearPlant`] may instead be stepped exactly
+//! ([`IntervalMethod::ExactZoh`], [`simulate_sampled_linear`]): one matrix exponential per
+//! sample time, then a matrix–vector product per sample (see [`crate::zoh`]).
 
+use crate::aligned::{AlignedRk4, MAX_STEPS_PER_SAMPLE};
 use crate::control::{Controller, Measurement};
 use crate::zoh::Zoh;
 use gimbalgen_runtime::Model;
@@ -62,6 +65,12 @@ pub enum IntervalMethod {
     /// The exact zero-order-hold step of a [`LinearPlant`] with every input held between
     /// samples ([`simulate_sampled_linear`] only; see [`crate::zoh`]).
     ExactZoh,
+    /// `steps_per_sample` classical RK4 steps per sample interval, every step on the sample
+    /// grid (see [`crate::aligned`]); locates no events.
+    Rk4Aligned {
+        /// The RK4 steps per interval, 1 to [`MAX_STEPS_PER_SAMPLE`].
+        steps_per_sample: usize,
+    },
 }
 
 impl From<Method> for IntervalMethod {
@@ -123,6 +132,17 @@ impl SampledOptions {
         self.budget.validate()?;
         let method = match self.method {
             IntervalMethod::ExactZoh => return Ok(()),
+            IntervalMethod::Rk4Aligned { steps_per_sample } => {
+                return if (1..=MAX_STEPS_PER_SAMPLE).contains(&steps_per_sample) {
+                    Ok(())
+                } else {
+                    invalid_option(
+                        "steps_per_sample",
+                        steps_per_sample as f64,
+                        "must be 1 to 1,000,000 RK4 steps per sample interval",
+                    )
+                };
+            }
             IntervalMethod::Integrate(method) => method,
         };
         match method {
@@ -211,7 +231,8 @@ pub fn simulate_sampled<M: Model + ?Sized>(
 /// which no event function sees cross zero.
 ///
 /// Fails with [`SimError::InvalidOption`] for [`IntervalMethod::ExactZoh`], which needs the
-/// plant's matrices: [`simulate_sampled_linear`].
+/// plant's matrices ([`simulate_sampled_linear`]), and for [`IntervalMethod::Rk4Aligned`] with
+/// events, which its fixed steps do not locate.
 pub fn simulate_sampled_events<M: Model + ?Sized>(
     plant: &M,
     controller: &mut dyn Controller,
@@ -221,18 +242,7 @@ pub fn simulate_sampled_events<M: Model + ?Sized>(
     events: &dyn Events,
     progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SampledRun, SimError> {
-    let method = match opts.method {
-        IntervalMethod::Integrate(method) => method,
-        IntervalMethod::ExactZoh => {
-            return Err(exact_needs(
-                "a linear plant (a LinearPlant, through simulate_sampled_linear)",
-            ));
-        }
-    };
-    let stepper = Propagator::Integrate {
-        stepper: IntervalStepper::new(method, opts.budget),
-        events,
-    };
+    let stepper = Propagator::new(plant, opts, events, None)?;
     run_sampled(plant, controller, x0, exogenous, opts, progress, stepper)
 }
 
@@ -247,18 +257,7 @@ pub fn simulate_sampled_linear(
     opts: &SampledOptions,
     progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SampledRun, SimError> {
-    let stepper = match opts.method {
-        IntervalMethod::Integrate(method) => Propagator::Integrate {
-            stepper: IntervalStepper::new(method, opts.budget),
-            events: &NoEvents,
-        },
-        IntervalMethod::ExactZoh => Propagator::Exact {
-            zoh: Zoh::new(plant),
-            budget: opts.budget,
-            started: Instant::now(),
-            intervals: 0,
-        },
-    };
+    let stepper = Propagator::new(plant, opts, &NoEvents, Some(plant))?;
     run_sampled(plant, controller, x0, exogenous, opts, progress, stepper)
 }
 
@@ -301,13 +300,17 @@ fn run_sampled<M: Model + ?Sized>(
     let limits = controller.channel_limits();
     controller.reset();
 
+    let (times, last_is_sample) = opts.instants();
     let mut trajectory = Trajectory::new(plant);
+    trajectory.t.reserve(times.len());
+    trajectory.x.reserve(times.len());
+    trajectory.u.reserve(times.len());
+    trajectory.y.reserve(times.len());
     trajectory.output_names.extend(controller.signal_names());
     let signal_units = controller.signal_units(&trajectory);
     trajectory.output_units.extend(signal_units);
     let n_signals = trajectory.output_names.len() - plant.n_outputs();
 
-    let (times, last_is_sample) = opts.instants();
     let mut x = x0.to_vec();
     let mut u = vec![0.0; plant.n_inputs()];
     exogenous(opts.t0, &x, &mut u);
@@ -350,8 +353,7 @@ fn run_sampled<M: Model + ?Sized>(
         }
         if let Some(&t_next) = times.get(k + 1) {
             let closed = |t: f64, x: &[f64], u: &mut [f64]| inputs(t, x, u, &held);
-            let (x_next, stop) = stepper.advance(plant, (t, t_next), &x, &closed)?;
-            x = x_next;
+            let stop = stepper.advance(plant, (t, t_next), &mut x, &closed)?;
             if let Some(t_stop) = stop {
                 // record the stop as the interval's last record, with the commands held
                 inputs(t_stop, &x, &mut u, &held);
@@ -376,64 +378,124 @@ fn run_sampled<M: Model + ?Sized>(
     })
 }
 
-/// What carries the plant between samples: an integrator with the events it locates, or the
-/// exact step of a linear plant (no events; it counts its intervals as steps of the budget).
+/// What carries the plant between samples: an integrator with the events it locates, the
+/// sample-aligned RK4 steps, or the exact step of a linear plant (neither locates events; they
+/// charge their steps, or intervals, to the budget).
 enum Propagator<'p> {
     Integrate {
         stepper: IntervalStepper,
         events: &'p dyn Events,
     },
+    Aligned {
+        rk4: AlignedRk4,
+        charge: Charge,
+    },
     Exact {
         zoh: Zoh<'p>,
-        budget: Budget,
-        started: Instant,
-        intervals: usize,
+        charge: Charge,
     },
 }
 
+/// The budget of a propagator without an integrator's own step control: its steps so far.
+struct Charge {
+    budget: Budget,
+    started: Instant,
+    steps: usize,
+}
+
+impl Charge {
+    fn new(budget: Budget) -> Self {
+        Self {
+            budget,
+            started: Instant::now(),
+            steps: 0,
+        }
+    }
+
+    /// Charges `steps` more at `time`; fails when the budget is used up.
+    fn take(&mut self, steps: usize, time: f64) -> Result<(), SimError> {
+        self.steps += steps;
+        if let Some(max_steps) = self.budget.max_steps.filter(|&n| self.steps > n) {
+            return Err(SimError::TooManySteps { max_steps, time });
+        }
+        match self.budget.max_wall_s {
+            Some(max_wall_s) if self.started.elapsed().as_secs_f64() > max_wall_s => {
+                Err(SimError::OverTime { max_wall_s, time })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 impl<'p> Propagator<'p> {
+    /// The propagator of `opts.method` for `plant` with `events`; `linear` is the plant's
+    /// matrices, which only the exact step needs.
+    fn new<M: Model + ?Sized>(
+        plant: &M,
+        opts: &SampledOptions,
+        events: &'p dyn Events,
+        linear: Option<&'p LinearPlant>,
+    ) -> Result<Self, SimError> {
+        match (opts.method, linear) {
+            (IntervalMethod::Integrate(method), _) => Ok(Propagator::Integrate {
+                stepper: IntervalStepper::new(method, opts.budget),
+                events,
+            }),
+            (IntervalMethod::Rk4Aligned { .. }, _) if events.n_events() > 0 => {
+                Err(SimError::InvalidOption {
+                    option: "integrator",
+                    value: "rk4_aligned".into(),
+                    reason: "the sample-aligned RK4 steps locate no events (a stop condition, \
+                             a hybrid plant's mode switches); use an integrator such as dopri5"
+                        .into(),
+                })
+            }
+            (IntervalMethod::Rk4Aligned { steps_per_sample }, _) => Ok(Propagator::Aligned {
+                rk4: AlignedRk4::new(steps_per_sample, plant.n_states(), plant.n_inputs()),
+                charge: Charge::new(opts.budget),
+            }),
+            (IntervalMethod::ExactZoh, Some(linear)) => Ok(Propagator::Exact {
+                zoh: Zoh::new(linear),
+                charge: Charge::new(opts.budget),
+            }),
+            (IntervalMethod::ExactZoh, None) => Err(exact_needs(
+                "a linear plant (a LinearPlant, through simulate_sampled_linear)",
+            )),
+        }
+    }
+
     /// The events located between samples.
     fn events(&self) -> &'p dyn Events {
         match self {
             Propagator::Integrate { events, .. } => *events,
-            Propagator::Exact { .. } => &NoEvents,
+            Propagator::Aligned { .. } | Propagator::Exact { .. } => &NoEvents,
         }
     }
 
+    /// Carries `x` over `span`; returns the time of an event that stopped the run, if one did
+    /// (then `x` is the state there).
     fn advance<M: Model + ?Sized>(
         &mut self,
         plant: &M,
         span: (f64, f64),
-        x: &[f64],
+        x: &mut Vec<f64>,
         input: &InputFn<'_>,
-    ) -> Result<(Vec<f64>, Option<f64>), SimError> {
+    ) -> Result<Option<f64>, SimError> {
         match self {
             Propagator::Integrate { stepper, events } => {
-                stepper.advance(plant, span, x, input, *events)
+                let (next, stop) = stepper.advance(plant, span, x, input, *events)?;
+                *x = next;
+                Ok(stop)
             }
-            Propagator::Exact {
-                zoh,
-                budget,
-                started,
-                intervals,
-            } => {
-                *intervals += 1;
-                if let Some(max_steps) = budget.max_steps.filter(|&n| *intervals > n) {
-                    return Err(SimError::TooManySteps {
-                        max_steps,
-                        time: span.0,
-                    });
-                }
-                if let Some(max_wall_s) = budget
-                    .max_wall_s
-                    .filter(|&w| started.elapsed().as_secs_f64() > w)
-                {
-                    return Err(SimError::OverTime {
-                        max_wall_s,
-                        time: span.0,
-                    });
-                }
-                Ok((zoh.advance(span, x, input)?, None))
+            Propagator::Aligned { rk4, charge } => {
+                charge.take(rk4.steps(), span.0)?;
+                rk4.advance(plant, span, x, input)?;
+                Ok(None)
+            }
+            Propagator::Exact { zoh, charge } => {
+                charge.take(1, span.0)?;
+                zoh.advance(span, x, input)?;
+                Ok(None)
             }
         }
     }
@@ -441,6 +503,7 @@ impl<'p> Propagator<'p> {
     fn evaluations(&self) -> usize {
         match self {
             Propagator::Integrate { stepper, .. } => stepper.evaluations,
+            Propagator::Aligned { rk4, .. } => rk4.evaluations,
             Propagator::Exact { .. } => 0,
         }
     }
@@ -448,7 +511,7 @@ impl<'p> Propagator<'p> {
     fn attempts(&self) -> usize {
         match self {
             Propagator::Integrate { stepper, .. } => stepper.attempts,
-            Propagator::Exact { intervals, .. } => *intervals,
+            Propagator::Aligned { charge, .. } | Propagator::Exact { charge, .. } => charge.steps,
         }
     }
 }

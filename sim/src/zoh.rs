@@ -22,15 +22,20 @@
 use crate::analysis::expm::expm;
 use gimbalgen_runtime::integrate::InputFn;
 use gimbalgen_runtime::{LinearPlant, Model, SimError};
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 /// The exact zero-order-hold propagation of one linear plant; see the module docs.
 pub(crate) struct Zoh<'p> {
     plant: &'p LinearPlant,
     /// The interval length and scheduled input values `Φ` and `Γ` were computed for.
     key: Option<(f64, Vec<f64>)>,
-    phi: DMatrix<f64>,
-    gamma: DMatrix<f64>,
+    /// `[Φ Γ]`, row-major, `n × (n + m + 1)`: one row per state.
+    step: Vec<f64>,
+    /// `[z; v]` of the interval, `n + m + 1` values.
+    w: Vec<f64>,
+    /// The inputs at the interval's start and at a probe inside it.
+    u: Vec<f64>,
+    probe: Vec<f64>,
     /// Matrix exponentials computed so far.
     pub(crate) exponentials: usize,
 }
@@ -38,34 +43,36 @@ pub(crate) struct Zoh<'p> {
 impl<'p> Zoh<'p> {
     /// The propagation of `plant` (nothing is computed before the first interval).
     pub(crate) fn new(plant: &'p LinearPlant) -> Self {
+        let (n, m) = (plant.n_states(), plant.n_inputs());
         Self {
             plant,
             key: None,
-            phi: DMatrix::zeros(0, 0),
-            gamma: DMatrix::zeros(0, 0),
+            step: Vec::new(),
+            w: vec![0.0; n + m + 1],
+            u: vec![0.0; m],
+            probe: vec![0.0; m],
             exponentials: 0,
         }
     }
 
-    /// The state at `b` from `x` at `a` with the inputs `input` held over `[a, b)`.
+    /// Carries `x` from `a` to `b` in place with the inputs `input` held over `[a, b)`.
     ///
     /// Fails with [`SimError::InvalidOption`] when an input changes inside the interval or the
     /// exponential is not finite, and with [`SimError::NonFinite`] when the new state is not.
     pub(crate) fn advance(
         &mut self,
         (a, b): (f64, f64),
-        x: &[f64],
+        x: &mut [f64],
         input: &InputFn<'_>,
-    ) -> Result<Vec<f64>, SimError> {
+    ) -> Result<(), SimError> {
         let plant = self.plant;
         let (n, m) = (plant.n_states(), plant.n_inputs());
         let h = b - a;
-        let mut u = vec![0.0; m];
-        input(a, x, &mut u);
-        let mut probe = vec![0.0; m];
+        let (u, probe) = (&mut self.u, &mut self.probe);
+        input(a, x, u);
         for fraction in [0.25, 0.5, 0.75, 1.0 - 1e-9] {
             let t = a + fraction * h;
-            input(t, x, &mut probe);
+            input(t, x, probe);
             if let Some(k) = (0..m).find(|&k| probe[k].to_bits() != u[k].to_bits()) {
                 return Err(SimError::InvalidOption {
                     option: "integrator",
@@ -82,29 +89,43 @@ impl<'p> Zoh<'p> {
                 });
             }
         }
-        let (x0, u0, _) = plant.operating_point();
-        let scheduled: Vec<f64> = plant.scheduled().iter().map(|(k, _)| u[*k]).collect();
         // The sample instants t0 + k T are rounded, so the intervals differ from T in their last
         // bits: Φ(T) serves every interval within 1e-12 T of T.
         let reusable = self.key.as_ref().is_some_and(|(length, values)| {
-            (h - length).abs() <= 1e-12 * length && *values == scheduled
+            (h - length).abs() <= 1e-12 * length
+                && plant
+                    .scheduled()
+                    .iter()
+                    .zip(values)
+                    .all(|((k, _), v)| u[*k] == *v)
         });
         if !reusable {
+            let u = self.u.clone();
             self.discretize(h, &u)?;
+            let scheduled = plant.scheduled().iter().map(|(k, _)| u[*k]).collect();
             self.key = Some((h, scheduled));
         }
-        let z = DVector::from_iterator(n, x.iter().zip(x0).map(|(x, x0)| x - x0));
-        let v = DVector::from_iterator(m + 1, u.iter().zip(u0).map(|(u, u0)| u - u0).chain([1.0]));
-        let z_next = &self.phi * z + &self.gamma * v;
-        let next: Vec<f64> = z_next.iter().zip(x0).map(|(z, x0)| z + x0).collect();
-        if let Some(i) = next.iter().position(|v| !v.is_finite()) {
-            return Err(SimError::NonFinite {
+        let (x0, u0, _) = plant.operating_point();
+        let w = &mut self.w;
+        for ((w, x), x0) in w.iter_mut().zip(x.iter()).zip(x0) {
+            *w = x - x0;
+        }
+        for ((w, u), u0) in w[n..].iter_mut().zip(&self.u).zip(u0) {
+            *w = u - u0;
+        }
+        w[n + m] = 1.0;
+        for (i, row) in self.step.chunks_exact(n + m + 1).enumerate() {
+            let z: f64 = row.iter().zip(w.iter()).map(|(r, w)| r * w).sum();
+            x[i] = z + x0[i];
+        }
+        match x.iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(SimError::NonFinite {
                 time: b,
                 name: plant.state_name(i).to_string(),
-                value: next[i],
-            });
+                value: x[i],
+            }),
+            None => Ok(()),
         }
-        Ok(next)
     }
 
     /// `Φ`, `Γ` for the interval length `h` and the inputs `u` (their scheduled entries).
@@ -145,8 +166,10 @@ impl<'p> Zoh<'p> {
                 ),
             });
         }
-        self.phi = e.view((0, 0), (n, n)).into_owned();
-        self.gamma = e.view((0, n), (n, m + 1)).into_owned();
+        self.step = (0..n)
+            .flat_map(|r| (0..n + m + 1).map(move |c| (r, c)))
+            .map(|rc| e[rc])
+            .collect();
         self.exponentials += 1;
         Ok(())
     }

@@ -169,6 +169,58 @@ fn the_exact_zero_order_hold_step_is_the_closed_form_discretization() {
 }
 
 #[test]
+fn the_aligned_rk4_steps_are_the_closed_form_rk4_of_each_interval() {
+    // ẋ = −a x + u with u held over a sample: s RK4 steps of h = T/s multiply the distance to
+    // the interval's fixed point u/a by R(−a h)^s, R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 (RK4's
+    // stability polynomial, exact for a linear right-hand side).
+    let (a, k, r, dt) = (0.8, 3.0, 1.0, 0.2);
+    let no_disturbance = |_t: f64, _x: &[f64], u: &mut [f64]| u.fill(0.0);
+    for steps in [1, 3] {
+        let z = -a * dt / steps as f64;
+        let amplification = (1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z.powi(4) / 24.0)
+            .powi(steps as i32);
+        let mut opts = options(4.0, dt, Method::default());
+        opts.method = IntervalMethod::Rk4Aligned {
+            steps_per_sample: steps,
+        };
+        let mut c = proportional(k, r);
+        let plant = FirstOrder { a };
+        let run = simulate_sampled(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap();
+        let traj = &run.trajectory;
+        assert_eq!(traj.len(), 21);
+        let mut x = 0.0;
+        for j in 0..traj.len() {
+            assert!(
+                (traj.x[j][0] - x).abs() < 1e-14,
+                "{steps} steps, sample {j}: {} vs {x}",
+                traj.x[j][0]
+            );
+            let fixed = k * (r - x) / a;
+            x = fixed + amplification * (x - fixed);
+        }
+        assert_eq!(run.step_attempts, 20 * steps);
+        assert_eq!(run.rhs_evaluations, 4 * 20 * steps);
+        // A budget of fewer steps stops it, naming the budget.
+        opts.budget.max_steps = Some(10);
+        let e =
+            simulate_sampled(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap_err();
+        assert!(
+            matches!(e, SimError::TooManySteps { max_steps: 10, .. }),
+            "{e}"
+        );
+    }
+    // No steps, or absurdly many, are refused naming the option.
+    for steps in [0, 2_000_000] {
+        let mut opts = options(4.0, dt, Method::default());
+        opts.method = IntervalMethod::Rk4Aligned {
+            steps_per_sample: steps,
+        };
+        let e = opts.validate().unwrap_err().to_string();
+        assert!(e.contains("steps_per_sample"), "{e}");
+    }
+}
+
+#[test]
 fn the_exact_step_refuses_inputs_that_change_between_samples_and_nonlinear_plants() {
     let plant = FirstOrder { a: 0.8 };
     let linear = LinearPlant::linearize(&plant, &[0.0], &[0.0, 0.0], &[]).unwrap();

@@ -178,11 +178,9 @@ impl SweepFile {
         let spec = SweepSpec::load(path).map_err(scenario_error)?;
         let scenario_path = base_dir(path).join(&spec.scenario);
         let mut scenario = Scenario::load(&scenario_path).map_err(scenario_error)?;
-        scenario.max_steps = budgets.max_steps.or(spec.max_steps).or(scenario.max_steps);
-        scenario.max_wall_s = budgets
-            .max_wall_s
-            .or(spec.max_wall_s)
-            .or(scenario.max_wall_s);
+        spec.apply_to(&mut scenario);
+        scenario.max_steps = budgets.max_steps.or(scenario.max_steps);
+        scenario.max_wall_s = budgets.max_wall_s.or(scenario.max_wall_s);
         let factory = model.factory(&mut scenario, &scenario_path)?;
         Ok(Self {
             spec,

@@ -150,6 +150,18 @@ pub enum IntegratorSpec {
     /// matrix exponential per sample time), for `plant.kind` `linear` with every input held
     /// between samples (constant, or steps at sample instants) and no `stop_when`.
     ExactZoh,
+    /// A fixed number of classical RK4 steps per sample interval, every step on the sample
+    /// grid and nothing adapted: the fast choice for a smooth nonlinear plant sampled well
+    /// above its fastest mode. Without `steps_per_sample`, enough steps that the fastest mode
+    /// of the plant linearized at its initial state turns at most 0.25 rad per step (one per
+    /// sample for the balloon, whose 15 s step it runs within 1e-6 of the pointing angles'
+    /// range of Dormand–Prince at rtol 1e-12). No error estimate; no `stop_when` or hybrid
+    /// plant (it locates no events).
+    Rk4Aligned {
+        /// RK4 steps per sample interval, 1 to 1,000,000; by default from the fastest mode.
+        #[serde(default)]
+        steps_per_sample: Option<usize>,
+    },
 }
 
 fn default_rtol() -> f64 {
@@ -172,9 +184,16 @@ impl Default for IntegratorSpec {
 }
 
 impl IntegratorSpec {
-    pub(super) fn method(&self) -> IntervalMethod {
+    /// The interval method; `fastest_mode_steps` gives the RK4 steps per sample of
+    /// `rk4_aligned` without `steps_per_sample`.
+    pub(super) fn method(&self, fastest_mode_steps: impl FnOnce() -> usize) -> IntervalMethod {
         IntervalMethod::Integrate(match *self {
             Self::ExactZoh => return IntervalMethod::ExactZoh,
+            Self::Rk4Aligned { steps_per_sample } => {
+                return IntervalMethod::Rk4Aligned {
+                    steps_per_sample: steps_per_sample.unwrap_or_else(fastest_mode_steps),
+                };
+            }
             Self::Dopri5 {
                 rtol,
                 atol,

@@ -8,6 +8,7 @@ use super::error::{ScenarioError, invalid, plant_error};
 use super::format::{IntegratorSpec, PlantKind, Scenario};
 use super::hybrid_plant::Hybrid;
 use super::stop_when::{StopEvent, StopWhen};
+use crate::aligned::{MAX_STEPS_PER_SAMPLE, steps_for_fastest_mode};
 use crate::control::SignalRef;
 use crate::display_units::DisplayUnits;
 use crate::plant_factory::PlantFactory;
@@ -137,10 +138,40 @@ fn default_max_steps(options: &SampledOptions) -> usize {
         IntervalMethod::Integrate(
             Method::Dopri5 { max_step, .. } | Method::Rosenbrock { max_step, .. },
         ) => max_step,
+        IntervalMethod::Rk4Aligned { steps_per_sample } => {
+            options.sample_time / steps_per_sample as f64
+        }
         IntervalMethod::ExactZoh => f64::INFINITY,
     };
     let forced = (options.sample_time / longest).ceil();
     (10_000.0 + samples * (100.0 + forced)).min(usize::MAX as f64) as usize
+}
+
+/// The RK4 steps per sample that keep the fastest mode of `model` linearized at `(t0, x, u)`
+/// within a quarter radian per step ([`steps_for_fastest_mode`]).
+fn fastest_mode_steps(
+    model: &dyn Model,
+    scenario: &Scenario,
+    x: &[f64],
+    u: &[f64],
+) -> Result<usize, ScenarioError> {
+    let n = model.n_states();
+    let mut a = vec![0.0; n * n];
+    let steps = model
+        .jacobian(scenario.t0, x, u, &mut a)
+        .then(|| steps_for_fastest_mode(&a, n, scenario.sample_time))
+        .flatten();
+    steps.ok_or_else(|| {
+        invalid(
+            "integrator.steps_per_sample",
+            format!(
+                "`{}` has no finite exact Jacobian at its initial state to choose the RK4 steps \
+                 per sample from, or its fastest mode needs more than {MAX_STEPS_PER_SAMPLE}; \
+                 give `steps_per_sample`",
+                scenario.model
+            ),
+        )
+    })
 }
 
 /// One run of a prepared scenario.
@@ -209,6 +240,40 @@ impl<'f> Prepared<'f> {
                      `stop_when` needs an integrator",
                 ));
             }
+        }
+        if let IntegratorSpec::Rk4Aligned { .. } = scenario.integrator {
+            if let Some(h) = hybrid {
+                return Err(invalid(
+                    "integrator",
+                    format!(
+                        "`rk4_aligned` locates no events, and `{}` has {} on `{}`, whose mode \
+                         switches are events; use dopri5 or rosenbrock",
+                        scenario.model,
+                        h.element(),
+                        h.coordinates(probe.as_ref())
+                    ),
+                ));
+            }
+            if scenario.stop_when.is_some() {
+                return Err(invalid(
+                    "integrator",
+                    "`rk4_aligned` locates no events; a scenario with `stop_when` needs an \
+                     integrator such as dopri5",
+                ));
+            }
+        }
+        if let IntegratorSpec::Rk4Aligned {
+            steps_per_sample: Some(k),
+        } = scenario.integrator
+            && !(1..=MAX_STEPS_PER_SAMPLE).contains(&k)
+        {
+            return Err(invalid(
+                "integrator.steps_per_sample",
+                format!(
+                    "{k} RK4 steps per sample: give 1 to {MAX_STEPS_PER_SAMPLE}, or leave it out \
+                     to have it chosen from the plant's fastest mode"
+                ),
+            ));
         }
         for (name, &value) in &scenario.parameters {
             let field = format!("parameters.{name}");
@@ -291,11 +356,31 @@ impl<'f> Prepared<'f> {
                 "must be a fraction between 0 and 1, e.g. 0.02",
             ));
         }
+        let fastest_mode_steps = match scenario.integrator {
+            IntegratorSpec::Rk4Aligned {
+                steps_per_sample: None,
+            } => {
+                let at = match kind {
+                    PlantKind::Nonlinear => &x0,
+                    PlantKind::Linear => &operating_state,
+                };
+                let mut u = operating_inputs.clone();
+                for (u, p) in u.iter_mut().zip(&inputs) {
+                    if let Some(p) = p {
+                        *u = p.value(scenario.t0);
+                    }
+                }
+                Some(fastest_mode_steps(model.as_ref(), scenario, at, &u)?)
+            }
+            _ => None,
+        };
         let mut options = SampledOptions {
             t0: scenario.t0,
             t_end: scenario.t0 + scenario.duration,
             sample_time: scenario.sample_time,
-            method: scenario.integrator.method(),
+            method: scenario
+                .integrator
+                .method(|| fastest_mode_steps.unwrap_or(1)),
             budget: Budget {
                 max_steps: scenario.max_steps,
                 max_wall_s: scenario.max_wall_s,

@@ -2,7 +2,7 @@
 //! budgets), its [`Distribution`]s, and reading a file.
 
 use crate::random::Rng;
-use crate::scenario::{MAX_SCENARIO_BYTES, PlantKind, ScenarioError};
+use crate::scenario::{IntegratorSpec, MAX_SCENARIO_BYTES, PlantKind, Scenario, ScenarioError};
 use gimbalgen_spec::{json_from_str, read_text};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -31,6 +31,10 @@ pub struct SweepSpec {
     /// `initial_state.theta_P1`).
     #[serde(default)]
     pub grid: Option<BTreeMap<String, Vec<f64>>>,
+    /// Overrides the scenario's integrator, e.g. `{"method": "rk4_aligned"}` for many runs of
+    /// a nonlinear plant at a stated accuracy (the scenario file keeps its own for single runs).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<IntegratorSpec>,
     /// Overrides the scenario's `max_steps` (each run's budget of integrator steps).
     #[serde(default)]
     pub max_steps: Option<usize>,
@@ -113,6 +117,15 @@ impl Distribution {
 }
 
 impl SweepSpec {
+    /// `scenario` with this sweep's overrides: its integrator and budgets, where it has them.
+    pub fn apply_to(&self, scenario: &mut Scenario) {
+        if let Some(integrator) = self.integrator {
+            scenario.integrator = integrator;
+        }
+        scenario.max_steps = self.max_steps.or(scenario.max_steps);
+        scenario.max_wall_s = self.max_wall_s.or(scenario.max_wall_s);
+    }
+
     /// Reads a sweep file (at most [`MAX_SCENARIO_BYTES`]; a byte-order mark skipped, a key
     /// twice in one object an error).
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
