@@ -366,13 +366,166 @@ fn without_the_integrator_clamp_the_balloon_step_overshoots_more() {
     }
 }
 
+/// The balloon step on the nonlinear plant with `integrator`.
+fn nonlinear_step(integrator: IntegratorSpec) -> ScenarioRun {
+    let mut scenario = load("balloon_step.json");
+    scenario.integrator = integrator;
+    run(&scenario, PlantKind::Nonlinear)
+}
+
+#[test]
+fn the_balloon_step_on_the_nonlinear_plant_with_aligned_rk4_is_within_1e_6_of_a_tight_reference()
+{
+    // The stated accuracy of `rk4_aligned`: its default on the balloon (fastest linearized
+    // mode 4.26 rad/s, so 4.26 · 0.05 = 0.21 rad per sample: one RK4 step per sample, 1,200
+    // right-hand sides for the 15 s) against Dormand–Prince at rtol 1e-12, whose own error is
+    // below 1e-12 of the peaks (it agrees with rtol 1e-13 to 3e-14). Measured: the pointing
+    // angles within 1.8e-7 of their peak, the torques within 2e-6; two steps per sample are
+    // 16 times closer (RK4's fourth order).
+    let reference = nonlinear_step(IntegratorSpec::Dopri5 {
+        rtol: 1e-12,
+        atol: 1e-16,
+        max_step: None,
+    });
+    let aligned = nonlinear_step(IntegratorSpec::Rk4Aligned {
+        steps_per_sample: None,
+    });
+    assert_eq!(aligned.run.rhs_evaluations, 4 * 300, "one RK4 step per sample");
+    assert_eq!(aligned.run.trajectory.len(), 301);
+    let names = ["theta_1", "theta_2", "theta_3", "T_A", "T_E", "T_R"];
+    let one = compare(&aligned.run.trajectory, &reference.run.trajectory, &names).unwrap();
+    for (d, tolerance) in one.iter().zip([1e-6, 1e-6, 1e-6, 1e-5, 1e-5, 1e-5]) {
+        println!(
+            "balloon step, nonlinear, rk4_aligned (1 step per sample) vs dopri5 rtol 1e-12: {} \
+             differs by {:.2e} of its peak",
+            d.name, d.relative
+        );
+        assert!(d.relative < tolerance, "{}: {:e}", d.name, d.relative);
+    }
+    let two = nonlinear_step(IntegratorSpec::Rk4Aligned {
+        steps_per_sample: Some(2),
+    });
+    assert_eq!(two.run.rhs_evaluations, 8 * 300);
+    let two = compare(&two.run.trajectory, &reference.run.trajectory, &names).unwrap();
+    for (a, b) in one.iter().zip(&two) {
+        let ratio = a.max_abs / b.max_abs;
+        println!("{}: halving the step cuts the error {ratio:.1} times", a.name);
+        assert!((12.0..20.0).contains(&ratio), "{}: {ratio}", a.name);
+    }
+}
+
+#[test]
+fn aligned_rk4_is_refused_with_events_and_bad_step_counts_naming_the_field() {
+    let f = factory();
+    let mut scenario = load("balloon_step.json");
+    for steps in [0, 5_000_000] {
+        scenario.integrator = IntegratorSpec::Rk4Aligned {
+            steps_per_sample: Some(steps),
+        };
+        let e = Prepared::new(&scenario, &scenarios(), &f, Some(PlantKind::Nonlinear))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("integrator.steps_per_sample"), "{e}");
+    }
+    scenario.integrator = IntegratorSpec::Rk4Aligned {
+        steps_per_sample: Some(1),
+    };
+    scenario.stop_when = Some("theta_2 > 0.002".into());
+    let e = Prepared::new(&scenario, &scenarios(), &f, Some(PlantKind::Nonlinear))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("integrator") && e.contains("locates no events"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_monte_carlo_with_aligned_rk4_has_the_statistics_of_dormand_prince() {
+    // The shipped Monte Carlo steps the nonlinear plant with one RK4 step per sample; its
+    // statistics against the scenario's own Dormand–Prince at rtol 1e-11 over the same draws:
+    // every statistic of every column within 1e-5 of the column's largest magnitude (of its
+    // signal's peak, for a final value: the body rates end near 1e-6 of their peaks, where the
+    // runs' state errors of 1e-6 of those peaks are not small), and the sample-quantized ones
+    // (peak times, settling times, time at the torque limits) equal.
+    let runs = 40;
+    let (aligned, _, t_aligned) = monte_carlo_table(runs, None);
+    let (dopri, _, t_dopri) = monte_carlo_table(
+        runs,
+        Some(IntegratorSpec::Dopri5 {
+            rtol: 1e-11,
+            atol: 1e-15,
+            max_step: None,
+        }),
+    );
+    println!("{runs} runs: rk4_aligned {t_aligned:.2?}, dopri5 {t_dopri:.2?}");
+    assert_eq!((aligned.failures(), dopri.failures()), (0, 0));
+    let mut worst = (0.0f64, String::new());
+    let stats = dopri.statistics();
+    let magnitude = |name: &str| {
+        stats
+            .iter()
+            .find(|s| s.name == name)
+            .map_or(0.0, |s| s.min.unwrap().abs().max(s.max.unwrap().abs()))
+    };
+    for (a, b) in aligned.statistics().iter().zip(&stats) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(a.count, b.count);
+        let scale = match a.name.strip_suffix(".final") {
+            Some(signal) => magnitude(&format!("{signal}.peak")),
+            None => magnitude(&a.name),
+        };
+        let values = |s: &gimbalgen_sim::sweep::ColumnStats| {
+            [s.mean, s.std_dev, s.min, s.p5, s.median, s.p95, s.max].map(Option::unwrap)
+        };
+        for (x, y) in values(a).into_iter().zip(values(b)) {
+            let d = (x - y).abs() / scale.max(f64::MIN_POSITIVE);
+            if d > worst.0 {
+                worst = (d, a.name.clone());
+            }
+            let quantized = a.name.ends_with("_time") || a.name.ends_with("time_at_limit");
+            if quantized {
+                assert_eq!(x, y, "{}", a.name);
+            }
+            assert!(d <= 1e-5, "{}: {x} vs {y}", a.name);
+        }
+    }
+    println!("largest difference of a statistic: {:.2e} of its column ({})", worst.0, worst.1);
+}
+
 fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
+    let (table, done, elapsed) = monte_carlo_table(runs, None);
+    let stats = table.statistics();
+    let overshoot = stats
+        .iter()
+        .find(|s| s.name == "theta_2.overshoot_pct")
+        .unwrap();
+    println!(
+        "{runs} Monte Carlo runs in {elapsed:.2?}: theta_2 overshoot {:.2}% ± {:.2}% [{:.2}, {:.2}]",
+        overshoot.mean.unwrap(),
+        overshoot.std_dev.unwrap(),
+        overshoot.min.unwrap(),
+        overshoot.max.unwrap()
+    );
+    (table.failures(), done, elapsed)
+}
+
+/// `runs` runs of the balloon Monte Carlo with the sweep file's integrator, or `integrator`;
+/// the table, the runs done and the time they took.
+fn monte_carlo_table(
+    runs: usize,
+    integrator: Option<IntegratorSpec>,
+) -> (gimbalgen_sim::sweep::SweepTable, usize, std::time::Duration) {
     let path = scenarios().join("balloon_step_monte_carlo.json");
     let mut sweep = SweepSpec::load(&path).unwrap();
     if let Some(mc) = &mut sweep.monte_carlo {
         mc.runs = runs;
     }
-    let scenario = Scenario::load(&scenarios().join(&sweep.scenario)).unwrap();
+    sweep.integrator = integrator.or(sweep.integrator);
+    let mut scenario = Scenario::load(&scenarios().join(&sweep.scenario)).unwrap();
+    sweep.apply_to(&mut scenario);
     let f = factory();
     let prepared = Prepared::new(&scenario, &scenarios(), &f, sweep.plant).unwrap();
     let plan = sweep.plan(&prepared).unwrap();
@@ -386,19 +539,7 @@ fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
     let mut csv = Vec::new();
     table.write_csv(&mut csv).unwrap();
     assert_eq!(String::from_utf8(csv).unwrap().lines().count(), runs + 1);
-    let stats = table.statistics();
-    let overshoot = stats
-        .iter()
-        .find(|s| s.name == "theta_2.overshoot_pct")
-        .unwrap();
-    println!(
-        "{runs} Monte Carlo runs in {elapsed:.2?}: theta_2 overshoot {:.2}% ± {:.2}% [{:.2}, {:.2}]",
-        overshoot.mean.unwrap(),
-        overshoot.std_dev.unwrap(),
-        overshoot.min.unwrap(),
-        overshoot.max.unwrap()
-    );
-    (table.failures(), done.load(Ordering::Relaxed), elapsed)
+    (table, done.load(Ordering::Relaxed), elapsed)
 }
 
 #[test]
