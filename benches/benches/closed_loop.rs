@@ -3,7 +3,9 @@
 //! Dormand–Prince at rtol 1e-11 between samples — on the generated linearization (`linear`,
 //! `a_B1` scheduled into `A`) and on the generated nonlinear model (`nonlinear`), and the
 //! linearization stepped by its exact zero-order-hold discretization (`linear_exact_zoh`: one
-//! matrix exponential per run, then a matrix–vector product per sample).
+//! matrix exponential per run, then a matrix–vector product per sample), and the nonlinear
+//! model with one RK4 step per sample (`nonlinear_aligned`: `rk4_aligned`'s default for the
+//! balloon, within 1e-6 of the pointing angles' peaks of Dormand–Prince at rtol 1e-12).
 //!
 //! The controller is built here from gimbalgen-sim's blocks with the scenario's values, so only
 //! the run is timed, not reading and preparing the scenario file.
@@ -78,9 +80,14 @@ fn options(method: IntervalMethod) -> SampledOptions {
     }
 }
 
-/// One 15 s run of `plant`; returns the final pointing angle θ2.
+/// One 15 s run of `plant` with Dormand–Prince; returns the final pointing angle θ2.
 fn step_response(plant: &dyn Model, law: &PointingLaw) -> f64 {
-    let opts = options(Method::dopri5(1e-11, 1e-15).into());
+    step_response_with(plant, law, Method::dopri5(1e-11, 1e-15).into())
+}
+
+/// One 15 s run of `plant` with `method` between samples; returns the final θ2.
+fn step_response_with(plant: &dyn Model, law: &PointingLaw, method: IntervalMethod) -> f64 {
+    let opts = options(method);
     let mut controller = law.clone();
     let x0 = vec![0.0; plant.n_states()];
     match simulate_sampled(plant, &mut controller, &x0, &zero_input, &opts, None) {
@@ -125,6 +132,12 @@ fn closed_loop(c: &mut Criterion) {
     });
     group.bench_function("nonlinear", |b| {
         b.iter(|| black_box(step_response(black_box(nonlinear.as_ref()), &law)))
+    });
+    group.bench_function("nonlinear_aligned", |b| {
+        let aligned = IntervalMethod::Rk4Aligned {
+            steps_per_sample: 1,
+        };
+        b.iter(|| black_box(step_response_with(black_box(nonlinear.as_ref()), &law, aligned)))
     });
     group.finish();
 }

@@ -29,7 +29,8 @@ pub(crate) struct Zoh<'p> {
     plant: &'p LinearPlant,
     /// The interval length and scheduled input values `Φ` and `Γ` were computed for.
     key: Option<(f64, Vec<f64>)>,
-    /// `[Φ Γ]`, row-major, `n × (n + m + 1)`: one row per state.
+    /// `[Φ Γ]`, `n × (n + m + 1)`, column-major: the product with `[z; v]` is a sum of
+    /// columns, which vectorizes where row dot products are chains of dependent adds.
     step: Vec<f64>,
     /// `[z; v]` of the interval, `n + m + 1` values.
     w: Vec<f64>,
@@ -114,9 +115,29 @@ impl<'p> Zoh<'p> {
             *w = u - u0;
         }
         w[n + m] = 1.0;
-        for (i, row) in self.step.chunks_exact(n + m + 1).enumerate() {
-            let z: f64 = row.iter().zip(w.iter()).map(|(r, w)| r * w).sum();
-            x[i] = z + x0[i];
+        // four columns at a time: a quarter of the loads and stores of `x`
+        x.fill(0.0);
+        let blocks = self.step.chunks_exact(4 * n);
+        let rest = blocks.remainder();
+        for (block, w) in blocks.zip(w.chunks_exact(4)) {
+            let (c0, c1, c2, c3) = (
+                &block[..n],
+                &block[n..2 * n],
+                &block[2 * n..3 * n],
+                &block[3 * n..],
+            );
+            for i in 0..n {
+                x[i] += c0[i] * w[0] + c1[i] * w[1] + c2[i] * w[2] + c3[i] * w[3];
+            }
+        }
+        let done = (n + m + 1) / 4 * 4;
+        for (column, w) in rest.chunks_exact(n).zip(&w[done..]) {
+            for (x, c) in x.iter_mut().zip(column) {
+                *x += c * w;
+            }
+        }
+        for (x, x0) in x.iter_mut().zip(x0) {
+            *x += x0;
         }
         match x.iter().position(|v| !v.is_finite()) {
             Some(i) => Err(SimError::NonFinite {
@@ -166,10 +187,7 @@ impl<'p> Zoh<'p> {
                 ),
             });
         }
-        self.step = (0..n)
-            .flat_map(|r| (0..n + m + 1).map(move |c| (r, c)))
-            .map(|rc| e[rc])
-            .collect();
+        self.step = e.view((0, 0), (n, n + m + 1)).iter().copied().collect();
         self.exponentials += 1;
         Ok(())
     }
