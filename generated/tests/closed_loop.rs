@@ -3,10 +3,10 @@
 //! `A`, `B`; gimbalgen-sim runs the scenario on the *generated* linearization
 //! (`balloon_pointing::jacobians` at rest, `a_B1` scheduled into `A`), so agreement checks the
 //! generated model, the sampled loop and the pointing law together. Then the nonlinear plant,
-//! the disturbance scenario, anti-windup and a small Monte Carlo sweep.
+//! the disturbance scenario, anti-windup, the nonlinear plant on `rk4_aligned` against a tight
+//! reference, and the Monte Carlo sweep against the statistics Dormand–Prince gave it.
 //!
-//! Run with `--nocapture` for the measured differences; the 1,000-run Monte Carlo is
-//! `#[ignore]`d (`cargo test --release -p gimbalgen-models --test closed_loop -- --ignored`).
+//! Run with `--nocapture` for the measured differences.
 
 #[path = "fixtures/appendix_d.rs"]
 mod appendix_d;
@@ -445,11 +445,8 @@ fn aligned_rk4_is_refused_with_events_and_bad_step_counts_naming_the_field() {
 #[test]
 fn a_monte_carlo_with_aligned_rk4_has_the_statistics_of_dormand_prince() {
     // The shipped Monte Carlo steps the nonlinear plant with one RK4 step per sample; its
-    // statistics against the scenario's own Dormand–Prince at rtol 1e-11 over the same draws:
-    // every statistic of every column within 1e-5 of the column's largest magnitude (of its
-    // signal's peak, for a final value: the body rates end near 1e-6 of their peaks, where the
-    // runs' state errors of 1e-6 of those peaks are not small), and the sample-quantized ones
-    // (peak times, settling times, time at the torque limits) equal.
+    // statistics against the scenario's own Dormand–Prince at rtol 1e-11 over the same draws
+    // (see assert_same_statistics).
     let runs = 40;
     let (aligned, _, t_aligned) = monte_carlo_table(runs, None);
     let (dopri, _, t_dopri) = monte_carlo_table(
@@ -462,37 +459,84 @@ fn a_monte_carlo_with_aligned_rk4_has_the_statistics_of_dormand_prince() {
     );
     println!("{runs} runs: rk4_aligned {t_aligned:.2?}, dopri5 {t_dopri:.2?}");
     assert_eq!((aligned.failures(), dopri.failures()), (0, 0));
-    let mut worst = (0.0f64, String::new());
-    let stats = dopri.statistics();
+    let ours: Vec<Stats> = aligned.statistics().iter().map(Stats::of).collect();
+    let theirs: Vec<Stats> = dopri.statistics().iter().map(Stats::of).collect();
+    assert_same_statistics(&ours, &theirs, 1e-5);
+}
+
+/// One column's statistics: name, count, mean, std_dev, min, p5, median, p95, max and the runs
+/// of the minimum and maximum.
+struct Stats {
+    name: String,
+    count: usize,
+    values: [f64; 7],
+    runs: (usize, usize),
+}
+
+impl Stats {
+    fn of(s: &gimbalgen_sim::sweep::ColumnStats) -> Self {
+        Self {
+            name: s.name.clone(),
+            count: s.count,
+            values: [s.mean, s.std_dev, s.min, s.p5, s.median, s.p95, s.max].map(Option::unwrap),
+            runs: (s.min_run.unwrap(), s.max_run.unwrap()),
+        }
+    }
+
+    /// The rows of a `gimbalgen sweep` statistics CSV.
+    fn read_csv(text: &str) -> Vec<Self> {
+        text.lines()
+            .skip(1)
+            .map(|line| {
+                let f: Vec<&str> = line.split(',').collect();
+                Self {
+                    name: f[0].into(),
+                    count: f[1].parse().unwrap(),
+                    values: std::array::from_fn(|i| f[2 + i].parse().unwrap()),
+                    runs: (f[9].parse().unwrap(), f[10].parse().unwrap()),
+                }
+            })
+            .collect()
+    }
+}
+
+/// Every statistic of every column of `ours` within `tolerance` of `theirs`, relative to the
+/// column's largest magnitude (of its signal's peak, for a final value: the body rates end near
+/// 1e-6 of their peaks, where the runs' state errors of 1e-6 of those peaks are not small); the
+/// sample-quantized ones (peak times, settling times, time at the torque limits) equal, and
+/// the counts and the runs of every minimum and maximum the same.
+fn assert_same_statistics(ours: &[Stats], theirs: &[Stats], tolerance: f64) {
+    assert_eq!(ours.len(), theirs.len());
     let magnitude = |name: &str| {
-        stats
+        theirs
             .iter()
             .find(|s| s.name == name)
-            .map_or(0.0, |s| s.min.unwrap().abs().max(s.max.unwrap().abs()))
+            .map_or(0.0, |s| s.values[2].abs().max(s.values[6].abs()))
     };
-    for (a, b) in aligned.statistics().iter().zip(&stats) {
-        assert_eq!(a.name, b.name);
-        assert_eq!(a.count, b.count);
+    let mut worst = (0.0f64, String::new());
+    for (a, b) in ours.iter().zip(theirs) {
+        assert_eq!((&a.name, a.count), (&b.name, b.count));
+        assert_eq!(a.runs, b.runs, "{}: the runs of the minimum and maximum", a.name);
         let scale = match a.name.strip_suffix(".final") {
             Some(signal) => magnitude(&format!("{signal}.peak")),
             None => magnitude(&a.name),
         };
-        let values = |s: &gimbalgen_sim::sweep::ColumnStats| {
-            [s.mean, s.std_dev, s.min, s.p5, s.median, s.p95, s.max].map(Option::unwrap)
-        };
-        for (x, y) in values(a).into_iter().zip(values(b)) {
+        let quantized = a.name.ends_with("_time") || a.name.ends_with("time_at_limit");
+        for (x, y) in a.values.iter().zip(&b.values) {
             let d = (x - y).abs() / scale.max(f64::MIN_POSITIVE);
             if d > worst.0 {
                 worst = (d, a.name.clone());
             }
-            let quantized = a.name.ends_with("_time") || a.name.ends_with("time_at_limit");
             if quantized {
                 assert_eq!(x, y, "{}", a.name);
             }
-            assert!(d <= 1e-5, "{}: {x} vs {y}", a.name);
+            assert!(d <= tolerance, "{}: {x} vs {y}", a.name);
         }
     }
-    println!("largest difference of a statistic: {:.2e} of its column ({})", worst.0, worst.1);
+    println!(
+        "largest difference of a statistic: {:.2e} of its column ({})",
+        worst.0, worst.1
+    );
 }
 
 fn monte_carlo(runs: usize) -> (usize, usize, std::time::Duration) {
@@ -549,14 +593,22 @@ fn a_small_monte_carlo_of_the_balloon_step_runs_every_draw() {
 }
 
 #[test]
-#[ignore = "1,000 closed-loop runs: about 7 s of CPU; run with --ignored, RAYON_NUM_THREADS=1 or 2"]
-fn a_thousand_run_monte_carlo_of_the_balloon_step_finishes() {
-    let (failures, done, elapsed) = monte_carlo(1000);
+fn the_thousand_run_monte_carlo_has_the_statistics_dormand_prince_gave() {
+    // fixtures/balloon_monte_carlo_dopri5_stats.csv is the statistics file `gimbalgen sweep
+    // scenarios/balloon_step_monte_carlo.json` wrote when the sweep ran its scenario's
+    // Dormand–Prince at rtol 1e-11 (10.5 s of CPU on one loaded thread); now with rk4_aligned
+    // (about 0.7 s) every statistic is within 3e-6 of its column (1e-5 asked).
+    let (table, done, elapsed) = monte_carlo_table(1000, None);
     println!(
         "RAYON_NUM_THREADS={}: 1000 runs in {elapsed:.2?}",
         std::env::var("RAYON_NUM_THREADS").unwrap_or_else(|_| "(all cores)".into())
     );
-    assert_eq!((failures, done), (0, 1000));
+    assert_eq!((table.failures(), done), (0, 1000));
+    let ours: Vec<Stats> = table.statistics().iter().map(Stats::of).collect();
+    let theirs = Stats::read_csv(include_str!(
+        "fixtures/balloon_monte_carlo_dopri5_stats.csv"
+    ));
+    assert_same_statistics(&ours, &theirs, 1e-5);
 }
 
 #[test]
