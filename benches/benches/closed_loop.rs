@@ -137,7 +137,13 @@ fn closed_loop(c: &mut Criterion) {
         let aligned = IntervalMethod::Rk4Aligned {
             steps_per_sample: 1,
         };
-        b.iter(|| black_box(step_response_with(black_box(nonlinear.as_ref()), &law, aligned)))
+        b.iter(|| {
+            black_box(step_response_with(
+                black_box(nonlinear.as_ref()),
+                &law,
+                aligned,
+            ))
+        })
     });
     group.finish();
 }

@@ -374,8 +374,7 @@ fn nonlinear_step(integrator: IntegratorSpec) -> ScenarioRun {
 }
 
 #[test]
-fn the_balloon_step_on_the_nonlinear_plant_with_aligned_rk4_is_within_1e_6_of_a_tight_reference()
-{
+fn the_balloon_step_on_the_nonlinear_plant_with_aligned_rk4_is_within_1e_6_of_a_tight_reference() {
     // The stated accuracy of `rk4_aligned`: its default on the balloon (fastest linearized
     // mode 4.26 rad/s, so 4.26 · 0.05 = 0.21 rad per sample: one RK4 step per sample, 1,200
     // right-hand sides for the 15 s) against Dormand–Prince at rtol 1e-12, whose own error is
@@ -390,7 +389,11 @@ fn the_balloon_step_on_the_nonlinear_plant_with_aligned_rk4_is_within_1e_6_of_a_
     let aligned = nonlinear_step(IntegratorSpec::Rk4Aligned {
         steps_per_sample: None,
     });
-    assert_eq!(aligned.run.rhs_evaluations, 4 * 300, "one RK4 step per sample");
+    assert_eq!(
+        aligned.run.rhs_evaluations,
+        4 * 300,
+        "one RK4 step per sample"
+    );
     assert_eq!(aligned.run.trajectory.len(), 301);
     let names = ["theta_1", "theta_2", "theta_3", "T_A", "T_E", "T_R"];
     let one = compare(&aligned.run.trajectory, &reference.run.trajectory, &names).unwrap();
@@ -409,7 +412,10 @@ fn the_balloon_step_on_the_nonlinear_plant_with_aligned_rk4_is_within_1e_6_of_a_
     let two = compare(&two.run.trajectory, &reference.run.trajectory, &names).unwrap();
     for (a, b) in one.iter().zip(&two) {
         let ratio = a.max_abs / b.max_abs;
-        println!("{}: halving the step cuts the error {ratio:.1} times", a.name);
+        println!(
+            "{}: halving the step cuts the error {ratio:.1} times",
+            a.name
+        );
         assert!((12.0..20.0).contains(&ratio), "{}: {ratio}", a.name);
     }
 }
@@ -516,7 +522,11 @@ fn assert_same_statistics(ours: &[Stats], theirs: &[Stats], tolerance: f64) {
     let mut worst = (0.0f64, String::new());
     for (a, b) in ours.iter().zip(theirs) {
         assert_eq!((&a.name, a.count), (&b.name, b.count));
-        assert_eq!(a.runs, b.runs, "{}: the runs of the minimum and maximum", a.name);
+        assert_eq!(
+            a.runs, b.runs,
+            "{}: the runs of the minimum and maximum",
+            a.name
+        );
         let scale = match a.name.strip_suffix(".final") {
             Some(signal) => magnitude(&format!("{signal}.peak")),
             None => magnitude(&a.name),

@@ -177,8 +177,8 @@ fn the_aligned_rk4_steps_are_the_closed_form_rk4_of_each_interval() {
     let no_disturbance = |_t: f64, _x: &[f64], u: &mut [f64]| u.fill(0.0);
     for steps in [1, 3] {
         let z = -a * dt / steps as f64;
-        let amplification = (1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z.powi(4) / 24.0)
-            .powi(steps as i32);
+        let amplification =
+            (1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z.powi(4) / 24.0).powi(steps as i32);
         let mut opts = options(4.0, dt, Method::default());
         opts.method = IntervalMethod::Rk4Aligned {
             steps_per_sample: steps,
@@ -202,8 +202,7 @@ fn the_aligned_rk4_steps_are_the_closed_form_rk4_of_each_interval() {
         assert_eq!(run.rhs_evaluations, 4 * 20 * steps);
         // A budget of fewer steps stops it, naming the budget.
         opts.budget.max_steps = Some(10);
-        let e =
-            simulate_sampled(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap_err();
+        let e = simulate_sampled(&plant, &mut c, &[0.0], &no_disturbance, &opts, None).unwrap_err();
         assert!(
             matches!(e, SimError::TooManySteps { max_steps: 10, .. }),
             "{e}"
