@@ -4,7 +4,8 @@
 //! * Sampled control: [`simulate_sampled`] ([`sampled`]) runs a plant closed by a
 //!   [`Controller`] with a zero-order hold; the controllers and their blocks are in
 //!   [`control`] (saturation, slew limits, anti-windup integrators, PID loops, matrix gains,
-//!   open-loop commands).
+//!   open-loop commands). Between samples the plant is integrated, stepped by a fixed number
+//!   of sample-aligned RK4 steps ([`aligned`]) or, when linear, stepped exactly ([`zoh`]).
 //! * Prescribed inputs as [`Profile`]s ([`profile`]), step-response numbers ([`summary`]) and
 //!   display units for summaries and plots ([`display_units`]).
 //! * Scenario files ([`scenario`](mod@scenario): format, preparation, controllers) run on any
