@@ -247,7 +247,12 @@ impl Builder {
                     first.display()
                 )));
             }
-            let model = DerivedModel::derive(&spec).map_err(|e| CodegenError::InFile {
+            let derived = if self.linearization {
+                DerivedModel::derive(&spec)
+            } else {
+                DerivedModel::derive_equations(&spec)
+            };
+            let model = derived.map_err(|e| CodegenError::InFile {
                 file: path.clone(),
                 source: Box::new(e),
             })?;

@@ -63,6 +63,15 @@ pub enum CodegenError {
         /// The parser's message.
         message: String,
     },
+    /// The linearization was asked of a model derived without it.
+    #[error(
+        "model `{model}` was derived without its linearization: derive it with \
+         `DerivedModel::derive` (or call `DerivedModel::linearize`) before emitting it"
+    )]
+    NotLinearized {
+        /// The model.
+        model: String,
+    },
 }
 
 impl CodegenError {

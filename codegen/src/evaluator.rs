@@ -51,8 +51,17 @@ impl Evaluator {
         Ok(Evaluator::new(DerivedModel::derive(spec)?))
     }
 
-    /// Compiles the tapes of a derived model.
-    pub fn new(model: DerivedModel) -> Evaluator {
+    /// Compiles the tapes of a derived model, linearizing it first if it is not
+    /// ([`DerivedModel::linearize`]).
+    pub fn new(mut model: DerivedModel) -> Evaluator {
+        model.linearize();
+        Evaluator::equations(model)
+    }
+
+    /// Compiles the tapes of a derived model as it is: when it is not linearized (from
+    /// [`DerivedModel::derive_equations`]), the Jacobian calls panic, and compiling costs only
+    /// the equations.
+    pub fn equations(model: DerivedModel) -> Evaluator {
         let g = &model.graph;
         Evaluator {
             params: model.layout.params.iter().map(|p| p.default).collect(),
@@ -141,6 +150,11 @@ fn entries(sets: &[&Vec<Entry>]) -> Vec<Id> {
 
 impl Evaluator {
     /// `A = ∂f/∂x` (row-major `n_states²`) and `B = ∂f/∂u` (row-major `n_states × n_inputs`).
+    ///
+    /// # Panics
+    ///
+    /// When the model is not linearized (an evaluator from [`Evaluator::equations`] of a model
+    /// from [`DerivedModel::derive_equations`]); so do the other Jacobian calls.
     pub fn jacobians(
         &self,
         t: f64,
@@ -220,6 +234,11 @@ impl Evaluator {
         mats: &mut [(&Vec<Entry>, &mut [f64], usize)],
         ws: &mut Workspace,
     ) {
+        assert!(
+            self.model.is_linearized(),
+            "the Jacobians of `{}` are not derived: build the evaluator with Evaluator::new",
+            self.model.name
+        );
         let n: usize = mats.iter().map(|m| m.0.len()).sum();
         let mut vals = std::mem::take(&mut ws.entries);
         vals.resize(n, 0.0);

@@ -40,7 +40,8 @@ pub struct DerivedModel {
     pub output_exprs: Vec<Id>,
     /// Total energy: kinetic + gravitational + springs.
     pub energy: Id,
-    /// `A = ∂f/∂x`, structurally nonzero entries in row-major order.
+    /// `A = ∂f/∂x`, structurally nonzero entries in row-major order (empty until
+    /// [`DerivedModel::linearize`], as are the other Jacobians and the descriptor form).
     pub jac_a: Vec<Entry>,
     /// `B = ∂f/∂u`.
     pub jac_b: Vec<Entry>,
@@ -66,6 +67,8 @@ pub struct DerivedModel {
     /// [`Evaluator::check_params`](crate::Evaluator::check_params) and by the generated
     /// `check_parameters`.
     pub requirements: Vec<ParamRequirement>,
+    /// Whether the Jacobians and the descriptor form are there.
+    linearized: bool,
 }
 
 /// A body's velocities relative to the base frame, in its axes.
@@ -80,8 +83,17 @@ pub struct BodyKinematics {
 }
 
 impl DerivedModel {
-    /// Validates a spec and derives its equations of motion.
+    /// Validates a spec and derives its equations of motion and their linearization.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
+        let mut model = DerivedModel::derive_equations(spec)?;
+        model.linearize();
+        Ok(model)
+    }
+
+    /// Validates a spec and derives its equations of motion, without the linearization (the
+    /// Jacobians are empty until [`DerivedModel::linearize`]): of a long chain the Jacobians
+    /// are most of the work and most of the graph.
+    pub fn derive_equations(spec: &Spec) -> Result<DerivedModel, CodegenError> {
         let resolved = gimbalgen_spec::validate(spec, "")?;
         let mut lowered = lower(&resolved)?;
         let mut graph = std::mem::take(&mut lowered.graph);
@@ -162,30 +174,6 @@ impl DerivedModel {
             .take(nf)
             .collect();
 
-        let state_vars: Vec<u32> = (0..layout.states.len())
-            .map(|i| layout.state_var(i))
-            .collect();
-        let input_vars: Vec<u32> = (0..layout.inputs.len())
-            .map(|i| layout.input_var(i))
-            .collect();
-        let jac_a = graph.jacobian(&rhs, &state_vars);
-        let jac_b = graph.jacobian(&rhs, &input_vars);
-        let jac_c = graph.jacobian(&output_exprs, &state_vars);
-        let jac_d = graph.jacobian(&output_exprs, &input_vars);
-        let speed_var_ids: Vec<u32> = layout
-            .speed_states
-            .iter()
-            .map(|&i| layout.state_var(i))
-            .collect();
-        let (desc_m, desc_k, desc_c) = descriptor(
-            &mut graph,
-            &lowered,
-            &rates,
-            &speed_var_ids,
-            &mass_matrix,
-            &jac_a,
-            &jac_b,
-        );
         let outputs = spec
             .outputs
             .iter()
@@ -196,7 +184,6 @@ impl DerivedModel {
             })
             .chain(lowered.element_outputs.iter().cloned())
             .collect();
-        // Last, so that the expressions above keep their place in the graph.
         let mut kinematics = Vec::with_capacity(spec.bodies.len());
         for (bi, body) in spec.bodies.iter().enumerate() {
             let Some(link) = tree.links.iter().rposition(|l| l.spec_body == bi) else {
@@ -228,17 +215,48 @@ impl DerivedModel {
             forcing,
             output_exprs,
             energy,
-            jac_a,
-            jac_b,
-            jac_c,
-            jac_d,
-            desc_m,
-            desc_k,
-            desc_c,
+            jac_a: Vec::new(),
+            jac_b: Vec::new(),
+            jac_c: Vec::new(),
+            jac_d: Vec::new(),
+            desc_m: Vec::new(),
+            desc_k: Vec::new(),
+            desc_c: Vec::new(),
             nonsmooth: lowered.nonsmooth.clone(),
             kinematics,
             requirements: lowered.requirements,
+            linearized: false,
         })
+    }
+
+    /// Adds the linearization, once: the Jacobians `A, B, C, D` by differentiating the
+    /// right-hand side and the outputs, and the descriptor form built from them.
+    pub fn linearize(&mut self) {
+        if self.linearized {
+            return;
+        }
+        let graph = &mut self.graph;
+        let layout = &self.layout;
+        let state_vars: Vec<u32> = (0..layout.states.len())
+            .map(|i| layout.state_var(i))
+            .collect();
+        let input_vars: Vec<u32> = (0..layout.inputs.len())
+            .map(|i| layout.input_var(i))
+            .collect();
+        let jac_a = graph.jacobian(&self.rhs, &state_vars);
+        let jac_b = graph.jacobian(&self.rhs, &input_vars);
+        self.jac_c = graph.jacobian(&self.output_exprs, &state_vars);
+        self.jac_d = graph.jacobian(&self.output_exprs, &input_vars);
+        let (desc_m, desc_k, desc_c) =
+            descriptor(graph, layout, &self.rhs, &self.mass_matrix, &jac_a, &jac_b);
+        (self.jac_a, self.jac_b) = (jac_a, jac_b);
+        (self.desc_m, self.desc_k, self.desc_c) = (desc_m, desc_k, desc_c);
+        self.linearized = true;
+    }
+
+    /// Whether the Jacobians and the descriptor form are derived ([`DerivedModel::linearize`]).
+    pub fn is_linearized(&self) -> bool {
+        self.linearized
     }
 
     /// Operation count of the right-hand side.
@@ -356,15 +374,20 @@ fn solve_rates(
 #[allow(clippy::needless_range_loop)]
 fn descriptor(
     graph: &mut Graph,
-    lowered: &Lowered,
-    rates: &[Id],
-    speed_vars: &[u32],
+    layout: &Layout,
+    rhs: &[Id],
     mass: &[Vec<Id>],
     jac_a: &[Entry],
     jac_b: &[Entry],
 ) -> (Vec<Entry>, Vec<Entry>, Vec<Entry>) {
-    let ns = lowered.layout.states.len();
-    let ni = lowered.layout.inputs.len();
+    let ns = layout.states.len();
+    let ni = layout.inputs.len();
+    let rates: Vec<Id> = layout.coordinate_states.iter().map(|&i| rhs[i]).collect();
+    let speed_vars: Vec<u32> = layout
+        .speed_states
+        .iter()
+        .map(|&i| layout.state_var(i))
+        .collect();
     let nf = rates.len();
     let zero = graph.zero();
     let w: Vec<Vec<Id>> = rates
@@ -389,7 +412,7 @@ fn descriptor(
     for a in 0..nf {
         for b in 0..nf {
             let pairs: Vec<(Id, Id)> = (0..nf).map(|k| (w[k][a], mw[k][b])).collect();
-            md[lowered.layout.speed_states[a]][lowered.layout.speed_states[b]] = graph.dot(&pairs);
+            md[layout.speed_states[a]][layout.speed_states[b]] = graph.dot(&pairs);
         }
     }
     let dense = |e: &[Entry], cols: usize, zero: Id| {

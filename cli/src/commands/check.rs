@@ -4,7 +4,7 @@
 //! coordinates and how each moves, force elements, states, inputs, outputs, parameters — and
 //! the operation counts of every generated function.
 
-use super::{check_point, derive};
+use super::{check_point, derive_model};
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_codegen::expr::OpCount;
@@ -23,9 +23,10 @@ pub struct CheckArgs {
 
 /// Runs `check`.
 pub fn run(args: &CheckArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (spec, model) = derive(&args.spec)?;
+    // Nothing here needs the linearization: of a long chain it is most of the work.
+    let (spec, model) = derive_model(&args.spec, false)?;
     // What simulate would meet first: the model must move at its initial state.
-    let eval = Evaluator::new(model);
+    let eval = Evaluator::equations(model);
     let layout = &eval.model.layout;
     let u = vec![0.0; layout.inputs.len()];
     let place = "at the initial state (t = 0, inputs 0)";

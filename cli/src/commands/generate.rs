@@ -3,7 +3,7 @@
 //! another crate. A module of more than `--max-ops` operations is an error before any code is
 //! built.
 
-use super::derive;
+use super::derive_model;
 use crate::error::CliError;
 use clap::Args;
 use gimbalgen_codegen::{CodegenError, EmitOptions, emit_module};
@@ -34,7 +34,7 @@ pub struct GenerateArgs {
 
 /// Runs `generate`.
 pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
-    let (_, model) = derive(&args.spec)?;
+    let (_, model) = derive_model(&args.spec, !args.no_linearization)?;
     // `derive` has read it already: a read error here is a file changed underneath
     let limit = gimbalgen_spec::MAX_SPEC_BYTES;
     let text = gimbalgen_spec::read_text(&args.spec, limit, "a spec file").map_err(|e| {

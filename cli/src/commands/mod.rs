@@ -87,10 +87,21 @@ pub fn run(command: Command, out: &mut dyn Write) -> Result<(), CliError> {
     }
 }
 
-/// Loads and validates the spec at `path` and derives its equations of motion.
+/// Loads and validates the spec at `path` and derives its equations of motion and their
+/// linearization.
 fn derive(path: &Path) -> Result<(Spec, DerivedModel), CliError> {
+    derive_model(path, true)
+}
+
+/// [`derive`] with or without the linearization (of a long chain most of the work).
+fn derive_model(path: &Path, linearization: bool) -> Result<(Spec, DerivedModel), CliError> {
     let spec = gimbalgen_spec::load(path)?;
-    let model = DerivedModel::derive(&spec).map_err(|e| {
+    let derived = if linearization {
+        DerivedModel::derive(&spec)
+    } else {
+        DerivedModel::derive_equations(&spec)
+    };
+    let model = derived.map_err(|e| {
         // Name the file: derivation errors carry only a field path.
         gimbalgen_codegen::CodegenError::InFile {
             file: path.to_path_buf(),

@@ -76,6 +76,11 @@ pub fn ident(name: &str) -> Ident {
 /// Fails before building any code when the module would have more than
 /// [`EmitOptions::max_ops`] operations.
 pub fn emit_module(model: &DerivedModel, opts: &EmitOptions) -> Result<String, CodegenError> {
+    if opts.linearization && !model.is_linearized() {
+        return Err(CodegenError::NotLinearized {
+            model: model.name.clone(),
+        });
+    }
     check_size(model, opts)?;
     let tokens = unsuffixed(module_tokens(model, opts));
     let file: syn::File = syn::parse2(tokens).map_err(|e| CodegenError::Emit {

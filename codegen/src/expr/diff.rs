@@ -1,36 +1,84 @@
 //! Exact symbolic differentiation over the DAG, memoized so that shared subexpressions are
 //! differentiated once, and Jacobians of whole vectors that share that work.
 
-use std::collections::HashMap;
-
 use super::graph::{Binary, Graph, Id, Node, Unary};
 
 /// A structurally nonzero Jacobian entry: `(row, column, expression)`.
 pub type Entry = (usize, usize, Id);
 
+/// The nodes a set of expressions reaches, in topological order, with each node's position in
+/// that order: the derivative passes index their memo by position, not by hashing ids.
+struct Pass {
+    order: Vec<Id>,
+    /// Position by id; empty for a small pass, which searches `order` (sorted) instead.
+    pos: Vec<u32>,
+}
+
+impl Pass {
+    fn new(graph: &Graph, fs: &[Id]) -> Pass {
+        let order = graph.reachable(fs);
+        let mut pos = Vec::new();
+        if order.len() > 64 {
+            pos = vec![u32::MAX; order.last().map_or(0, |l| l.index() + 1)];
+            for (k, id) in order.iter().enumerate() {
+                pos[id.index()] = k as u32;
+            }
+        }
+        Pass { order, pos }
+    }
+
+    fn at(&self, id: Id) -> usize {
+        match self.pos.get(id.index()) {
+            Some(&k) => k as usize,
+            None => self.order.binary_search(&id).expect("a node of the pass"),
+        }
+    }
+}
+
 impl Graph {
     /// `d f / d var` for variable number `var`.
     pub fn diff(&mut self, f: Id, var: u32) -> Id {
-        let mut memo = HashMap::new();
-        self.diff_memo(f, var, &mut memo)
+        let pass = Pass::new(self, &[f]);
+        let mut memo = Vec::new();
+        self.derivatives(&pass, var, &mut memo);
+        memo[pass.at(f)]
     }
 
-    /// `d f / d var` reusing (and filling) `memo`, which must only hold derivatives with
-    /// respect to the same `var`.
-    pub fn diff_memo(&mut self, f: Id, var: u32, memo: &mut HashMap<Id, Id>) -> Id {
-        // Iterative over the reachable set in topological order: no recursion depth limit.
-        for id in self.reachable(&[f]) {
-            if memo.contains_key(&id) {
-                continue;
+    /// The derivative of every node of `pass` with respect to `var`, into `memo` (by position).
+    // Iterative over the reachable set in topological order: no recursion depth limit.
+    fn derivatives(&mut self, pass: &Pass, var: u32, memo: &mut Vec<Id>) {
+        let zero = self.zero();
+        memo.clear();
+        memo.resize(pass.order.len(), zero);
+        for (k, &id) in pass.order.iter().enumerate() {
+            let node = self.node(id);
+            // A node none of whose operands depends on `var` has derivative zero: skip the
+            // constructors, which would fold to the zero node without building any (see
+            // `plain_operands`). A quotient's rule builds `(a / b) / b` before it folds: it
+            // keeps its rule, so the graph's numbering, and the emitted code, stay the same.
+            let constant = match node {
+                Node::Const(_) => true,
+                Node::Var(v) => v != var,
+                Node::Div(..) => false,
+                _ => {
+                    Graph::operands(node).all(|o| memo[pass.at(o)] == zero)
+                        && self.plain_operands(node)
+                }
+            };
+            if !constant {
+                memo[k] = self.diff_node(id, var, &|x| memo[pass.at(x)]);
             }
-            let d = self.diff_node(id, var, memo);
-            memo.insert(id, d);
         }
-        memo[&f]
     }
 
-    fn diff_node(&mut self, id: Id, var: u32, memo: &HashMap<Id, Id>) -> Id {
-        let d = |x: Id| memo[&x];
+    /// True when no operand of `node` is a zero or non-finite constant: then, with every operand's
+    /// derivative zero, the derivative rules fold to the zero node (with such a constant they
+    /// may not: `0 * inf` is NaN).
+    fn plain_operands(&self, node: Node) -> bool {
+        Graph::operands(node).all(|o| self.as_const(o).is_none_or(|c| c.is_finite() && c != 0.0))
+    }
+
+    fn diff_node(&mut self, id: Id, var: u32, d: &dyn Fn(Id) -> Id) -> Id {
         match self.node(id) {
             Node::Const(_) => self.zero(),
             Node::Var(v) => {
@@ -163,15 +211,12 @@ impl Graph {
     /// entries in row-major order. Work is shared across rows through one memo per variable.
     pub fn jacobian(&mut self, fs: &[Id], vars: &[u32]) -> Vec<Entry> {
         // One topological pass over everything the rows need, per variable.
-        let order = self.reachable(fs);
+        let pass = Pass::new(self, fs);
+        let mut memo = Vec::new();
         let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
         for &v in vars {
-            let mut memo = HashMap::with_capacity(order.len());
-            for &id in &order {
-                let d = self.diff_node(id, v, &memo);
-                memo.insert(id, d);
-            }
-            cols.push(fs.iter().map(|f| memo[f]).collect());
+            self.derivatives(&pass, v, &mut memo);
+            cols.push(fs.iter().map(|&f| memo[pass.at(f)]).collect());
         }
         let mut out = Vec::new();
         for i in 0..fs.len() {

@@ -4,6 +4,8 @@
 
 use std::collections::HashMap;
 
+use rustc_hash::FxHashMap;
+
 /// Handle of a node in a [`Graph`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Id(u32);
@@ -147,7 +149,8 @@ pub enum Node {
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
-    index: HashMap<Node, Id>,
+    // Fx hashing: a node is a few integers, and interning is the hottest path of a derivation.
+    index: FxHashMap<Node, Id>,
 }
 
 impl Graph {
@@ -484,28 +487,61 @@ impl Graph {
     }
 
     /// Every node reachable from `roots`, in increasing id order (a topological order).
+    ///
+    /// The work is proportional to the nodes visited (plus a bit per node of the graph when
+    /// they are more than a few), so many small passes over a big graph (one derivative per
+    /// matrix entry) stay cheap.
     pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
-        let mut seen = vec![false; self.nodes.len()];
+        const SMALL: usize = 64;
+        let mut small: Vec<Id> = Vec::new();
         let mut stack: Vec<Id> = roots.to_vec();
         while let Some(id) = stack.pop() {
-            if std::mem::replace(&mut seen[id.index()], true) {
+            if small.contains(&id) {
                 continue;
             }
+            if small.len() == SMALL {
+                return self.reachable_large(roots);
+            }
+            small.push(id);
             stack.extend(Graph::operands(self.node(id)));
         }
-        (0..self.nodes.len())
-            .filter(|&i| seen[i])
-            .map(|i| Id(i as u32))
-            .collect()
+        small.sort_unstable();
+        small
+    }
+
+    /// [`Graph::reachable`] with a bit per node of the graph for the visited set.
+    fn reachable_large(&self, roots: &[Id]) -> Vec<Id> {
+        let mut seen = vec![0u64; self.nodes.len().div_ceil(64)];
+        let mut stack: Vec<Id> = roots.to_vec();
+        let mut count = 0;
+        while let Some(id) = stack.pop() {
+            let (word, bit) = (id.index() / 64, 1u64 << (id.index() % 64));
+            if seen[word] & bit != 0 {
+                continue;
+            }
+            seen[word] |= bit;
+            count += 1;
+            stack.extend(Graph::operands(self.node(id)));
+        }
+        let mut out = Vec::with_capacity(count);
+        for (w, &bits) in seen.iter().enumerate() {
+            let mut bits = bits;
+            while bits != 0 {
+                out.push(Id((w * 64) as u32 + bits.trailing_zeros()));
+                bits &= bits - 1;
+            }
+        }
+        out
     }
 
     /// Replaces variables by expressions throughout `roots` (memoized over the DAG).
     pub fn substitute(&mut self, roots: &[Id], map: &HashMap<u32, Id>) -> Vec<Id> {
         let order = self.reachable(roots);
-        let mut new: HashMap<Id, Id> = HashMap::with_capacity(order.len());
+        // Indexed by id: operands come before their users, so each is filled when read.
+        let mut new: Vec<Id> = vec![Id(u32::MAX); order.last().map_or(0, |l| l.index() + 1)];
         for id in order {
             let n = self.node(id);
-            let r = |x: Id| new[&x];
+            let r = |x: Id| new[x.index()];
             let out = match n {
                 Node::Const(_) => id,
                 Node::Var(v) => map.get(&v).copied().unwrap_or(id),
@@ -518,9 +554,9 @@ impl Graph {
                 Node::Unary(f, a) => self.unary(f, r(a)),
                 Node::Binary(f, a, b) => self.binary(f, r(a), r(b)),
             };
-            new.insert(id, out);
+            new[id.index()] = out;
         }
-        roots.iter().map(|r| new[r]).collect()
+        roots.iter().map(|r| new[r.index()]).collect()
     }
 }
 
