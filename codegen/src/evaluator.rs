@@ -31,6 +31,8 @@ pub struct Workspace {
     vars: Vec<f64>,
     work: [Vec<f64>; 8],
     entries: Vec<f64>,
+    /// `A` and `B` for the descriptor form's products.
+    jacobians: (Vec<f64>, Vec<f64>),
 }
 
 #[derive(Clone, Copy)]
@@ -72,7 +74,7 @@ impl Evaluator {
             energy: Tape::compile(g, &[model.energy]),
             jacobians: Tape::compile(g, &entries(&[&model.jac_a, &model.jac_b])),
             output_jacobians: Tape::compile(g, &entries(&[&model.jac_c, &model.jac_d])),
-            descriptor: Tape::compile(g, &entries(&[&model.desc_m, &model.desc_k, &model.desc_c])),
+            descriptor: Tape::compile(g, &entries(&[&model.desc_m])),
             model,
         }
     }
@@ -107,6 +109,7 @@ impl Evaluator {
             vars: Vec::with_capacity(self.model.layout.n_vars()),
             work: self.tapes().map(|t| t.workspace()),
             entries: Vec::new(),
+            jacobians: (Vec::new(), Vec::new()),
         }
     }
 
@@ -215,14 +218,22 @@ impl Evaluator {
     ) {
         let d = &self.model;
         let (ns, ni) = (d.layout.states.len(), d.layout.inputs.len());
-        self.dense(
-            Func::Descriptor,
-            t,
-            x,
-            u,
-            &mut [(&d.desc_m, m, ns), (&d.desc_k, k, ns), (&d.desc_c, c, ni)],
-            ws,
-        );
+        self.dense(Func::Descriptor, t, x, u, &mut [(&d.desc_m, m, ns)], ws);
+        // K = M A and C = M B, summed as the emitted `descriptor` sums them.
+        let (mut a, mut b) = std::mem::take(&mut ws.jacobians);
+        a.resize(ns * ns, 0.0);
+        b.resize(ns * ni, 0.0);
+        self.jacobians(t, x, u, &mut a, &mut b, ws);
+        for i in 0..ns {
+            let row = &m[i * ns..(i + 1) * ns];
+            for j in 0..ns {
+                k[i * ns + j] = (0..ns).map(|q| row[q] * a[q * ns + j]).sum();
+            }
+            for j in 0..ni {
+                c[i * ni + j] = (0..ns).map(|q| row[q] * b[q * ni + j]).sum();
+            }
+        }
+        ws.jacobians = (a, b);
     }
 
     fn dense(

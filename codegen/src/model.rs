@@ -50,12 +50,9 @@ pub struct DerivedModel {
     /// `D = ∂h/∂u`.
     pub jac_d: Vec<Entry>,
     /// Descriptor form `M_d ẋ = K x + C u` of the linearization: `M_d`, with Kane's mass matrix
-    /// `Wᵀ M W` (`W = ∂q̇/∂w`) in the speed rows and identity elsewhere.
+    /// `Wᵀ M W` (`W = ∂q̇/∂w`) in the speed rows and identity elsewhere (`K = M_d A` and
+    /// `C = M_d B` are numeric products of it with the Jacobians).
     pub desc_m: Vec<Entry>,
-    /// `K = M_d A`.
-    pub desc_k: Vec<Entry>,
-    /// `C = M_d B`.
-    pub desc_c: Vec<Entry>,
     /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`, LuGre `|q̇|`): the
     /// linearization takes their derivative as zero, valid away from the switching surface
     /// `q̇ = 0`.
@@ -220,8 +217,6 @@ impl DerivedModel {
             jac_c: Vec::new(),
             jac_d: Vec::new(),
             desc_m: Vec::new(),
-            desc_k: Vec::new(),
-            desc_c: Vec::new(),
             nonsmooth: lowered.nonsmooth.clone(),
             kinematics,
             requirements: lowered.requirements,
@@ -243,14 +238,11 @@ impl DerivedModel {
         let input_vars: Vec<u32> = (0..layout.inputs.len())
             .map(|i| layout.input_var(i))
             .collect();
-        let jac_a = graph.jacobian(&self.rhs, &state_vars);
-        let jac_b = graph.jacobian(&self.rhs, &input_vars);
+        self.jac_a = graph.jacobian(&self.rhs, &state_vars);
+        self.jac_b = graph.jacobian(&self.rhs, &input_vars);
         self.jac_c = graph.jacobian(&self.output_exprs, &state_vars);
         self.jac_d = graph.jacobian(&self.output_exprs, &input_vars);
-        let (desc_m, desc_k, desc_c) =
-            descriptor(graph, layout, &self.rhs, &self.mass_matrix, &jac_a, &jac_b);
-        (self.jac_a, self.jac_b) = (jac_a, jac_b);
-        (self.desc_m, self.desc_k, self.desc_c) = (desc_m, desc_k, desc_c);
+        self.desc_m = descriptor_mass(graph, layout, &self.rhs, &self.mass_matrix);
         self.linearized = true;
     }
 
@@ -369,19 +361,12 @@ fn solve_rates(
     Ok(x)
 }
 
-/// The descriptor form of the linearization: `M_d` (Kane's `Wᵀ M W` on the speed rows and
-/// columns, identity on the others), `K = M_d A`, `C = M_d B`.
-#[allow(clippy::needless_range_loop)]
-fn descriptor(
-    graph: &mut Graph,
-    layout: &Layout,
-    rhs: &[Id],
-    mass: &[Vec<Id>],
-    jac_a: &[Entry],
-    jac_b: &[Entry],
-) -> (Vec<Entry>, Vec<Entry>, Vec<Entry>) {
+/// The mass matrix `M_d` of the descriptor form of the linearization: Kane's `Wᵀ M W` on the
+/// speed rows and columns, identity on the others. (`K = M_d A` and `C = M_d B` are products
+/// taken numerically, by the emitted code and the evaluator alike: as expressions they were
+/// `n³` nodes that only repeat the Jacobians.)
+fn descriptor_mass(graph: &mut Graph, layout: &Layout, rhs: &[Id], mass: &[Vec<Id>]) -> Vec<Entry> {
     let ns = layout.states.len();
-    let ni = layout.inputs.len();
     let rates: Vec<Id> = layout.coordinate_states.iter().map(|&i| rhs[i]).collect();
     let speed_vars: Vec<u32> = layout
         .speed_states
@@ -415,34 +400,9 @@ fn descriptor(
             md[layout.speed_states[a]][layout.speed_states[b]] = graph.dot(&pairs);
         }
     }
-    let dense = |e: &[Entry], cols: usize, zero: Id| {
-        let mut m = vec![vec![zero; cols]; ns];
-        for &(i, j, v) in e {
-            m[i][j] = v;
-        }
-        m
-    };
-    let (a, b) = (dense(jac_a, ns, zero), dense(jac_b, ni, zero));
-    let entries = |graph: &mut Graph, rhs: &[Vec<Id>], cols: usize| {
-        let mut out = Vec::new();
-        for (i, row) in md.iter().enumerate() {
-            for j in 0..cols {
-                let pairs: Vec<(Id, Id)> = (0..ns).map(|k| (row[k], rhs[k][j])).collect();
-                let v = graph.dot(&pairs);
-                if !graph.is_const(v, 0.0) {
-                    out.push((i, j, v));
-                }
-            }
-        }
-        out
-    };
-    let k = entries(graph, &a, ns);
-    let c = entries(graph, &b, ni);
-    let m: Vec<Entry> = md
-        .iter()
+    md.iter()
         .enumerate()
         .flat_map(|(i, row)| row.iter().enumerate().map(move |(j, &v)| (i, j, v)))
         .filter(|e| !graph.is_const(e.2, 0.0))
-        .collect();
-    (m, k, c)
+        .collect()
 }

@@ -392,12 +392,10 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     }
 
     // The Jacobians count too: the derivative of `abs` is `sign` (a LuGre friction's |q̇|).
-    let jacobian_exprs: Vec<Id> = [
-        &m.jac_a, &m.jac_b, &m.jac_c, &m.jac_d, &m.desc_m, &m.desc_k, &m.desc_c,
-    ]
-    .iter()
-    .flat_map(|entries| DerivedModel::entry_exprs(entries))
-    .collect();
+    let jacobian_exprs: Vec<Id> = [&m.jac_a, &m.jac_b, &m.jac_c, &m.jac_d, &m.desc_m]
+        .iter()
+        .flat_map(|entries| DerivedModel::entry_exprs(entries))
+        .collect();
     // The parameter check comes with the runtime implementation (it returns a runtime error).
     let margins = if opts.runtime_impl {
         requirements::margins(m)

@@ -3,6 +3,7 @@
 //! canonical operand order for `+` and `*`).
 
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 
 use rustc_hash::FxHashMap;
 
@@ -175,13 +176,16 @@ impl Graph {
     }
 
     fn intern(&mut self, node: Node) -> Id {
-        if let Some(&id) = self.index.get(&node) {
-            return id;
+        // One probe of the table, found or not: interning is what a derivation spends its time on.
+        let next = Id(self.nodes.len() as u32);
+        match self.index.entry(node) {
+            Entry::Occupied(e) => *e.get(),
+            Entry::Vacant(e) => {
+                e.insert(next);
+                self.nodes.push(node);
+                next
+            }
         }
-        let id = Id(self.nodes.len() as u32);
-        self.nodes.push(node);
-        self.index.insert(node, id);
-        id
     }
 
     /// A constant.
