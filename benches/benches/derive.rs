@@ -2,11 +2,14 @@
 //! validate the spec text, derive the equations of motion, print the Rust module. Timed twice:
 //! `full` prints the whole module as `gimbalgen-models` does (with the linearization), and
 //! `no_linearization` prints what this crate's build does (`rhs` and its companions).
+//! `derive_chain` times the derivation alone of longer chains (32 and 64 links): `equations`
+//! without the linearization (what `gimbalgen check` derives), `linearized` with it.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gimbalgen_benches::chain::{chain_name, chain_spec_json};
 use gimbalgen_benches::models;
 use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, emit_module};
 
@@ -45,6 +48,35 @@ fn derive(c: &mut Criterion) {
     group.finish();
 }
 
+/// The derivation of one chain, from its spec text: with or without the linearization.
+fn derive_chain(text: &str, file: &str, linearization: bool) -> Result<usize, CodegenError> {
+    let spec = gimbalgen_spec::from_str(text, file)?;
+    let model = if linearization {
+        DerivedModel::derive(&spec)?
+    } else {
+        DerivedModel::derive_equations(&spec)?
+    };
+    Ok(model.graph.len())
+}
+
+fn long_chains(c: &mut Criterion) {
+    let mut group = c.benchmark_group("derive_chain");
+    for n in [32, 64] {
+        let (name, text) = (chain_name(n), chain_spec_json(n));
+        let file = format!("{name}.json");
+        for (variant, linearization) in [("equations", false), ("linearized", true)] {
+            if let Err(e) = derive_chain(&text, &file, linearization) {
+                eprintln!("error: {e}");
+                std::process::exit(1);
+            }
+            group.bench_function(BenchmarkId::new(variant, &name), |b| {
+                b.iter(|| derive_chain(black_box(&text), &file, linearization))
+            });
+        }
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // The 16-link chain takes on the order of a second per call: the fewest samples
@@ -53,6 +85,6 @@ criterion_group! {
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(3))
         .sample_size(10);
-    targets = derive
+    targets = derive, long_chains
 }
 criterion_main!(benches);

@@ -1,0 +1,90 @@
+//! Derivation work grows with the chain as the recursions do, checked by counting (no
+//! timing): doubling the chain from 32 to 64 links about doubles the right-hand side and the
+//! graph of the equations (the mass matrix's `n²` entries add a little), and at most
+//! quadruples the graph with the linearization (`n²` Jacobian entries). A derivation without
+//! the linearization builds none of it. Before these bounds held, the descriptor form alone was
+//! `n³` nodes and `check` of 100 links took 46 s.
+
+use gimbalgen_benches::chain::{chain_name, chain_spec_json};
+use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, emit_module};
+use gimbalgen_spec::Spec;
+
+fn chain(n: usize) -> Spec {
+    gimbalgen_spec::from_str(&chain_spec_json(n), &format!("{}.json", chain_name(n)))
+        .unwrap_or_else(|e| panic!("the chain spec is invalid: {e}"))
+}
+
+/// What the derivation of one chain builds.
+struct Size {
+    rhs_ops: usize,
+    equation_nodes: usize,
+    linearized_nodes: usize,
+}
+
+fn size(n: usize) -> Size {
+    let spec = chain(n);
+    let mut model = DerivedModel::derive_equations(&spec)
+        .unwrap_or_else(|e| panic!("{}: {e}", chain_name(n)));
+    assert!(!model.is_linearized() && model.jac_a.is_empty() && model.desc_m.is_empty());
+    let equation_nodes = model.graph.len();
+    model.linearize();
+    assert!(model.is_linearized() && !model.jac_a.is_empty());
+    let size = Size {
+        rhs_ops: model.rhs_ops().total(),
+        equation_nodes,
+        linearized_nodes: model.graph.len(),
+    };
+    println!(
+        "{}: rhs {} ops, graph {} nodes, {} with the linearization",
+        chain_name(n),
+        size.rhs_ops,
+        size.equation_nodes,
+        size.linearized_nodes
+    );
+    size
+}
+
+#[test]
+fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_linearization() {
+    let (small, big) = (size(32), size(64));
+    let ratio = |a: usize, b: usize| b as f64 / a as f64;
+    let rhs = ratio(small.rhs_ops, big.rhs_ops);
+    assert!(rhs <= 2.2, "rhs ops grew {rhs:.2}x from 32 to 64 links");
+    let equations = ratio(small.equation_nodes, big.equation_nodes);
+    assert!(
+        equations <= 2.8,
+        "the equations' graph grew {equations:.2}x from 32 to 64 links"
+    );
+    let linearized = ratio(small.linearized_nodes, big.linearized_nodes);
+    assert!(
+        linearized <= 4.4,
+        "the linearized graph grew {linearized:.2}x from 32 to 64 links"
+    );
+    // The Jacobians are most of a long chain's graph: a derivation that builds them anyway
+    // fails here.
+    assert!(
+        big.equation_nodes * 5 < big.linearized_nodes,
+        "the derivation without the linearization has {} of the {} nodes",
+        big.equation_nodes,
+        big.linearized_nodes
+    );
+}
+
+#[test]
+fn emitting_the_linearization_of_a_model_derived_without_it_is_an_error() {
+    let model = DerivedModel::derive_equations(&chain(2)).unwrap_or_else(|e| panic!("{e}"));
+    let opts = EmitOptions {
+        linearization: true,
+        ..EmitOptions::default()
+    };
+    match emit_module(&model, &opts) {
+        Err(CodegenError::NotLinearized { model }) => assert_eq!(model, "chain_2"),
+        other => panic!("expected NotLinearized, got {:?}", other.map(|c| c.len())),
+    }
+    let opts = EmitOptions {
+        linearization: false,
+        ..EmitOptions::default()
+    };
+    let code = emit_module(&model, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(code.contains("pub fn rhs(") && !code.contains("pub fn jacobians("));
+}
