@@ -23,8 +23,8 @@ struct Size {
 
 fn size(n: usize) -> Size {
     let spec = chain(n);
-    let mut model = DerivedModel::derive_equations(&spec)
-        .unwrap_or_else(|e| panic!("{}: {e}", chain_name(n)));
+    let mut model =
+        DerivedModel::derive_equations(&spec).unwrap_or_else(|e| panic!("{}: {e}", chain_name(n)));
     assert!(!model.is_linearized() && model.jac_a.is_empty() && model.desc_m.is_empty());
     let equation_nodes = model.graph.len();
     model.linearize();

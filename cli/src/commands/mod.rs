@@ -93,7 +93,7 @@ fn derive(path: &Path) -> Result<(Spec, DerivedModel), CliError> {
     derive_model(path, true)
 }
 
-/// [`derive`] with or without the linearization (of a long chain most of the work).
+/// [`derive()`] with or without the linearization (of a long chain most of the work).
 fn derive_model(path: &Path, linearization: bool) -> Result<(Spec, DerivedModel), CliError> {
     let spec = gimbalgen_spec::load(path)?;
     let derived = if linearization {
