@@ -40,7 +40,8 @@ pub struct DerivedModel {
     pub output_exprs: Vec<Id>,
     /// Total energy: kinetic + gravitational + springs.
     pub energy: Id,
-    /// `A = ∂f/∂x`, structurally nonzero entries in row-major order.
+    /// `A = ∂f/∂x`, structurally nonzero entries in row-major order (empty until
+    /// [`DerivedModel::linearize`], as are the other Jacobians and the descriptor form).
     pub jac_a: Vec<Entry>,
     /// `B = ∂f/∂u`.
     pub jac_b: Vec<Entry>,
@@ -49,12 +50,9 @@ pub struct DerivedModel {
     /// `D = ∂h/∂u`.
     pub jac_d: Vec<Entry>,
     /// Descriptor form `M_d ẋ = K x + C u` of the linearization: `M_d`, with Kane's mass matrix
-    /// `Wᵀ M W` (`W = ∂q̇/∂w`) in the speed rows and identity elsewhere.
+    /// `Wᵀ M W` (`W = ∂q̇/∂w`) in the speed rows and identity elsewhere (`K = M_d A` and
+    /// `C = M_d B` are numeric products of it with the Jacobians).
     pub desc_m: Vec<Entry>,
-    /// `K = M_d A`.
-    pub desc_k: Vec<Entry>,
-    /// `C = M_d B`.
-    pub desc_c: Vec<Entry>,
     /// Terms not differentiable everywhere (Coulomb and Dahl `sgn(q̇)`, LuGre `|q̇|`): the
     /// linearization takes their derivative as zero, valid away from the switching surface
     /// `q̇ = 0`.
@@ -66,6 +64,8 @@ pub struct DerivedModel {
     /// [`Evaluator::check_params`](crate::Evaluator::check_params) and by the generated
     /// `check_parameters`.
     pub requirements: Vec<ParamRequirement>,
+    /// Whether the Jacobians and the descriptor form are there.
+    linearized: bool,
 }
 
 /// A body's velocities relative to the base frame, in its axes.
@@ -80,8 +80,17 @@ pub struct BodyKinematics {
 }
 
 impl DerivedModel {
-    /// Validates a spec and derives its equations of motion.
+    /// Validates a spec and derives its equations of motion and their linearization.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
+        let mut model = DerivedModel::derive_equations(spec)?;
+        model.linearize();
+        Ok(model)
+    }
+
+    /// Validates a spec and derives its equations of motion, without the linearization (the
+    /// Jacobians are empty until [`DerivedModel::linearize`]): of a long chain the Jacobians
+    /// are most of the work and most of the graph.
+    pub fn derive_equations(spec: &Spec) -> Result<DerivedModel, CodegenError> {
         let resolved = gimbalgen_spec::validate(spec, "")?;
         let mut lowered = lower(&resolved)?;
         let mut graph = std::mem::take(&mut lowered.graph);
@@ -162,30 +171,6 @@ impl DerivedModel {
             .take(nf)
             .collect();
 
-        let state_vars: Vec<u32> = (0..layout.states.len())
-            .map(|i| layout.state_var(i))
-            .collect();
-        let input_vars: Vec<u32> = (0..layout.inputs.len())
-            .map(|i| layout.input_var(i))
-            .collect();
-        let jac_a = graph.jacobian(&rhs, &state_vars);
-        let jac_b = graph.jacobian(&rhs, &input_vars);
-        let jac_c = graph.jacobian(&output_exprs, &state_vars);
-        let jac_d = graph.jacobian(&output_exprs, &input_vars);
-        let speed_var_ids: Vec<u32> = layout
-            .speed_states
-            .iter()
-            .map(|&i| layout.state_var(i))
-            .collect();
-        let (desc_m, desc_k, desc_c) = descriptor(
-            &mut graph,
-            &lowered,
-            &rates,
-            &speed_var_ids,
-            &mass_matrix,
-            &jac_a,
-            &jac_b,
-        );
         let outputs = spec
             .outputs
             .iter()
@@ -196,7 +181,6 @@ impl DerivedModel {
             })
             .chain(lowered.element_outputs.iter().cloned())
             .collect();
-        // Last, so that the expressions above keep their place in the graph.
         let mut kinematics = Vec::with_capacity(spec.bodies.len());
         for (bi, body) in spec.bodies.iter().enumerate() {
             let Some(link) = tree.links.iter().rposition(|l| l.spec_body == bi) else {
@@ -228,17 +212,43 @@ impl DerivedModel {
             forcing,
             output_exprs,
             energy,
-            jac_a,
-            jac_b,
-            jac_c,
-            jac_d,
-            desc_m,
-            desc_k,
-            desc_c,
+            jac_a: Vec::new(),
+            jac_b: Vec::new(),
+            jac_c: Vec::new(),
+            jac_d: Vec::new(),
+            desc_m: Vec::new(),
             nonsmooth: lowered.nonsmooth.clone(),
             kinematics,
             requirements: lowered.requirements,
+            linearized: false,
         })
+    }
+
+    /// Adds the linearization, once: the Jacobians `A, B, C, D` by differentiating the
+    /// right-hand side and the outputs, and the descriptor form built from them.
+    pub fn linearize(&mut self) {
+        if self.linearized {
+            return;
+        }
+        let graph = &mut self.graph;
+        let layout = &self.layout;
+        let state_vars: Vec<u32> = (0..layout.states.len())
+            .map(|i| layout.state_var(i))
+            .collect();
+        let input_vars: Vec<u32> = (0..layout.inputs.len())
+            .map(|i| layout.input_var(i))
+            .collect();
+        self.jac_a = graph.jacobian(&self.rhs, &state_vars);
+        self.jac_b = graph.jacobian(&self.rhs, &input_vars);
+        self.jac_c = graph.jacobian(&self.output_exprs, &state_vars);
+        self.jac_d = graph.jacobian(&self.output_exprs, &input_vars);
+        self.desc_m = descriptor_mass(graph, layout, &self.rhs, &self.mass_matrix);
+        self.linearized = true;
+    }
+
+    /// Whether the Jacobians and the descriptor form are derived ([`DerivedModel::linearize`]).
+    pub fn is_linearized(&self) -> bool {
+        self.linearized
     }
 
     /// Operation count of the right-hand side.
@@ -351,20 +361,18 @@ fn solve_rates(
     Ok(x)
 }
 
-/// The descriptor form of the linearization: `M_d` (Kane's `Wᵀ M W` on the speed rows and
-/// columns, identity on the others), `K = M_d A`, `C = M_d B`.
-#[allow(clippy::needless_range_loop)]
-fn descriptor(
-    graph: &mut Graph,
-    lowered: &Lowered,
-    rates: &[Id],
-    speed_vars: &[u32],
-    mass: &[Vec<Id>],
-    jac_a: &[Entry],
-    jac_b: &[Entry],
-) -> (Vec<Entry>, Vec<Entry>, Vec<Entry>) {
-    let ns = lowered.layout.states.len();
-    let ni = lowered.layout.inputs.len();
+/// The mass matrix `M_d` of the descriptor form of the linearization: Kane's `Wᵀ M W` on the
+/// speed rows and columns, identity on the others. (`K = M_d A` and `C = M_d B` are products
+/// taken numerically, by the emitted code and the evaluator alike: as expressions they were
+/// `n³` nodes that only repeat the Jacobians.)
+fn descriptor_mass(graph: &mut Graph, layout: &Layout, rhs: &[Id], mass: &[Vec<Id>]) -> Vec<Entry> {
+    let ns = layout.states.len();
+    let rates: Vec<Id> = layout.coordinate_states.iter().map(|&i| rhs[i]).collect();
+    let speed_vars: Vec<u32> = layout
+        .speed_states
+        .iter()
+        .map(|&i| layout.state_var(i))
+        .collect();
     let nf = rates.len();
     let zero = graph.zero();
     let w: Vec<Vec<Id>> = rates
@@ -389,37 +397,12 @@ fn descriptor(
     for a in 0..nf {
         for b in 0..nf {
             let pairs: Vec<(Id, Id)> = (0..nf).map(|k| (w[k][a], mw[k][b])).collect();
-            md[lowered.layout.speed_states[a]][lowered.layout.speed_states[b]] = graph.dot(&pairs);
+            md[layout.speed_states[a]][layout.speed_states[b]] = graph.dot(&pairs);
         }
     }
-    let dense = |e: &[Entry], cols: usize, zero: Id| {
-        let mut m = vec![vec![zero; cols]; ns];
-        for &(i, j, v) in e {
-            m[i][j] = v;
-        }
-        m
-    };
-    let (a, b) = (dense(jac_a, ns, zero), dense(jac_b, ni, zero));
-    let entries = |graph: &mut Graph, rhs: &[Vec<Id>], cols: usize| {
-        let mut out = Vec::new();
-        for (i, row) in md.iter().enumerate() {
-            for j in 0..cols {
-                let pairs: Vec<(Id, Id)> = (0..ns).map(|k| (row[k], rhs[k][j])).collect();
-                let v = graph.dot(&pairs);
-                if !graph.is_const(v, 0.0) {
-                    out.push((i, j, v));
-                }
-            }
-        }
-        out
-    };
-    let k = entries(graph, &a, ns);
-    let c = entries(graph, &b, ni);
-    let m: Vec<Entry> = md
-        .iter()
+    md.iter()
         .enumerate()
         .flat_map(|(i, row)| row.iter().enumerate().map(move |(j, &v)| (i, j, v)))
         .filter(|e| !graph.is_const(e.2, 0.0))
-        .collect();
-    (m, k, c)
+        .collect()
 }
