@@ -39,6 +39,7 @@ fn run() -> Result<(), String> {
         .out_dir(&out)
         .linearization(false)
         .runtime_impl(false)
+        .lanes(true)
         .cargo_output(false)
         .generate()
         .map(|_| ())

@@ -3,7 +3,11 @@
 
 fn main() {
     let specs = concat!(env!("CARGO_MANIFEST_DIR"), "/../model-spec/models");
-    if let Err(e) = gimbalgen_codegen::Builder::new().spec_dir(specs).generate() {
+    if let Err(e) = gimbalgen_codegen::Builder::new()
+        .spec_dir(specs)
+        .lanes(true)
+        .generate()
+    {
         eprintln!("error: {e}");
         std::process::exit(1);
     }

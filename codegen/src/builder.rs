@@ -78,6 +78,7 @@ pub struct Builder {
     linearization: bool,
     max_ops: usize,
     cargo_output: bool,
+    lanes: bool,
 }
 
 impl Default for Builder {
@@ -114,6 +115,7 @@ impl Builder {
             linearization: true,
             max_ops: crate::emit::MAX_EMIT_OPS,
             cargo_output: true,
+            lanes: false,
         }
     }
 
@@ -165,6 +167,16 @@ impl Builder {
     /// ([`CodegenError::TooLarge`]).
     pub fn max_ops(mut self, ops: usize) -> Builder {
         self.max_ops = ops;
+        self
+    }
+
+    /// Whether to emit the batched right-hand side `rhs_lanes` (default false): `rhs` for
+    /// several states at once, structure of arrays, bit-identical to `rhs` lane by lane, and
+    /// with the runtime implementation `SystemLanes` (`Family::instantiate_lanes`), which
+    /// ensembles and Monte Carlo runs use. It costs a second and third copy of the `rhs` body
+    /// to compile (portable and AVX2), instantiated where it is used.
+    pub fn lanes(mut self, yes: bool) -> Builder {
+        self.lanes = yes;
         self
     }
 
@@ -262,6 +274,7 @@ impl Builder {
                 runtime_impl: self.runtime_impl,
                 linearization: self.linearization,
                 max_ops: self.max_ops,
+                lanes: self.lanes,
             };
             let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
                 file: path.clone(),

@@ -91,6 +91,6 @@ pub use integrate::{
     MethodSettings, Rk4, Rosenbrock, RosenbrockOptions, RosenbrockSettings, StepStats, Stepper,
     zero_input,
 };
-pub use model::{InvalidParams, Model, ModelFamily, ParamCount, ParamError};
+pub use model::{InvalidParams, LANES, Model, ModelFamily, ModelLanes, ParamCount, ParamError};
 pub use simulate::{Method, SimOptions, simulate, simulate_into};
 pub use trajectory::Trajectory;

@@ -1,6 +1,7 @@
 //! The [`Model`] trait: what a generated (or evaluated) model offers the runtime, and
 //! [`ModelFamily`]: a generated model before its parameters are bound, as the registry of a
-//! generated crate lists it, and [`ParamError`]: why it cannot bind given values.
+//! generated crate lists it, and [`ParamError`]: why it cannot bind given values;
+//! [`ModelLanes`]: [`LANES`] models of a family evaluated together.
 
 /// A dynamical model `xdot = f(t, x, u)` with outputs `y = h(t, x, u)`, its parameters bound.
 ///
@@ -100,6 +101,28 @@ pub trait ModelFamily: Sync {
     /// The model with `params` bound (one value per parameter, in order), once they meet the
     /// spec's physical requirements (generated modules check them with `check_parameters`).
     fn instantiate(&self, params: &[f64]) -> Result<Box<dyn Model + Send + Sync>, ParamError>;
+    /// The model at [`LANES`] parameter sets evaluated together ([`ModelLanes`]), checked as
+    /// [`instantiate`](Self::instantiate) checks them; `Ok(None)` (the default) when its module
+    /// has no batched right-hand side, and callers evaluate lane by lane.
+    fn instantiate_lanes(
+        &self,
+        params: [&[f64]; LANES],
+    ) -> Result<Option<Box<dyn ModelLanes>>, ParamError> {
+        let _ = params;
+        Ok(None)
+    }
+}
+
+/// The lanes of a batched evaluation ([`ModelLanes`]): four states at once.
+pub const LANES: usize = 4;
+
+/// [`LANES`] models of one family, each with its parameters, whose right-hand sides are
+/// evaluated together: a generated module's `SystemLanes` (its `rhs_lanes`).
+pub trait ModelLanes: Send + Sync {
+    /// Writes `xdot = f(t, x, u)` for every lane, structure of arrays: `x[i][l]` is state `i`
+    /// of lane `l` (`n_states` rows of `x` and `xdot`, `n_inputs` of `u`). Each lane gets
+    /// exactly what [`Model::rhs`] of its model gives.
+    fn rhs_lanes(&self, t: f64, x: &[[f64; LANES]], u: &[[f64; LANES]], xdot: &mut [[f64; LANES]]);
 }
 
 /// Why a family cannot bind parameter values.

@@ -5,6 +5,9 @@
 //!   [`Controller`] with a zero-order hold; the controllers and their blocks are in
 //!   [`control`] (saturation, slew limits, anti-windup integrators, PID loops, matrix gains,
 //!   open-loop commands).
+//! * Ensembles ([`ensemble`]): many parameter sets and initial states of one model family run
+//!   by RK4 in lockstep, four at a time through the batched right-hand side
+//!   ([`simulate_ensemble`]).
 //! * Prescribed inputs as [`Profile`]s ([`profile`]), step-response numbers ([`summary`]) and
 //!   display units for summaries and plots ([`display_units`]).
 //! * Scenario files ([`scenario`](mod@scenario): format, preparation, controllers) run on any
@@ -29,6 +32,7 @@ pub use gimbalgen_runtime as runtime;
 pub mod analysis;
 pub mod control;
 pub mod display_units;
+pub mod ensemble;
 pub mod hybrid;
 pub mod output;
 pub mod plant_factory;
@@ -43,6 +47,7 @@ pub mod sweep;
 pub mod zoh;
 
 pub use control::{Controller, Measurement};
+pub use ensemble::{EnsembleMember, EnsembleOptions, EnsembleRun, simulate_ensemble};
 pub use output::OutputError;
 pub use output::csv::{CsvWriter, save_csv, write_csv};
 pub use output::decimate::Decimator;

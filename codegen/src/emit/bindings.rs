@@ -38,6 +38,8 @@ const RESERVED: &[&str] = &[
     "f64",
     "Params",
     "System",
+    "SystemLanes",
+    "Lanes",
     "Family",
     "Self",
     "Some",

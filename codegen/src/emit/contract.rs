@@ -38,6 +38,14 @@ pub(super) fn runtime_impl(m: &DerivedModel, opts: &EmitOptions) -> TokenStream 
     } else {
         quote! {}
     };
+    let (lanes_system, instantiate_lanes) = if opts.lanes {
+        (
+            super::lanes::lanes_system(),
+            super::lanes::instantiate_lanes(),
+        )
+    } else {
+        (quote! {}, quote! {})
+    };
     quote! {
         impl gimbalgen_runtime::Model for System {
             fn name(&self) -> &str { NAME }
@@ -99,7 +107,9 @@ pub(super) fn runtime_impl(m: &DerivedModel, opts: &EmitOptions) -> TokenStream 
                 check_parameters(&params)?;
                 Ok(Box::new(System { params }))
             }
+            #instantiate_lanes
         }
+        #lanes_system
     }
 }
 

@@ -1,6 +1,7 @@
 //! Printers from a derived model to target code, one per target over one schedule
 //! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
-//! named inputs in [`bindings`], Rust syntax in [`body`], its contract with the runtime and the
+//! named inputs in [`bindings`], the batched `rhs_lanes` in [`lanes`], Rust syntax in
+//! [`body`], its contract with the runtime and the
 //! registry in [`contract`], its parameter check in [`requirements`]), and the equations report
 //! as Markdown ([`markdown`]) or LaTeX ([`latex`]). [`mod@print`] is the walk they share,
 //! [`section`] a report section's printing, [`number`] the report's numbers.
@@ -9,6 +10,7 @@ pub mod bindings;
 pub mod body;
 pub mod contract;
 pub mod function;
+pub mod lanes;
 pub mod latex;
 pub mod markdown;
 pub mod number;

@@ -32,6 +32,9 @@ pub struct EmitOptions {
     /// [`MAX_EMIT_OPS`]); a larger model is an error ([`CodegenError::TooLarge`]) before any
     /// code is built.
     pub max_ops: usize,
+    /// Emit the batched right-hand side `rhs_lanes` ([`super::lanes`]) and, with the runtime
+    /// implementation, `SystemLanes` and `Family::instantiate_lanes`.
+    pub lanes: bool,
 }
 
 /// The default limit of [`EmitOptions::max_ops`]: 500,000 operations, about 1 GB of memory
@@ -49,6 +52,7 @@ impl Default for EmitOptions {
             runtime_impl: true,
             linearization: true,
             max_ops: MAX_EMIT_OPS,
+            lanes: false,
         }
     }
 }
@@ -252,6 +256,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             quote! { xdot[#i] }
         },
     ));
+    if opts.lanes {
+        functions.push(super::lanes::rhs_lanes(g, &bindings, l, &m.rhs));
+    }
     functions.push(fun(
         "mass_matrix",
         mass_doc,
