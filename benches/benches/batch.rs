@@ -1,6 +1,6 @@
 //! The batched right-hand side against the single call, per state, in one run: for the 4- and
-//! 16-link chains and the balloon model, `single` is one `rhs` call (one state), `lanes_4` and
-//! `lanes_8` one `rhs_lanes` call over 4 or 8 states. Criterion's throughput is in states, so
+//! 16-link chains and the balloon model, `single` is one `rhs` call (one state), `lanes_4` one
+//! `rhs_lanes` call over 4 states. Criterion's throughput is in states, so
 //! its `elem/s` figures compare per state directly.
 
 use std::hint::black_box;
@@ -11,7 +11,7 @@ use gimbalgen_benches::{chain_4, chain_16};
 use gimbalgen_models::balloon_pointing;
 use gimbalgen_test_support::Rng;
 
-/// Adds `single`, `lanes_4` and `lanes_8` of the module `$m` to a group named after it.
+/// Adds `single` and `lanes_4` of the module `$m` to a group named after it.
 macro_rules! bench_lanes {
     ($c:expr, $m:ident) => {{
         let mut rng = Rng::new(0x5EED);
@@ -29,7 +29,6 @@ macro_rules! bench_lanes {
             })
         });
         bench_lanes!(@lanes group, $m, 4, t, xs, us, p);
-        bench_lanes!(@lanes group, $m, 8, t, xs, us, p);
         group.finish();
     }};
     (@lanes $group:ident, $m:ident, $l:literal, $t:ident, $xs:ident, $us:ident, $p:ident) => {{

@@ -1,6 +1,6 @@
 //! The batched right-hand side `rhs_lanes` of every model generated with it — each shipped
 //! model and each benchmark chain — gives every lane exactly (bit for bit) what the scalar
-//! `rhs` gives that lane's state, input and parameters, at 4 and 8 lanes; a NaN or an infinity
+//! `rhs` gives that lane's state, input and parameters; a NaN or an infinity
 //! in one lane changes no other lane.
 
 use gimbalgen_test_support::Rng;
@@ -10,16 +10,17 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
-/// Checks `rhs_lanes::<$l>` of module `$m` against `rhs` lane by lane; lane 1 gets a NaN
+/// Checks `rhs_lanes` of module `$m` against `rhs` lane by lane; lane 1 gets a NaN
 /// state and lane 2 an infinite one when `$poison`.
 macro_rules! check_lanes {
-    ($m:path, $l:literal, $seed:expr, $poison:expr) => {{
+    ($m:path, $seed:expr, $poison:expr) => {{
         use $m as m;
+        const L: usize = m::LANES;
         let mut rng = Rng::new($seed);
-        let mut xs: [[f64; m::N_STATES]; $l] = std::array::from_fn(|_| rng.state());
-        let us: [[f64; m::N_INPUTS]; $l] = std::array::from_fn(|_| rng.input());
+        let mut xs: [[f64; m::N_STATES]; L] = std::array::from_fn(|_| rng.state());
+        let us: [[f64; m::N_INPUTS]; L] = std::array::from_fn(|_| rng.input());
         // each lane its own parameters: the defaults scaled by 1 + 1 % per lane
-        let ps: [m::Params; $l] = std::array::from_fn(|l| {
+        let ps: [m::Params; L] = std::array::from_fn(|l| {
             let values = m::Params::DEFAULT
                 .to_array()
                 .map(|v| v * (1.0 + 0.01 * l as f64));
@@ -29,14 +30,12 @@ macro_rules! check_lanes {
             xs[1][m::N_STATES - 1] = f64::NAN;
             xs[2][0] = f64::INFINITY;
         }
-        let x: [[f64; $l]; m::N_STATES] =
-            std::array::from_fn(|i| std::array::from_fn(|l| xs[l][i]));
-        let u: [[f64; $l]; m::N_INPUTS] =
-            std::array::from_fn(|i| std::array::from_fn(|l| us[l][i]));
+        let x: [[f64; L]; m::N_STATES] = std::array::from_fn(|i| std::array::from_fn(|l| xs[l][i]));
+        let u: [[f64; L]; m::N_INPUTS] = std::array::from_fn(|i| std::array::from_fn(|l| us[l][i]));
         let t = 0.375;
-        let mut batched = [[0.0; $l]; m::N_STATES];
+        let mut batched = [[0.0; L]; m::N_STATES];
         m::rhs_lanes(t, &x, &u, &ps, &mut batched);
-        for l in 0..$l {
+        for l in 0..L {
             let mut single = [0.0; m::N_STATES];
             m::rhs(t, &xs[l], &us[l], &ps[l], &mut single);
             for i in 0..m::N_STATES {
@@ -44,7 +43,7 @@ macro_rules! check_lanes {
                     same(batched[i][l], single[i]),
                     "{} ({} lanes, poisoned {}): lane {l}, xdot[{i}] = {} batched, {} single",
                     m::NAME,
-                    $l,
+                    L,
                     $poison,
                     batched[i][l],
                     single[i]
@@ -68,14 +67,12 @@ macro_rules! check_lanes {
     }};
 }
 
-/// Every check for module `$m`: 4 and 8 lanes, clean and poisoned, two draws each.
+/// Every check for module `$m`: clean and poisoned, two draws each.
 macro_rules! check_model {
     ($m:path) => {{
         for seed in [11, 12] {
-            check_lanes!($m, 4, seed, false);
-            check_lanes!($m, 8, seed, false);
-            check_lanes!($m, 4, seed, true);
-            check_lanes!($m, 8, seed, true);
+            check_lanes!($m, seed, false);
+            check_lanes!($m, seed, true);
         }
         1
     }};

@@ -22,7 +22,8 @@
 //!   loop `u = u₀(t) + K x` closed around a model as a [`StateFeedback`], whose Jacobian is the
 //!   exact closed-loop one.
 //! * [`ModelFamily`]: a generated model before its parameters are bound, as a generated
-//!   crate's registry (`MODELS`) lists it.
+//!   crate's registry (`MODELS`) lists it, and [`ModelLanes`]: [`LANES`] of its models
+//!   evaluated together (a generated `rhs_lanes`).
 //! * Errors ([`error`]): [`SimError`] and the stiff integrator's [`StiffFailure`].
 //!
 //! This crate is what every model user compiles: its only dependency is `thiserror`, and it has

@@ -248,11 +248,13 @@ impl Group {
             axpy(&mut stage, &self.x, h, &k3);
             f(&stage, &mut k4, t_next);
             let sixth = h / 6.0;
-            for i in 0..ns {
-                for l in 0..LANES {
-                    stage[i][l] =
-                        self.x[i][l] + sixth * (k1[i][l] + 2.0 * (k2[i][l] + k3[i][l]) + k4[i][l]);
-                }
+            for (((s, x), (a, b)), (c, d)) in stage
+                .iter_mut()
+                .zip(&self.x)
+                .zip(k1.iter().zip(&k2))
+                .zip(k3.iter().zip(&k4))
+            {
+                *s = std::array::from_fn(|l| x[l] + sixth * (a[l] + 2.0 * (b[l] + c[l]) + d[l]));
             }
             for (l, run) in runs.iter_mut().enumerate() {
                 if run.failure.is_none() {
@@ -308,9 +310,7 @@ impl Group {
 /// `out = x + a * k`, lane by lane.
 fn axpy(out: &mut [[f64; LANES]], x: &[[f64; LANES]], a: f64, k: &[[f64; LANES]]) {
     for ((o, xi), ki) in out.iter_mut().zip(x).zip(k) {
-        for l in 0..LANES {
-            o[l] = xi[l] + a * ki[l];
-        }
+        *o = std::array::from_fn(|l| xi[l] + a * ki[l]);
     }
 }
 

@@ -40,6 +40,7 @@ const RESERVED: &[&str] = &[
     "System",
     "SystemLanes",
     "Lanes",
+    "LANES",
     "Family",
     "Self",
     "Some",

@@ -1,9 +1,10 @@
-//! The batched right-hand side: `rhs_lanes`, the scalar `rhs`'s schedule evaluated for `L`
-//! states at once in structure-of-arrays form (`x[i][l]` is state `i` of lane `l`), every
-//! temporary a `Lanes<L>` (an emitted `[f64; L]` whose operators work lane by lane), so that
-//! LLVM packs each operation's lanes into vector instructions. Each lane computes exactly what `rhs` computes for it (the same
-//! operations in the same order, no fused multiply–add), so lanes are bit-identical to scalar
-//! calls and a NaN in one lane stays in it.
+//! The batched right-hand side: `rhs_lanes`, the scalar `rhs`'s schedule evaluated for `LANES`
+//! (4) states at once in structure-of-arrays form (`x[i][l]` is state `i` of lane `l`), every
+//! temporary a `Lanes<LANES>` (an emitted `[f64; LANES]` whose operators work lane by lane),
+//! so that LLVM packs each operation's lanes into vector instructions. Each lane computes
+//! exactly what `rhs` computes for it (the same operations in the same order, no fused
+//! multiply–add), so lanes are bit-identical to scalar calls and a NaN in one lane stays in it.
+//! The functions are not generic: they compile once, in the crate that generates them.
 //!
 //! On x86-64 the body is compiled twice: for the build's target (SSE2 by default, two `f64` a
 //! register) and under `#[target_feature(enable = "avx2")]` (four), picked at each call by
@@ -94,19 +95,19 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
     let lets = used.iter().enumerate().filter(|&(_, &u)| u).map(|(v, _)| {
         let name = b.var(v as u32);
         match layout.classify(v as u32) {
-            VarKind::Time => quote! { let t: Lanes<L> = Lanes::splat(t); },
+            VarKind::Time => quote! { let t: Lanes<LANES> = Lanes::splat(t); },
             VarKind::State(i) => quote! { let #name = Lanes(x[#i]); },
             VarKind::Input(i) => quote! { let #name = Lanes(u[#i]); },
             VarKind::Param(i) => {
                 let f = super::rust::ident(&layout.params[i].name);
-                quote! { let #name: Lanes<L> = Lanes(core::array::from_fn(|k| p[k].#f)); }
+                quote! { let #name: Lanes<LANES> = Lanes(core::array::from_fn(|k| p[k].#f)); }
             }
         }
     });
     let binds = sch.temps.iter().enumerate().map(|(k, e)| {
         let id = temp_ident(k);
         let e = print(&syntax, e).text;
-        quote! { let #id: Lanes<L> = #e; }
+        quote! { let #id: Lanes<LANES> = #e; }
     });
     let sets = sch.values.iter().enumerate().map(|(i, e)| {
         let e = print(&syntax, e).text;
@@ -119,24 +120,26 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
     };
     let ops = sch.ops();
     let doc = format!(
-        " [`rhs`] for `L` states at once, structure of arrays: `x[i][l]` is state `i` of lane\n \
+        " [`rhs`] for [`LANES`] states at once, structure of arrays: `x[i][l]` is state `i` of lane\n \
          `l`, `p[l]` lane `l`'s parameters, `t` shared. Every lane computes exactly what [`rhs`]\n \
          computes for it (bit-identical; a non-finite lane leaves the others alone). On x86-64\n \
          CPUs with AVX2 the lanes run four to a register, otherwise as the build's target allows\n \
          (two with SSE2).\n\n Cost per lane: {ops}."
     );
     let sig = quote! {
-        <const L: usize>(
+        (
             t: f64,
-            x: &[[f64; L]; N_STATES],
-            u: &[[f64; L]; N_INPUTS],
-            p: &[Params; L],
-            xdot: &mut [[f64; L]; N_STATES],
+            x: &[[f64; LANES]; N_STATES],
+            u: &[[f64; LANES]; N_INPUTS],
+            p: &[Params; LANES],
+            xdot: &mut [[f64; LANES]; N_STATES],
         )
     };
     quote! {
+        /// The states [`rhs_lanes`] evaluates at once.
+        pub const LANES: usize = 4;
+
         #[doc = #doc]
-        #[inline]
         pub fn rhs_lanes #sig {
             #[cfg(target_arch = "x86_64")]
             if std::is_x86_feature_detected!("avx2") {
