@@ -37,17 +37,21 @@ impl ModelFamily for ScalarOnly {
     }
 }
 
-/// Seven members: the payload inertias and cable length up to ±5 % off, small random states
-/// and torques.
+/// Seven members: the cable length and the payload's roll inertia up to ±5 % off, its pitch
+/// and yaw inertias (kept equal, so the triangle inequality holds) drawn from the Monte Carlo's
+/// range, small random states and torques.
 fn members() -> Vec<EnsembleMember> {
     let mut rng = Rng::new(2026);
     let names = balloon::PARAM_NAMES;
     (0..7)
         .map(|_| {
             let mut params = balloon::Params::DEFAULT.to_array().to_vec();
+            let pitch_yaw = rng.uniform(1795.0, 1865.0);
             for (p, name) in params.iter_mut().zip(names) {
-                if ["LC", "IP11", "IP22", "IP33"].contains(&name) {
-                    *p *= 1.0 + rng.uniform(-0.05, 0.05);
+                match name {
+                    "LC" | "IP11" => *p *= 1.0 + rng.uniform(-0.05, 0.05),
+                    "IP22" | "IP33" => *p = pitch_yaw,
+                    _ => {}
                 }
             }
             let x0 = (0..balloon::N_STATES)
