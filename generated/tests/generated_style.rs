@@ -110,9 +110,13 @@ fn every_function_reads_states_inputs_and_parameters_through_named_bindings() {
                 }
                 // The only place a variable is read: `let <name> = <src>;`, the name the
                 // spec's (a Rust identifier, `_` appended when it would clash).
+                // (`rhs_lanes` wraps its lanes' array: `let <name> = Lanes(<src>);`)
                 let binding = line
                     .strip_prefix("let ")
-                    .and_then(|r| r.strip_suffix(&format!(" = {src};")))
+                    .and_then(|r| {
+                        r.strip_suffix(&format!(" = {src};"))
+                            .or_else(|| r.strip_suffix(&format!(" = Lanes({src});")))
+                    })
                     .unwrap_or_else(|| panic!("{file}: `{src}` read outside a binding: {line}"));
                 assert!(
                     binding.trim_end_matches('_')
@@ -132,6 +136,7 @@ fn regenerating_a_module_is_byte_identical() {
     let dir = std::env::temp_dir().join(format!("gimbalgen-style-{}", std::process::id()));
     let made = Builder::new()
         .spec_dir(SPECS)
+        .lanes(true)
         .out_dir(&dir)
         .cargo_output(false)
         .generate()
