@@ -6,6 +6,9 @@
 //!   [`control`] (saturation, slew limits, anti-windup integrators, PID loops, matrix gains,
 //!   open-loop commands). Between samples the plant is integrated, stepped by a fixed number
 //!   of sample-aligned RK4 steps ([`aligned`]) or, when linear, stepped exactly ([`zoh`]).
+//! * Ensembles ([`ensemble`]): many parameter sets and initial states of one model family run
+//!   by RK4 in lockstep, four at a time through the batched right-hand side
+//!   ([`simulate_ensemble`]).
 //! * Prescribed inputs as [`Profile`]s ([`profile`]), step-response numbers ([`summary`]) and
 //!   display units for summaries and plots ([`display_units`]).
 //! * Scenario files ([`scenario`](mod@scenario): format, preparation, controllers) run on any
@@ -31,6 +34,7 @@ pub mod aligned;
 pub mod analysis;
 pub mod control;
 pub mod display_units;
+pub mod ensemble;
 pub mod hybrid;
 pub mod output;
 pub mod plant_factory;
@@ -45,6 +49,7 @@ pub mod sweep;
 pub mod zoh;
 
 pub use control::{Controller, Measurement};
+pub use ensemble::{EnsembleMember, EnsembleOptions, EnsembleRun, simulate_ensemble};
 pub use output::OutputError;
 pub use output::csv::{CsvWriter, save_csv, write_csv};
 pub use output::decimate::Decimator;
