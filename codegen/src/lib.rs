@@ -59,4 +59,4 @@ pub use emit::{EmitOptions, MAX_EMIT_OPS, emit_module};
 pub use error::CodegenError;
 pub use evaluator::{Evaluator, Workspace};
 pub use linearize::{Linearization, linearize};
-pub use model::DerivedModel;
+pub use model::{DerivedModel, JacobianMethod};

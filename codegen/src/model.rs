@@ -10,6 +10,8 @@ use crate::error::CodegenError;
 use crate::expr::{Entry, Graph, Id, OpCount, Tape};
 pub use crate::layout::{Layout, ParamInfo, Signal, VarKind};
 use crate::lower::{Lowered, SpeedDef, lower};
+pub use crate::mechanics::analytical_jacobian::JacobianMethod;
+use crate::mechanics::analytical_jacobian::state_input_jacobians;
 use crate::mechanics::spatial::{V3, v_add, v_const, v_cross, v_dot};
 use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
@@ -44,6 +46,8 @@ pub struct DerivedModel {
     pub jac_a: Vec<Entry>,
     /// `B = ∂f/∂u`.
     pub jac_b: Vec<Entry>,
+    /// How `A` and `B` were derived (forward mode when the analytical route does not apply).
+    pub jacobian_method: JacobianMethod,
     /// `C = ∂h/∂x`.
     pub jac_c: Vec<Entry>,
     /// `D = ∂h/∂u`.
@@ -80,8 +84,14 @@ pub struct BodyKinematics {
 }
 
 impl DerivedModel {
-    /// Validates a spec and derives its equations of motion.
+    /// Validates a spec and derives its equations of motion, with the Jacobians by the
+    /// analytical derivatives of the recursive algorithms where the model allows it.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
+        DerivedModel::derive_with(spec, JacobianMethod::default())
+    }
+
+    /// [`DerivedModel::derive`] with the Jacobians `A`, `B` by `method`.
+    pub fn derive_with(spec: &Spec, method: JacobianMethod) -> Result<DerivedModel, CodegenError> {
         let resolved = gimbalgen_spec::validate(spec, "")?;
         let mut lowered = lower(&resolved)?;
         let mut graph = std::mem::take(&mut lowered.graph);
@@ -168,8 +178,16 @@ impl DerivedModel {
         let input_vars: Vec<u32> = (0..layout.inputs.len())
             .map(|i| layout.input_var(i))
             .collect();
-        let jac_a = graph.jacobian(&rhs, &state_vars);
-        let jac_b = graph.jacobian(&rhs, &input_vars);
+        let (jac_a, jac_b, jacobian_method) = state_input_jacobians(
+            &mut graph,
+            &lowered,
+            &qdd,
+            &map,
+            &rhs,
+            &state_vars,
+            &input_vars,
+            method,
+        );
         let jac_c = graph.jacobian(&output_exprs, &state_vars);
         let jac_d = graph.jacobian(&output_exprs, &input_vars);
         let speed_var_ids: Vec<u32> = layout
@@ -230,6 +248,7 @@ impl DerivedModel {
             energy,
             jac_a,
             jac_b,
+            jacobian_method,
             jac_c,
             jac_d,
             desc_m,

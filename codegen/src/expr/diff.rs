@@ -185,6 +185,56 @@ impl Graph {
     }
 }
 
+impl Graph {
+    /// [`Graph::jacobian`] with the derivatives of some nodes given: `seeds` pairs a node with
+    /// its derivative with respect to each of `vars`. The pass takes those as known and does not
+    /// descend into them, so what they depend on is not differentiated again; the chain rule
+    /// through everything else is the forward-mode one.
+    pub fn jacobian_seeded(
+        &mut self,
+        fs: &[Id],
+        vars: &[u32],
+        seeds: &[(Id, Vec<Id>)],
+    ) -> Vec<Entry> {
+        let cut: HashMap<Id, usize> = seeds.iter().enumerate().map(|(k, s)| (s.0, k)).collect();
+        // Reachable from `fs` without passing through a seeded node, in id (topological) order.
+        let mut seen = vec![false; self.len()];
+        let mut order: Vec<Id> = Vec::new();
+        let mut stack: Vec<Id> = fs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            order.push(id);
+            if !cut.contains_key(&id) {
+                stack.extend(Graph::operands(self.node(id)));
+            }
+        }
+        order.sort_unstable();
+        let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
+        for (c, &v) in vars.iter().enumerate() {
+            let mut memo = HashMap::with_capacity(order.len());
+            for &id in &order {
+                let d = match cut.get(&id) {
+                    Some(&k) => seeds[k].1[c],
+                    None => self.diff_node(id, v, &memo),
+                };
+                memo.insert(id, d);
+            }
+            cols.push(fs.iter().map(|f| memo[f]).collect());
+        }
+        let mut out = Vec::new();
+        for i in 0..fs.len() {
+            for (j, col) in cols.iter().enumerate() {
+                if !self.is_const(col[i], 0.0) {
+                    out.push((i, j, col[i]));
+                }
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

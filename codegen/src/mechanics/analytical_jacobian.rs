@@ -1,0 +1,216 @@
+//! The state and input Jacobians `A = ∂f/∂x`, `B = ∂f/∂u` of the right-hand side by the
+//! analytical derivatives of the recursive algorithms (Carpentier and Mansard, RSS 2018), and
+//! the choice between that route and plain forward mode.
+//!
+//! The free accelerations satisfy the inverse-dynamics residual `R = τ(q, q̇, q̈) − Q(x, u, t) =
+//! 0` ([`rnea_partials`]: `τ` is the Newton–Euler recursion, `Q` the applied generalized forces),
+//! so for each state or input `x`
+//!
+//! `∂q̈/∂x = M⁻¹ (dQ/dx − ∂τ/∂q · ∂q/∂x − ∂τ/∂q̇ · ∂q̇/∂x)`,
+//!
+//! at `q̈` the articulated-body result already in the graph (shared with the right-hand side),
+//! `q̇` the rates the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small
+//! expressions), and `M⁻¹` applied by the [`Ltdl`] factorization over all columns. Those columns
+//! then seed forward mode over the right-hand side ([`Graph::jacobian_seeded`]): the
+//! acceleration nodes' derivatives are given, so every other row — coordinate rates, the
+//! balloon's body-rate speeds (`ω·e` of the outward pass's accelerations), Dahl and LuGre
+//! states — is differentiated exactly by the ordinary chain rule, without entering the
+//! articulated-body recursion. The cost is O(n²) entries plus the dense solves, where forward
+//! mode through the recursion is O(n) per state with a large constant.
+//!
+//! Prescribed and locked coordinates and the base's acceleration may depend on anything (the
+//! azimuth–elevation gimbal's roll is an input): their columns of the partials carry the chain
+//! rule. The route needs the tree's geometry and inertias (joint offsets, mass properties) to
+//! be functions of time and parameters only, so that `τ` sees the states and inputs only
+//! through the coordinates' motion and the base's; and each coordinate on one link, free ones
+//! numbered parents first. Every shipped spec satisfies this
+//! (`codegen/tests/analytical_jacobian.rs` checks that each takes the route); a spec whose,
+//! say, centre of mass moves with a state falls back to forward mode.
+
+use std::collections::HashMap;
+
+use super::ltdl::Ltdl;
+use super::rnea_derivatives::rnea_partials;
+use super::tree::Motion;
+use crate::expr::{Entry, Graph, Id, Node};
+use crate::layout::{Layout, VarKind};
+use crate::lower::Lowered;
+
+/// How the linearization's `A` and `B` are derived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JacobianMethod {
+    /// Analytical derivatives of the recursive algorithms (the default), falling back to
+    /// forward mode for a model the route does not cover.
+    #[default]
+    Analytical,
+    /// Forward-mode differentiation of the right-hand side, one pass per variable.
+    ForwardMode,
+}
+
+/// `A` and `B` of `rhs` (in terms of the states), by `method`, and the method that was used.
+/// `qdd` are the articulated-body accelerations in the placeholder rates, `rates` maps each
+/// placeholder to its rate in the states.
+#[allow(clippy::too_many_arguments)]
+pub fn state_input_jacobians(
+    g: &mut Graph,
+    lowered: &Lowered,
+    qdd: &[Id],
+    rates: &HashMap<u32, Id>,
+    rhs: &[Id],
+    state_vars: &[u32],
+    input_vars: &[u32],
+    method: JacobianMethod,
+) -> (Vec<Entry>, Vec<Entry>, JacobianMethod) {
+    let vars: Vec<u32> = state_vars.iter().chain(input_vars).copied().collect();
+    let seeds = match method {
+        JacobianMethod::Analytical => acceleration_seeds(g, lowered, qdd, rates, &vars),
+        JacobianMethod::ForwardMode => None,
+    };
+    let Some(seeds) = seeds else {
+        let a = g.jacobian(rhs, state_vars);
+        let b = g.jacobian(rhs, input_vars);
+        return (a, b, JacobianMethod::ForwardMode);
+    };
+    let ns = state_vars.len();
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for (i, j, e) in g.jacobian_seeded(rhs, &vars, &seeds) {
+        if j < ns {
+            a.push((i, j, e));
+        } else {
+            b.push((i, j - ns, e));
+        }
+    }
+    (a, b, JacobianMethod::Analytical)
+}
+
+/// Each free acceleration node of the right-hand side with its derivative by each of `vars`,
+/// or `None` when the model is outside the route (see the module doc).
+fn acceleration_seeds(
+    g: &mut Graph,
+    lowered: &Lowered,
+    qdd: &[Id],
+    rates: &HashMap<u32, Id>,
+    vars: &[u32],
+) -> Option<Vec<(Id, Vec<Id>)>> {
+    let tree = &lowered.tree;
+    let nf = tree.n_free();
+    if !geometry_is_fixed(g, lowered) {
+        return None;
+    }
+    let parts = rnea_partials(g, tree, qdd);
+    let nc = tree.coords.len();
+    let zero = g.zero();
+    // What the columns' motion is, in the states and inputs: each coordinate's angle, rate and
+    // (when not free) acceleration, and the base's acceleration.
+    let motion: Vec<Id> = tree
+        .coords
+        .iter()
+        .flat_map(|c| {
+            let free = matches!(c.motion, Motion::Free { .. });
+            [c.q, c.qd, if free { zero } else { c.qdd }]
+        })
+        .chain(tree.base_accel)
+        .collect();
+    let flat: Vec<Id> = [&parts.dq, &parts.dv, &parts.da]
+        .into_iter()
+        .flat_map(|m| m.iter().flatten().copied())
+        .chain(parts.d_base.iter().flatten().copied())
+        .chain(parts.applied.iter().copied())
+        .chain(qdd.iter().copied())
+        .chain(motion.iter().copied())
+        .collect();
+    let mut sub = g.substitute(&flat, rates).into_iter();
+    let mut take = |k: usize| sub.by_ref().take(k).collect::<Vec<Id>>();
+    let rows =
+        |v: Vec<Id>, w: usize| -> Vec<Vec<Id>> { v.chunks(w.max(1)).map(<[Id]>::to_vec).collect() };
+    let dq = rows(take(nf * nc), nc);
+    let dv = rows(take(nf * nc), nc);
+    let da = rows(take(nf * nc), nc);
+    let d_base = rows(take(nf * 3), 3);
+    let applied = take(nf);
+    let accel = take(nf);
+    let motion = take(3 * nc + 3);
+
+    // The mass matrix: the acceleration partials on the free columns, in free order.
+    let mut free_coord = vec![0; nf];
+    for (c, coord) in tree.coords.iter().enumerate() {
+        if let Motion::Free { index } = coord.motion {
+            free_coord[index] = c;
+        }
+    }
+    let mass: Vec<Vec<Id>> = da
+        .iter()
+        .map(|row| free_coord.iter().map(|&c| row[c]).collect())
+        .collect();
+    let ltdl = Ltdl::factor(g, &mass, &parts.free_parent)?;
+
+    let dense = |g: &mut Graph, fs: &[Id]| {
+        let mut m = vec![vec![g.zero(); vars.len()]; fs.len()];
+        for (i, j, e) in g.jacobian(fs, vars) {
+            m[i][j] = e;
+        }
+        m
+    };
+    let d_applied = dense(g, &applied);
+    let d_motion = dense(g, &motion);
+
+    let mut columns: Vec<Vec<Id>> = vec![Vec::with_capacity(vars.len()); nf];
+    for c in 0..vars.len() {
+        let b: Vec<Id> = (0..nf)
+            .map(|k| {
+                let mut terms: Vec<(Id, Id)> = Vec::with_capacity(3 * nc + 3);
+                for j in 0..nc {
+                    terms.push((dq[k][j], d_motion[3 * j][c]));
+                    terms.push((dv[k][j], d_motion[3 * j + 1][c]));
+                    terms.push((da[k][j], d_motion[3 * j + 2][c]));
+                }
+                for m in 0..3 {
+                    terms.push((d_base[k][m], d_motion[3 * nc + m][c]));
+                }
+                let t = g.dot(&terms);
+                g.sub(d_applied[k][c], t)
+            })
+            .collect();
+        for (col, x) in columns.iter_mut().zip(ltdl.solve(g, &b)) {
+            col.push(x);
+        }
+    }
+    let mut seeds: Vec<(Id, Vec<Id>)> = Vec::with_capacity(nf);
+    for (&node, col) in accel.iter().zip(columns) {
+        let seeded = matches!(g.node(node), Node::Const(_) | Node::Var(_))
+            || seeds.iter().any(|s| s.0 == node);
+        if !seeded {
+            seeds.push((node, col));
+        }
+    }
+    Some(seeds)
+}
+
+/// True when the tree's geometry and inertias depend on time and parameters only, and each
+/// coordinate turns one link.
+fn geometry_is_fixed(g: &Graph, lowered: &Lowered) -> bool {
+    let tree = &lowered.tree;
+    let mut fixed: Vec<Id> = Vec::new();
+    for link in &tree.links {
+        fixed.extend(link.offset);
+        if let Some(b) = &link.body {
+            fixed.push(b.mass);
+            fixed.extend(b.com);
+            fixed.extend(b.inertia.iter().flatten());
+        }
+    }
+    let one_link_each = tree.coords.iter().enumerate().all(|(ci, c)| {
+        tree.links.iter().filter(|l| l.coord == Some(ci)).count() == 1 && c.link < tree.links.len()
+    });
+    one_link_each && only_time_and_params(g, &lowered.layout, &fixed)
+}
+
+fn only_time_and_params(g: &Graph, layout: &Layout, ids: &[Id]) -> bool {
+    g.reachable(ids).into_iter().all(|id| match g.node(id) {
+        Node::Var(v) => {
+            (v as usize) < layout.n_vars()
+                && matches!(layout.classify(v), VarKind::Time | VarKind::Param(_))
+        }
+        _ => true,
+    })
+}

@@ -1,0 +1,301 @@
+//! The analytical partial derivatives of recursive Newton–Euler inverse dynamics (Carpentier and
+//! Mansard, RSS 2018), unrolled symbolically: `∂τ/∂q`, `∂τ/∂q̇` and the mass matrix `∂τ/∂q̈` of
+//! the free coordinates, in O(n) per entry-free pass plus a few operations per pair of joints.
+//!
+//! Everything is in the base (world) frame, where moving a joint `j` turns the whole subtree
+//! beyond it rigidly: a motion vector `m` carried by that subtree changes by `S_j × m`, an
+//! inertia `I` by `S_j ×* I − I S_j ×`, so no transform needs differentiating. With the
+//! velocities `v`, accelerations `a` (with `q̈` the articulated-body result), body forces
+//! `f = I a + v ×* I v`, and over each subtree the composite inertia `Iᶜ`, force `F`, momentum
+//! `H` and inertia rate `İᶜ = Σ (v ×* I − I v ×)`, and per joint `Ψ̇ = v_λ × S`,
+//! `Ψ̈ = a_λ × S + v_λ × Ψ̇`:
+//!
+//! * for `i` in the subtree of `j`: `∂τ_i/∂q_j = αᵢ·Ψ̈_j + βᵢ·Ψ̇_j`, `∂τ_i/∂q̇_j = 2 αᵢ·Ψ̇_j +
+//!   βᵢ·S_j`, `M_ij = αᵢ·S_j`, with `αᵢ = Iᶜᵢ Sᵢ`, `βᵢ = İᶜᵢ Sᵢ − Sᵢ ×* Hᵢ`;
+//! * for `i` an ancestor of `j`: `∂τ_i/∂q_j = Sᵢ·(S_j ×* F_j + Iᶜ_j Ψ̈_j + İᶜ_j Ψ̇_j + Ψ̇_j ×*
+//!   H_j)`, `∂τ_i/∂q̇_j = Sᵢ·(2 Iᶜ_j Ψ̇_j + İᶜ_j S_j + S_j ×* H_j)`;
+//! * zero between joints on different branches.
+//!
+//! The same holds for prescribed and locked joints, whose columns carry the chain rule through
+//! their given motion, with `∂τ_i/∂q̈_j = αᵢ·S_j` (or `Sᵢ·α_j` above), and `∂τᵢ/∂a₀ = αᵢ`
+//! for the base's acceleration. The applied generalized forces (the tree's `gen_force` and the
+//! links' wrenches projected on the joints, in world axes) are returned as expressions for the
+//! caller to differentiate by forward mode: they are small and may depend on anything (inputs,
+//! auxiliary states, time).
+
+use super::spatial::{Inertia6, M3, Sv, V3, m_add, m_mul, m_scale, m_transpose, m_vec, skew};
+use super::spatial::{v_add, v_cross, v_dot};
+use super::tree::Tree;
+use crate::expr::{Graph, Id};
+
+/// The partial derivatives of `τ = RNEA(q, q̇, q̈)`: rows are the free coordinates' joint
+/// forces, columns every coordinate of the tree (free, prescribed or locked, in
+/// [`Tree::coords`] order), each at the others fixed.
+#[derive(Debug, Clone)]
+pub struct RneaPartials {
+    /// `∂τ/∂q`.
+    pub dq: Vec<Vec<Id>>,
+    /// `∂τ/∂q̇`.
+    pub dv: Vec<Vec<Id>>,
+    /// `∂τ/∂q̈`: on the free columns, the mass matrix (zero between branches).
+    pub da: Vec<Vec<Id>>,
+    /// `∂τ/∂a₀` for the base's linear acceleration `a₀` (the tree's `base_accel`).
+    pub d_base: Vec<[Id; 3]>,
+    /// The applied generalized forces `Q` (with `τ(q̈) = Q` the equations of motion).
+    pub applied: Vec<Id>,
+    /// The free parent of each free coordinate: the nearest ancestor joint that is free.
+    pub free_parent: Vec<Option<usize>>,
+}
+
+/// Per-link world-frame quantities of the forward pass.
+struct WorldLink {
+    s: Sv,
+    v: Sv,
+    a: Sv,
+}
+
+/// The partials at the free accelerations `qdd` (expressions, e.g. the articulated-body result).
+// Link `i` indexes several per-link arrays at once; an index loop reads best.
+#[allow(clippy::needless_range_loop)]
+pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
+    let n = tree.links.len();
+    let nf = tree.n_free();
+    let kin = tree.kinematics(g);
+    let zero = g.zero();
+    let identity: M3 = {
+        let o = g.one();
+        [[o, zero, zero], [zero, o, zero], [zero, zero, o]]
+    };
+    let base_acc = tree.base_acceleration(g);
+
+    // Outward: poses, joint axes, velocities, accelerations, inertias, forces (world frame).
+    let mut rot: Vec<M3> = Vec::with_capacity(n);
+    let mut pos: Vec<V3> = Vec::with_capacity(n);
+    let mut world: Vec<WorldLink> = Vec::with_capacity(n);
+    let mut inertia: Vec<Inertia6> = Vec::with_capacity(n);
+    let mut rate: Vec<Inertia6> = Vec::with_capacity(n);
+    let mut force: Vec<Sv> = Vec::with_capacity(n);
+    let mut momentum: Vec<Sv> = Vec::with_capacity(n);
+    let mut load: Vec<Sv> = Vec::with_capacity(n);
+    for i in 0..n {
+        let link = &tree.links[i];
+        let (rp, pp, vp, ap) = match link.parent {
+            Some(p) => (rot[p], pos[p], world[p].v, world[p].a),
+            None => (identity, [zero; 3], Sv::zero(g), base_acc),
+        };
+        let x = &kin.xform[i];
+        let r = m_mul(g, &rp, &m_transpose(&x.e));
+        let off = m_vec(g, &rp, x.r);
+        let p = v_add(g, pp, off);
+        let (s, v, a) = match link.coord {
+            Some(c) => {
+                let coord = &tree.coords[c];
+                let axis = link.axis.map(|k| g.constant(k));
+                let w = m_vec(g, &r, axis);
+                let s = Sv {
+                    ang: w,
+                    lin: v_cross(g, p, w),
+                };
+                let qdd_i = tree.free_index(i).map_or(coord.qdd, |f| qdd[f]);
+                let vj = Sv::scale(g, coord.qd, s);
+                let v = Sv::add(g, vp, vj);
+                let aj = Sv::scale(g, qdd_i, s);
+                let a = Sv::add(g, ap, aj);
+                let c = Sv::cross_motion(g, v, vj);
+                (s, v, Sv::add(g, a, c))
+            }
+            None => (Sv::zero(g), vp, ap),
+        };
+        let (inr, dot) = match &link.body {
+            Some(b) => world_inertia(g, &r, p, v, b.mass, b.com, &b.inertia),
+            None => (Inertia6::zero(g), Inertia6::zero(g)),
+        };
+        let h = inr.apply(g, v);
+        let ia = inr.apply(g, a);
+        let vh = Sv::cross_force(g, v, h);
+        force.push(Sv::add(g, ia, vh));
+        momentum.push(h);
+        // The link's wrench, about its origin in its axes, to the world origin in world axes.
+        let wl = tree.wrench[i];
+        let f = m_vec(g, &r, wl.lin);
+        let nr = m_vec(g, &r, wl.ang);
+        let pf = v_cross(g, p, f);
+        load.push(Sv {
+            ang: v_add(g, nr, pf),
+            lin: f,
+        });
+        rot.push(r);
+        pos.push(p);
+        world.push(WorldLink { s, v, a });
+        inertia.push(inr);
+        rate.push(dot);
+    }
+
+    // Inward: composites over each subtree.
+    for i in (0..n).rev() {
+        if let Some(p) = tree.links[i].parent {
+            inertia[p] = Inertia6::add(g, &inertia[p], &inertia[i]);
+            rate[p] = Inertia6::add(g, &rate[p], &rate[i]);
+            force[p] = Sv::add(g, force[p], force[i]);
+            momentum[p] = Sv::add(g, momentum[p], momentum[i]);
+            load[p] = Sv::add(g, load[p], load[i]);
+        }
+    }
+
+    // Per joint (every link with a coordinate): the vectors the pair terms dot.
+    struct Joint {
+        s: Sv,
+        alpha: Sv,
+        beta: Sv,
+        psi_d: Sv,
+        psi_dd: Sv,
+        g_q: Sv,
+        g_v: Sv,
+    }
+    let mut joints: Vec<Option<Joint>> = (0..n).map(|_| None).collect();
+    let mut applied = vec![zero; nf];
+    let mut d_base = vec![[zero; 3]; nf];
+    for i in 0..n {
+        if tree.links[i].coord.is_none() {
+            continue;
+        }
+        let (vp, ap) = match tree.links[i].parent {
+            Some(p) => (world[p].v, world[p].a),
+            None => (Sv::zero(g), base_acc),
+        };
+        let s = world[i].s;
+        let (ic, id, fc, hc) = (&inertia[i], &rate[i], force[i], momentum[i]);
+        let alpha = ic.apply(g, s);
+        let ids = id.apply(g, s);
+        let sh = Sv::cross_force(g, s, hc);
+        let beta = Sv::sub(g, ids, sh);
+        let psi_d = Sv::cross_motion(g, vp, s);
+        let t1 = Sv::cross_motion(g, ap, s);
+        let t2 = Sv::cross_motion(g, vp, psi_d);
+        let psi_dd = Sv::add(g, t1, t2);
+        let sf = Sv::cross_force(g, s, fc);
+        let ip = ic.apply(g, psi_dd);
+        let dp = id.apply(g, psi_d);
+        let ph = Sv::cross_force(g, psi_d, hc);
+        let g_q = [ip, dp, ph]
+            .into_iter()
+            .fold(sf, |acc, x| Sv::add(g, acc, x));
+        let ipd = ic.apply(g, psi_d);
+        let ipd2 = Sv::add(g, ipd, ipd);
+        let g_v = Sv::add(g, ipd2, ids);
+        let g_v = Sv::add(g, g_v, sh);
+        if let Some(f) = tree.free_index(i) {
+            let projected = Sv::dot(g, s, load[i]);
+            applied[f] = g.add(tree.gen_force[f], projected);
+            // The base's acceleration moves every body of the subtree alike.
+            d_base[f] = alpha.lin;
+        }
+        joints[i] = Some(Joint {
+            s,
+            alpha,
+            beta,
+            psi_d,
+            psi_dd,
+            g_q,
+            g_v,
+        });
+    }
+
+    let nc = tree.coords.len();
+    let mut dq = vec![vec![zero; nc]; nf];
+    let mut dv = vec![vec![zero; nc]; nf];
+    let mut da = vec![vec![zero; nc]; nf];
+    let mut free_parent = vec![None; nf];
+    // Each pair of a joint `d` and a joint `u` at or above it.
+    for d in 0..n {
+        let (Some(jd), Some(cd)) = (&joints[d], tree.links[d].coord) else {
+            continue;
+        };
+        let fd = tree.free_index(d);
+        let mut up = Some(d);
+        while let Some(u) = up {
+            up = tree.links[u].parent;
+            let (Some(ju), Some(cu)) = (&joints[u], tree.links[u].coord) else {
+                continue;
+            };
+            let fu = tree.free_index(u);
+            if let Some(f) = fd {
+                let x = Sv::dot(g, jd.alpha, ju.psi_dd);
+                let y = Sv::dot(g, jd.beta, ju.psi_d);
+                dq[f][cu] = g.add(x, y);
+                let x = Sv::dot(g, jd.alpha, ju.psi_d);
+                let x2 = g.add(x, x);
+                let y = Sv::dot(g, jd.beta, ju.s);
+                dv[f][cu] = g.add(x2, y);
+                da[f][cu] = Sv::dot(g, jd.alpha, ju.s);
+                if let (Some(p), true) = (fu, u != d && free_parent[f].is_none()) {
+                    free_parent[f] = Some(p);
+                }
+            }
+            if let (Some(f), true) = (fu, u != d) {
+                dq[f][cd] = Sv::dot(g, ju.s, jd.g_q);
+                dv[f][cd] = Sv::dot(g, ju.s, jd.g_v);
+                da[f][cd] = Sv::dot(g, ju.s, jd.alpha);
+            }
+        }
+    }
+    RneaPartials {
+        dq,
+        dv,
+        da,
+        d_base,
+        applied,
+        free_parent,
+    }
+}
+
+/// A body's spatial inertia about the world origin in world axes, and its rate of change
+/// `v ×* I − I v ×` as the body moves with spatial velocity `v`: for the centre of mass `c`
+/// moving at `ċ = v_O + ω × c` and the rotational inertia `J = R Jₗ Rᵀ` turning at
+/// `J̇ = ω× J − J ω×`, the blocks' rates `J̇ + m (2 (c·ċ) 1 − ċ cᵀ − c ċᵀ)` and `m [ċ]×`.
+fn world_inertia(
+    g: &mut Graph,
+    r: &M3,
+    p: V3,
+    v: Sv,
+    mass: Id,
+    com: V3,
+    local: &M3,
+) -> (Inertia6, Inertia6) {
+    let rc = m_vec(g, r, com);
+    let c = v_add(g, p, rc);
+    let rj = m_mul(g, r, local);
+    let j = m_mul(g, &rj, &m_transpose(r));
+    let inertia = Inertia6::rigid(g, mass, c, &j);
+    let turn = v_cross(g, v.ang, c);
+    let cd = v_add(g, v.lin, turn);
+    let w = skew(g, v.ang);
+    let wj = m_mul(g, &w, &j);
+    let jd = m_add(g, &wj, &m_transpose(&wj));
+    let ccd = v_dot(g, c, cd);
+    let zero = g.zero();
+    let mut a = [[zero; 3]; 3];
+    for row in 0..3 {
+        for col in row..3 {
+            let x = g.mul(cd[row], c[col]);
+            let y = g.mul(c[row], cd[col]);
+            let mut s = g.add(x, y);
+            if row == col {
+                let d = g.add(ccd, ccd);
+                s = g.sub(s, d);
+            }
+            let ms = g.mul(mass, s);
+            let e = g.sub(jd[row][col], ms);
+            a[row][col] = e;
+            a[col][row] = e;
+        }
+    }
+    let cdx = skew(g, cd);
+    let b = m_scale(g, mass, &cdx);
+    let rate = Inertia6 {
+        a,
+        b,
+        c: [[zero; 3]; 3],
+    };
+    (inertia, rate)
+}
