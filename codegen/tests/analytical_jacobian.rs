@@ -1,13 +1,14 @@
 //! The Jacobians `A`, `B` by the analytical derivatives of the recursive algorithms equal the
 //! forward-mode ones and central finite differences of the right-hand side, for every shipped
-//! model and the benchmarks' chains; every one of them takes the analytical route; and on the
-//! chains it needs fewer operations, growing more slowly with the length.
+//! model and the benchmarks' chains; every one of them takes the analytical route; and from 8
+//! links on the chains need fewer operations that way (the default keeps the fewer).
 
 mod common;
 
 #[path = "../../benches/src/chain.rs"]
 mod chain;
 
+use gimbalgen_codegen::expr::OpCount;
 use gimbalgen_codegen::{DerivedModel, Evaluator, JacobianMethod};
 use gimbalgen_spec::Spec;
 
@@ -171,4 +172,62 @@ fn analytical_jacobians_equal_forward_mode_and_finite_differences() {
             }
         }
     }
+}
+
+/// Operations of the full `A`, `B` (everything the `jacobians` function evaluates).
+fn jacobian_ops(model: &DerivedModel) -> usize {
+    let roots: Vec<_> = model
+        .jac_a
+        .iter()
+        .chain(&model.jac_b)
+        .map(|e| e.2)
+        .collect();
+    OpCount::of(&model.graph, &roots).total()
+}
+
+#[test]
+fn analytical_chain_jacobians_take_fewer_operations_from_8_links_and_the_default_keeps_the_fewer() {
+    let mut rows = Vec::new();
+    for n in [2, 4, 8, 16, 32] {
+        let spec =
+            gimbalgen_spec::from_str(&chain::chain_spec_json(n), &chain::chain_name(n)).unwrap();
+        let chosen = DerivedModel::derive(&spec).unwrap();
+        let analytical =
+            jacobian_ops(&DerivedModel::derive_with(&spec, JacobianMethod::Analytical).unwrap());
+        let forward =
+            jacobian_ops(&DerivedModel::derive_with(&spec, JacobianMethod::ForwardMode).unwrap());
+        println!(
+            "chain_{n}: A, B analytical {analytical} ops, forward mode {forward} ops; the default takes {:?}",
+            chosen.jacobian_method
+        );
+        let want = if analytical < forward {
+            JacobianMethod::Analytical
+        } else {
+            JacobianMethod::ForwardMode
+        };
+        if n >= 8 {
+            assert_eq!(want, JacobianMethod::Analytical, "chain_{n}");
+        }
+        assert_eq!(
+            chosen.jacobian_method, want,
+            "chain_{n}: the default keeps the fewer"
+        );
+        assert_eq!(jacobian_ops(&chosen), analytical.min(forward), "chain_{n}");
+        rows.push((n, analytical, forward));
+    }
+    let exponent = |k: usize| {
+        let (a, b) = (rows[rows.len() - 2], rows[rows.len() - 1]);
+        let (x, y) = if k == 1 { (a.1, b.1) } else { (a.2, b.2) };
+        (y as f64 / x as f64).log2()
+    };
+    let (_, a16, f16) = rows[3];
+    assert!(
+        2 * a16 < f16,
+        "chain_16: analytical {a16} ops is not under half of forward mode's {f16}"
+    );
+    println!(
+        "growth exponent 16 → 32: analytical {:.2}, forward mode {:.2}",
+        exponent(1),
+        exponent(2)
+    );
 }

@@ -10,7 +10,8 @@
 //!
 //! at `q̈` the articulated-body result already in the graph (shared with the right-hand side),
 //! `q̇` the rates the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small
-//! expressions), and `M⁻¹` applied by the [`Ltdl`] factorization over all columns. Those columns
+//! expressions), and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
+//! actuator's, then cost nothing). Those columns
 //! then seed forward mode over the right-hand side ([`Graph::jacobian_seeded`]): the
 //! acceleration nodes' derivatives are given, so every other row — coordinate rates, the
 //! balloon's body-rate speeds (`ω·e` of the outward pass's accelerations), Dahl and LuGre
@@ -32,24 +33,33 @@ use std::collections::HashMap;
 use super::ltdl::Ltdl;
 use super::rnea_derivatives::rnea_partials;
 use super::tree::Motion;
-use crate::expr::{Entry, Graph, Id, Node};
+use crate::expr::{Entry, Graph, Id, Node, OpCount};
 use crate::layout::{Layout, VarKind};
 use crate::lower::Lowered;
 
 /// How the linearization's `A` and `B` are derived.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum JacobianMethod {
-    /// Analytical derivatives of the recursive algorithms (the default), falling back to
-    /// forward mode for a model the route does not cover.
+    /// The analytical route where it covers the model, except that for a small model (forward
+    /// mode over at most [`SMALL_FORWARD_MODE`] node derivatives) forward mode is tried too and
+    /// the one with fewer operations kept: the route's fixed cost per joint does not pay below
+    /// four or so joints. The default.
     #[default]
+    Fewest,
+    /// Analytical derivatives of the recursive algorithms, falling back to forward mode for a
+    /// model the route does not cover.
     Analytical,
     /// Forward-mode differentiation of the right-hand side, one pass per variable.
     ForwardMode,
 }
 
-/// `A` and `B` of `rhs` (in terms of the states), by `method`, and the method that was used.
-/// `qdd` are the articulated-body accelerations in the placeholder rates, `rates` maps each
-/// placeholder to its rate in the states.
+/// The size (nodes the right-hand side reaches times the variables) up to which
+/// [`JacobianMethod::Fewest`] also tries forward mode.
+pub const SMALL_FORWARD_MODE: usize = 100_000;
+
+/// `A` and `B` of `rhs` (in terms of the states), by `method`, and the method that was used
+/// (`Analytical` or `ForwardMode`). `qdd` are the articulated-body accelerations in the
+/// placeholder rates, `rates` maps each placeholder to its rate in the states.
 #[allow(clippy::too_many_arguments)]
 pub fn state_input_jacobians(
     g: &mut Graph,
@@ -62,14 +72,19 @@ pub fn state_input_jacobians(
     method: JacobianMethod,
 ) -> (Vec<Entry>, Vec<Entry>, JacobianMethod) {
     let vars: Vec<u32> = state_vars.iter().chain(input_vars).copied().collect();
+    let forward = |g: &mut Graph| {
+        let a = g.jacobian(rhs, state_vars);
+        let b = g.jacobian(rhs, input_vars);
+        (a, b, JacobianMethod::ForwardMode)
+    };
     let seeds = match method {
-        JacobianMethod::Analytical => acceleration_seeds(g, lowered, qdd, rates, &vars),
+        JacobianMethod::Fewest | JacobianMethod::Analytical => {
+            acceleration_seeds(g, lowered, qdd, rates, &vars)
+        }
         JacobianMethod::ForwardMode => None,
     };
     let Some(seeds) = seeds else {
-        let a = g.jacobian(rhs, state_vars);
-        let b = g.jacobian(rhs, input_vars);
-        return (a, b, JacobianMethod::ForwardMode);
+        return forward(g);
     };
     let ns = state_vars.len();
     let (mut a, mut b) = (Vec::new(), Vec::new());
@@ -78,6 +93,17 @@ pub fn state_input_jacobians(
             a.push((i, j, e));
         } else {
             b.push((i, j - ns, e));
+        }
+    }
+    let small = g.reachable(rhs).len() * vars.len() <= SMALL_FORWARD_MODE;
+    if method == JacobianMethod::Fewest && small {
+        let ops = |g: &Graph, a: &[Entry], b: &[Entry]| {
+            let roots: Vec<Id> = a.iter().chain(b).map(|e| e.2).collect();
+            OpCount::of(g, &roots).total()
+        };
+        let (fa, fb, m) = forward(g);
+        if ops(g, &fa, &fb) < ops(g, &a, &b) {
+            return (fa, fb, m);
         }
     }
     (a, b, JacobianMethod::Analytical)
@@ -142,7 +168,7 @@ fn acceleration_seeds(
         .iter()
         .map(|row| free_coord.iter().map(|&c| row[c]).collect())
         .collect();
-    let ltdl = Ltdl::factor(g, &mass, &parts.free_parent)?;
+    let inverse = Ltdl::factor(g, &mass, &parts.free_parent)?.inverse(g);
 
     let dense = |g: &mut Graph, fs: &[Id]| {
         let mut m = vec![vec![g.zero(); vars.len()]; fs.len()];
@@ -171,8 +197,9 @@ fn acceleration_seeds(
                 g.sub(d_applied[k][c], t)
             })
             .collect();
-        for (col, x) in columns.iter_mut().zip(ltdl.solve(g, &b)) {
-            col.push(x);
+        for (col, row) in columns.iter_mut().zip(&inverse) {
+            let pairs: Vec<(Id, Id)> = row.iter().copied().zip(b.iter().copied()).collect();
+            col.push(g.dot(&pairs));
         }
     }
     let mut seeds: Vec<(Id, Vec<Id>)> = Vec::with_capacity(nf);

@@ -1,7 +1,7 @@
 //! Featherstone's LTDL factorization of a tree's mass matrix, unrolled symbolically:
 //! `M = Lᵀ D L` with `L` unit lower triangular and nonzero only where a column's coordinate is
-//! an ancestor of the row's, so branches cause no fill-in (RBDA §6.5), and the solve `M x = b`
-//! in the same sparsity. Coordinates must be numbered parents first.
+//! an ancestor of the row's, so branches cause no fill-in (RBDA §6.5), and the symmetric
+//! `M⁻¹` from it. Coordinates must be numbered parents first.
 
 use crate::expr::{Graph, Id};
 
@@ -53,32 +53,47 @@ impl Ltdl {
         })
     }
 
-    /// `x = M⁻¹ b`.
-    pub fn solve(&self, g: &mut Graph, b: &[Id]) -> Vec<Id> {
-        let n = b.len();
-        let mut x = b.to_vec();
-        // Lᵀ y = b, leaves first.
-        for i in (0..n).rev() {
-            let mut j = self.parent[i];
-            while let Some(jj) = j {
-                let p = g.mul(self.l[i][jj], x[i]);
-                x[jj] = g.sub(x[jj], p);
-                j = self.parent[jj];
+    /// `M⁻¹`, symmetric, as `V D⁻¹ Vᵀ` with `V = L⁻¹`: column `b` of `Vᵀ = L⁻ᵀ` is nonzero
+    /// only on `b` and its ancestors, so entry `(a, b)` sums over their common ancestors.
+    pub fn inverse(&self, g: &mut Graph) -> Vec<Vec<Id>> {
+        let n = self.inv_d.len();
+        let zero = g.zero();
+        // vt[b] = L⁻ᵀ e_b, by the leaves-first pass from b up.
+        let mut vt: Vec<Vec<Id>> = Vec::with_capacity(n);
+        for b in 0..n {
+            let mut y = vec![zero; n];
+            y[b] = g.one();
+            let mut i = Some(b);
+            while let Some(ii) = i {
+                let mut j = self.parent[ii];
+                while let Some(jj) = j {
+                    let p = g.mul(self.l[ii][jj], y[ii]);
+                    y[jj] = g.sub(y[jj], p);
+                    j = self.parent[jj];
+                }
+                i = self.parent[ii];
+            }
+            vt.push(y);
+        }
+        let scaled: Vec<Vec<Id>> = vt
+            .iter()
+            .map(|y| {
+                y.iter()
+                    .zip(&self.inv_d)
+                    .map(|(&v, &d)| g.mul(v, d))
+                    .collect()
+            })
+            .collect();
+        let mut inv = vec![vec![zero; n]; n];
+        for a in 0..n {
+            for b in a..n {
+                let pairs: Vec<(Id, Id)> = (0..n).map(|k| (vt[a][k], scaled[b][k])).collect();
+                let v = g.dot(&pairs);
+                inv[a][b] = v;
+                inv[b][a] = v;
             }
         }
-        for (xi, &d) in x.iter_mut().zip(&self.inv_d) {
-            *xi = g.mul(*xi, d);
-        }
-        // L x = z, roots first.
-        for i in 0..n {
-            let mut j = self.parent[i];
-            while let Some(jj) = j {
-                let p = g.mul(self.l[i][jj], x[jj]);
-                x[i] = g.sub(x[i], p);
-                j = self.parent[jj];
-            }
-        }
-        x
+        inv
     }
 }
 
@@ -95,7 +110,7 @@ mod tests {
     }
 
     #[test]
-    fn solves_a_branched_tree_matrix() {
+    fn inverts_a_branched_tree_matrix() {
         // Tree 0 → {1, 2}, 2 → 3: entries between 1 and 2 or 1 and 3 are zero.
         let parent = [None, Some(0), Some(0), Some(2)];
         let m = [
@@ -110,13 +125,14 @@ mod tests {
             .map(|r| r.iter().map(|&v| g.constant(v)).collect())
             .collect();
         let f = Ltdl::factor(&mut g, &mass, &parent).unwrap();
-        let b = [1.0, -2.0, 0.5, 3.0];
-        let bi: Vec<Id> = b.iter().map(|&v| g.constant(v)).collect();
-        let x = f.solve(&mut g, &bi);
-        let x = value(&g, &x);
+        let inv = f.inverse(&mut g);
+        let inv = value(&g, &inv.concat());
         for (r, row) in m.iter().enumerate() {
-            let mx: f64 = row.iter().zip(&x).map(|(a, b)| a * b).sum();
-            assert!((mx - b[r]).abs() < 1e-14, "row {r}: {mx} vs {}", b[r]);
+            for c in 0..4 {
+                let mx: f64 = (0..4).map(|k| row[k] * inv[k * 4 + c]).sum();
+                let want = if r == c { 1.0 } else { 0.0 };
+                assert!((mx - want).abs() < 1e-14, "(M M⁻¹)[{r}][{c}] = {mx}");
+            }
         }
     }
 

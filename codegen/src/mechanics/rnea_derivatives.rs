@@ -264,8 +264,20 @@ fn world_inertia(
 ) -> (Inertia6, Inertia6) {
     let rc = m_vec(g, r, com);
     let c = v_add(g, p, rc);
+    // J = R Jₗ Rᵀ, symmetric: six entries.
     let rj = m_mul(g, r, local);
-    let j = m_mul(g, &rj, &m_transpose(r));
+    let mut j = [[g.zero(); 3]; 3];
+    for row in 0..3 {
+        for col in row..3 {
+            let e = g.dot(&[
+                (rj[row][0], r[col][0]),
+                (rj[row][1], r[col][1]),
+                (rj[row][2], r[col][2]),
+            ]);
+            j[row][col] = e;
+            j[col][row] = e;
+        }
+    }
     let inertia = Inertia6::rigid(g, mass, c, &j);
     let turn = v_cross(g, v.ang, c);
     let cd = v_add(g, v.lin, turn);
