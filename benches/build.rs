@@ -8,6 +8,8 @@ mod chain;
 
 use std::path::{Path, PathBuf};
 
+use gimbalgen_codegen::JacobianMethod;
+
 fn main() {
     if let Err(message) = run() {
         eprintln!("error: {message}");
@@ -41,9 +43,42 @@ fn run() -> Result<(), String> {
         .runtime_impl(false)
         .cargo_output(false)
         .generate()
-        .map(|_| ())
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?;
+
+    // The 8- and 16-link chains again with their Jacobians, by the analytical derivatives of
+    // the recursive algorithms (`chain_16_analytical`, ...) and, with the feature
+    // `jacobian-baseline`, by forward mode (`chain_16_forward`: about a minute of rustc), each
+    // set in its own folder; their modules join the index the chains' builder wrote, outside
+    // its `for_each_model!` (the registry lists the rhs chains only).
+    let mut methods = vec![("analytical", JacobianMethod::Analytical)];
+    if std::env::var_os("CARGO_FEATURE_JACOBIAN_BASELINE").is_some() {
+        methods.push(("forward", JacobianMethod::ForwardMode));
+    }
+    let mut index = std::fs::read_to_string(out.join("models.rs"))
+        .map_err(|e| format!("{}: cannot read: {e}", out.join("models.rs").display()))?;
+    for (suffix, method) in methods {
+        let mut builder = gimbalgen_codegen::Builder::new()
+            .out_dir(out.join(suffix))
+            .jacobian_method(method)
+            .runtime_impl(false)
+            .cargo_output(false);
+        for n in JACOBIAN_CHAINS {
+            let name = chain::chain_name(n);
+            builder = builder.spec_as(chains.join(format!("{name}.json")), &format!("{name}_{suffix}"));
+        }
+        for made in builder.generate().map_err(|e| e.to_string())? {
+            index.push_str(&format!(
+                "#[path = {:?}]\npub mod {};\n",
+                made.file.display().to_string(),
+                made.module
+            ));
+        }
+    }
+    write_if_changed(&out.join("models.rs"), &index)
 }
+
+/// The chains whose Jacobians are emitted and benchmarked.
+const JACOBIAN_CHAINS: [usize; 2] = [8, 16];
 
 fn env_var(name: &str) -> Result<String, String> {
     std::env::var(name).map_err(|_| format!("{name} is not set: this script runs under cargo"))

@@ -14,6 +14,10 @@
 //! * `benches/micom.rs`: the MICOM mirror's `rhs` and `jacobians`, and one second of its
 //!   base-motion scenario by the stiff RODAS method against Dormand–Prince, with their steps.
 //!
+//! * `benches/jacobians.rs`: the 8- and 16-link chains' emitted `jacobians` by the analytical
+//!   derivatives of the recursive algorithms (`chain_16_analytical`) against forward mode
+//!   (`chain_16_forward`, with the feature `jacobian-baseline`), in one run.
+//!
 //! `build.rs` generates the chains' code into this crate, one module per chain
 //! (`gimbalgen_benches::chain_16::rhs`, …), without the linearization: only `rhs` is timed,
 //! and the 16-link chain's Jacobians alone would take rustc minutes to optimize. The shipped

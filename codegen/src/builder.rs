@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use crate::emit::{EmitOptions, emit_module};
 use crate::error::CodegenError;
-use crate::model::DerivedModel;
+use crate::model::{DerivedModel, JacobianMethod};
 
 /// Generates model modules from spec files, for a crate's `build.rs`.
 ///
@@ -76,6 +76,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     runtime_impl: bool,
     linearization: bool,
+    jacobian_method: JacobianMethod,
     max_ops: usize,
     cargo_output: bool,
 }
@@ -112,6 +113,7 @@ impl Builder {
             out_dir: None,
             runtime_impl: true,
             linearization: true,
+            jacobian_method: JacobianMethod::default(),
             max_ops: crate::emit::MAX_EMIT_OPS,
             cargo_output: true,
         }
@@ -157,6 +159,14 @@ impl Builder {
     /// and its companions are emitted.
     pub fn linearization(mut self, yes: bool) -> Builder {
         self.linearization = yes;
+        self
+    }
+
+    /// How the linearization's `A` and `B` are derived (default [`JacobianMethod::Fewest`]:
+    /// the analytical derivatives of the recursive algorithms, or forward mode on a small model
+    /// where that takes fewer operations).
+    pub fn jacobian_method(mut self, method: JacobianMethod) -> Builder {
+        self.jacobian_method = method;
         self
     }
 
@@ -247,7 +257,7 @@ impl Builder {
                     first.display()
                 )));
             }
-            let model = DerivedModel::derive(&spec).map_err(|e| CodegenError::InFile {
+            let model = DerivedModel::derive_with(&spec, self.jacobian_method).map_err(|e| CodegenError::InFile {
                 file: path.clone(),
                 source: Box::new(e),
             })?;
