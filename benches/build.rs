@@ -64,7 +64,10 @@ fn run() -> Result<(), String> {
             .cargo_output(false);
         for n in JACOBIAN_CHAINS {
             let name = chain::chain_name(n);
-            builder = builder.spec_as(chains.join(format!("{name}.json")), &format!("{name}_{suffix}"));
+            builder = builder.spec_as(
+                chains.join(format!("{name}.json")),
+                &format!("{name}_{suffix}"),
+            );
         }
         for made in builder.generate().map_err(|e| e.to_string())? {
             index.push_str(&format!(

@@ -23,7 +23,12 @@ macro_rules! jacobians_of {
             [[0.0; $m::N_INPUTS]; $m::N_STATES],
         );
         $m::jacobians(0.25, $x, $u, &$m::Params::default(), &mut a, &mut b);
-        a.iter().chain(b.iter().map(|r| &r[..])).flatten().copied().collect::<Vec<f64>>()
+        a.iter()
+            .map(|r| &r[..])
+            .chain(b.iter().map(|r| &r[..]))
+            .flatten()
+            .copied()
+            .collect::<Vec<f64>>()
     }};
 }
 
@@ -37,7 +42,14 @@ macro_rules! bench_jacobians {
                 [[0.0; $m::N_INPUTS]; $m::N_STATES],
             );
             bench.iter(|| {
-                $m::jacobians(black_box(0.25), black_box($x), black_box($u), &p, &mut a, &mut b);
+                $m::jacobians(
+                    black_box(0.25),
+                    black_box($x),
+                    black_box($u),
+                    &p,
+                    &mut a,
+                    &mut b,
+                );
                 black_box((&a, &b));
             })
         });
@@ -52,10 +64,17 @@ macro_rules! chain_group {
         let u = rng.input::<{ $analytical::N_INPUTS }>();
         #[cfg(feature = "jacobian-baseline")]
         {
-            let (got, want) = (jacobians_of!($analytical, &x, &u), jacobians_of!($forward, &x, &u));
+            let (got, want) = (
+                jacobians_of!($analytical, &x, &u),
+                jacobians_of!($forward, &x, &u),
+            );
             let scale = want.iter().fold(1f64, |m, v| m.max(v.abs()));
             for (k, (g, w)) in got.iter().zip(&want).enumerate() {
-                assert!((g - w).abs() <= 1e-10 * scale, "{}: entry {k}: {g} vs {w}", $name);
+                assert!(
+                    (g - w).abs() <= 1e-10 * scale,
+                    "{}: entry {k}: {g} vs {w}",
+                    $name
+                );
             }
         }
         let _ = jacobians_of!($analytical, &x, &u);

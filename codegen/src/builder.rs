@@ -257,9 +257,11 @@ impl Builder {
                     first.display()
                 )));
             }
-            let model = DerivedModel::derive_with(&spec, self.jacobian_method).map_err(|e| CodegenError::InFile {
-                file: path.clone(),
-                source: Box::new(e),
+            let model = DerivedModel::derive_with(&spec, self.jacobian_method).map_err(|e| {
+                CodegenError::InFile {
+                    file: path.clone(),
+                    source: Box::new(e),
+                }
             })?;
             let opts = EmitOptions {
                 source: display_path(&path),
