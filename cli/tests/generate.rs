@@ -94,20 +94,21 @@ fn gimbalgen_in_2_gb(dir: &std::path::Path, args: &str) -> (Option<i32>, String)
 fn a_model_too_large_to_generate_stops_early_naming_its_size_and_what_to_do() {
     use gimbalgen_benches::chain::chain_spec_json;
     let dir = temp_dir("generate-too-large");
-    // 40 links: some 730,000 operations with the linearization (about 1.5 GB to emit)
-    std::fs::write(dir.join("chain_40.json"), chain_spec_json(40)).unwrap();
+    // 56 links: past the limit with the linearization (40 links fit since the Jacobians are
+    // analytical)
+    std::fs::write(dir.join("chain_56.json"), chain_spec_json(56)).unwrap();
     let started = std::time::Instant::now();
-    let (code, stderr) = gimbalgen_in_2_gb(&dir, "generate chain_40.json -o chain_40.rs");
+    let (code, stderr) = gimbalgen_in_2_gb(&dir, "generate chain_56.json -o chain_56.rs");
     assert_eq!(code, Some(1), "{stderr}");
     assert!(
         stderr
-            .starts_with("error: chain_40.json: model `chain_40`: the generated code would have ")
+            .starts_with("error: chain_56.json: model `chain_56`: the generated code would have ")
             && stderr.contains("of them the linearization), more than the limit of 500000")
             && stderr.contains("--no-linearization")
             && !stderr.contains("panicked"),
         "{stderr}"
     );
-    assert!(!dir.join("chain_40.rs").exists());
+    assert!(!dir.join("chain_56.rs").exists());
     assert!(started.elapsed().as_secs() < 120, "{:?}", started.elapsed());
     // a lower limit refuses a smaller model, and without its linearization it fits again
     std::fs::write(dir.join("chain_4.json"), chain_spec_json(4)).unwrap();
