@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use crate::emit::{EmitOptions, emit_module};
 use crate::error::CodegenError;
-use crate::model::DerivedModel;
+use crate::model::{DerivedModel, JacobianMethod};
 
 /// Generates model modules from spec files, for a crate's `build.rs`.
 ///
@@ -76,6 +76,7 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     runtime_impl: bool,
     linearization: bool,
+    jacobian_method: JacobianMethod,
     max_ops: usize,
     cargo_output: bool,
     lanes: bool,
@@ -113,6 +114,7 @@ impl Builder {
             out_dir: None,
             runtime_impl: true,
             linearization: true,
+            jacobian_method: JacobianMethod::default(),
             max_ops: crate::emit::MAX_EMIT_OPS,
             cargo_output: true,
             lanes: false,
@@ -159,6 +161,14 @@ impl Builder {
     /// and its companions are emitted.
     pub fn linearization(mut self, yes: bool) -> Builder {
         self.linearization = yes;
+        self
+    }
+
+    /// How the linearization's `A` and `B` are derived (default [`JacobianMethod::Fewest`]:
+    /// the analytical derivatives of the recursive algorithms, or forward mode on a small model
+    /// where that takes fewer operations).
+    pub fn jacobian_method(mut self, method: JacobianMethod) -> Builder {
+        self.jacobian_method = method;
         self
     }
 
@@ -260,7 +270,7 @@ impl Builder {
                 )));
             }
             let derived = if self.linearization {
-                DerivedModel::derive(&spec)
+                DerivedModel::derive_with(&spec, self.jacobian_method)
             } else {
                 DerivedModel::derive_equations(&spec)
             };

@@ -65,4 +65,4 @@ pub use error::CodegenError;
 pub use eval_model::EvalModel;
 pub use evaluator::{Evaluator, Workspace};
 pub use linearize::{Linearization, linearize};
-pub use model::DerivedModel;
+pub use model::{DerivedModel, JacobianMethod};

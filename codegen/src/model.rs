@@ -10,6 +10,8 @@ use crate::error::CodegenError;
 use crate::expr::{Entry, Graph, Id, OpCount, Tape};
 pub use crate::layout::{Layout, ParamInfo, Signal, VarKind};
 use crate::lower::{Lowered, SpeedDef, lower};
+pub use crate::mechanics::analytical_jacobian::JacobianMethod;
+use crate::mechanics::analytical_jacobian::{Recursion, state_input_jacobians};
 use crate::mechanics::spatial::{V3, v_add, v_const, v_cross, v_dot};
 use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
@@ -45,6 +47,8 @@ pub struct DerivedModel {
     pub jac_a: Vec<Entry>,
     /// `B = ∂f/∂u`.
     pub jac_b: Vec<Entry>,
+    /// How `A` and `B` were derived (forward mode when the analytical route does not apply).
+    pub jacobian_method: JacobianMethod,
     /// `C = ∂h/∂x`.
     pub jac_c: Vec<Entry>,
     /// `D = ∂h/∂u`.
@@ -64,8 +68,9 @@ pub struct DerivedModel {
     /// [`Evaluator::check_params`](crate::Evaluator::check_params) and by the generated
     /// `check_parameters`.
     pub requirements: Vec<ParamRequirement>,
-    /// Whether the Jacobians and the descriptor form are there.
-    linearized: bool,
+    /// What the analytical Jacobians need of the derivation, until [`DerivedModel::linearize`]
+    /// takes it (so `None` once the Jacobians and the descriptor form are there).
+    recursion: Option<Recursion>,
 }
 
 /// A body's velocities relative to the base frame, in its axes.
@@ -80,10 +85,17 @@ pub struct BodyKinematics {
 }
 
 impl DerivedModel {
-    /// Validates a spec and derives its equations of motion and their linearization.
+    /// Validates a spec and derives its equations of motion and their linearization, with the
+    /// Jacobians by the analytical derivatives of the recursive algorithms where the model
+    /// allows it.
     pub fn derive(spec: &Spec) -> Result<DerivedModel, CodegenError> {
+        DerivedModel::derive_with(spec, JacobianMethod::default())
+    }
+
+    /// [`DerivedModel::derive`] with the Jacobians `A`, `B` by `method`.
+    pub fn derive_with(spec: &Spec, method: JacobianMethod) -> Result<DerivedModel, CodegenError> {
         let mut model = DerivedModel::derive_equations(spec)?;
-        model.linearize();
+        model.linearize_with(method);
         Ok(model)
     }
 
@@ -214,22 +226,32 @@ impl DerivedModel {
             energy,
             jac_a: Vec::new(),
             jac_b: Vec::new(),
+            jacobian_method: JacobianMethod::default(),
             jac_c: Vec::new(),
             jac_d: Vec::new(),
             desc_m: Vec::new(),
             nonsmooth: lowered.nonsmooth.clone(),
             kinematics,
             requirements: lowered.requirements,
-            linearized: false,
+            recursion: Some(Recursion {
+                tree: lowered.tree,
+                qdd,
+                rates: map,
+            }),
         })
     }
 
-    /// Adds the linearization, once: the Jacobians `A, B, C, D` by differentiating the
-    /// right-hand side and the outputs, and the descriptor form built from them.
+    /// Adds the linearization, once, by the default [`JacobianMethod`].
     pub fn linearize(&mut self) {
-        if self.linearized {
+        self.linearize_with(JacobianMethod::default());
+    }
+
+    /// Adds the linearization, once: the Jacobians `A, B` by `method`, `C, D` by
+    /// differentiating the outputs, and the descriptor form.
+    pub fn linearize_with(&mut self, method: JacobianMethod) {
+        let Some(recursion) = self.recursion.take() else {
             return;
-        }
+        };
         let graph = &mut self.graph;
         let layout = &self.layout;
         let state_vars: Vec<u32> = (0..layout.states.len())
@@ -238,17 +260,23 @@ impl DerivedModel {
         let input_vars: Vec<u32> = (0..layout.inputs.len())
             .map(|i| layout.input_var(i))
             .collect();
-        self.jac_a = graph.jacobian(&self.rhs, &state_vars);
-        self.jac_b = graph.jacobian(&self.rhs, &input_vars);
+        (self.jac_a, self.jac_b, self.jacobian_method) = state_input_jacobians(
+            graph,
+            &recursion,
+            layout,
+            &self.rhs,
+            &state_vars,
+            &input_vars,
+            method,
+        );
         self.jac_c = graph.jacobian(&self.output_exprs, &state_vars);
         self.jac_d = graph.jacobian(&self.output_exprs, &input_vars);
         self.desc_m = descriptor_mass(graph, layout, &self.rhs, &self.mass_matrix);
-        self.linearized = true;
     }
 
     /// Whether the Jacobians and the descriptor form are derived ([`DerivedModel::linearize`]).
     pub fn is_linearized(&self) -> bool {
-        self.linearized
+        self.recursion.is_none()
     }
 
     /// Operation count of the right-hand side.

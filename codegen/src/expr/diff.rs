@@ -230,6 +230,64 @@ impl Graph {
     }
 }
 
+impl Graph {
+    /// [`Graph::jacobian`] with the derivatives of some nodes given: `seeds` pairs a node with
+    /// its derivative with respect to each of `vars`. The pass takes those as known and does not
+    /// descend into them, so what they depend on is not differentiated again; the chain rule
+    /// through everything else is the forward-mode one.
+    pub fn jacobian_seeded(
+        &mut self,
+        fs: &[Id],
+        vars: &[u32],
+        seeds: &[(Id, Vec<Id>)],
+    ) -> Vec<Entry> {
+        // Each seeded node's seed number, by id.
+        let mut cut: Vec<Option<usize>> = vec![None; self.len()];
+        for (k, seed) in seeds.iter().enumerate() {
+            cut[seed.0.index()] = Some(k);
+        }
+        // Reachable from `fs` without passing through a seeded node, in id (topological) order.
+        let mut seen = vec![false; self.len()];
+        let mut order: Vec<Id> = Vec::new();
+        let mut stack: Vec<Id> = fs.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.index()], true) {
+                continue;
+            }
+            order.push(id);
+            if cut[id.index()].is_none() {
+                stack.extend(Graph::operands(self.node(id)));
+            }
+        }
+        order.sort_unstable();
+        let mut pos = vec![u32::MAX; self.len()];
+        for (k, id) in order.iter().enumerate() {
+            pos[id.index()] = k as u32;
+        }
+        let zero = self.zero();
+        let mut memo = vec![zero; order.len()];
+        let mut cols: Vec<Vec<Id>> = Vec::with_capacity(vars.len());
+        for (c, &v) in vars.iter().enumerate() {
+            for (k, &id) in order.iter().enumerate() {
+                memo[k] = match cut[id.index()] {
+                    Some(s) => seeds[s].1[c],
+                    None => self.diff_node(id, v, &|x| memo[pos[x.index()] as usize]),
+                };
+            }
+            cols.push(fs.iter().map(|f| memo[pos[f.index()] as usize]).collect());
+        }
+        let mut out = Vec::new();
+        for i in 0..fs.len() {
+            for (j, col) in cols.iter().enumerate() {
+                if !self.is_const(col[i], 0.0) {
+                    out.push((i, j, col[i]));
+                }
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
