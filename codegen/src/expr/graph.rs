@@ -288,6 +288,10 @@ impl Graph {
         if a == b {
             return self.powi(a, 2);
         }
+        // `a * (1 / a)` is 1, as `a / a` is (the articulated-body recursion makes these).
+        if self.is_reciprocal(a, b) || self.is_reciprocal(b, a) {
+            return self.one();
+        }
         self.intern(Node::Mul(a, b))
     }
 
@@ -347,6 +351,11 @@ impl Graph {
             return self.neg(q);
         }
         self.intern(Node::Div(a, b))
+    }
+
+    /// Whether `r` is the node `1 / x`.
+    fn is_reciprocal(&self, r: Id, x: Id) -> bool {
+        matches!(self.node(r), Node::Div(one, d) if d == x && self.is_const(one, 1.0))
     }
 
     /// `a^n` for an integer `n`.
