@@ -41,8 +41,32 @@ fn run() -> Result<(), String> {
         .runtime_impl(false)
         .cargo_output(false)
         .generate()
-        .map(|_| ())
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?;
+
+    // The 4- and 16-link chains once more as the printer wrote them before its tuning, for
+    // `benches/rhs.rs` to time both emissions in one run: modules `baseline::chain_4`, ...,
+    // declared by `baseline.rs` (their own `models.rs` is not used).
+    let mut builder = gimbalgen_codegen::Builder::new()
+        .out_dir(out.join("baseline"))
+        .emission(gimbalgen_codegen::Emission::Baseline)
+        .linearization(false)
+        .runtime_impl(false)
+        .cargo_output(false);
+    for n in chain::BASELINE_SIZES {
+        builder = builder.spec(chains.join(format!("{}.json", chain::chain_name(n))));
+    }
+    let made = builder.generate().map_err(|e| e.to_string())?;
+    let index: String = made
+        .iter()
+        .map(|m| {
+            format!(
+                "#[path = {:?}]\npub mod {};\n",
+                m.file.display().to_string(),
+                m.module
+            )
+        })
+        .collect();
+    write_if_changed(&out.join("baseline.rs"), &index)
 }
 
 fn env_var(name: &str) -> Result<String, String> {

@@ -1,6 +1,8 @@
 //! The right-hand side of every generated model — shipped specs and chains — through the
 //! emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
-//! same random state and input, in one criterion group per model.
+//! same random state and input, in one criterion group per model; and the 4- and 16-link
+//! chains' default emission (`tuned`: registers-aware order, FMA variant on x86-64) against
+//! the emission before tuning (`baseline`), in groups `emission/chain_4`, `emission/chain_16`.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -60,12 +62,58 @@ fn rhs(c: &mut Criterion) {
     visit_models(&mut RhsBench { criterion: c });
 }
 
+/// `baseline` and `tuned` of one chain module `$m` (of the crate and of its `baseline`).
+macro_rules! emission_group {
+    ($c:expr, $m:ident) => {{
+        use gimbalgen_benches::{baseline::$m as baseline, $m as tuned};
+        let mut rng = Rng::new(0x5EED);
+        let (x, u) = (
+            rng.state::<{ tuned::N_STATES }>(),
+            rng.input::<{ tuned::N_INPUTS }>(),
+        );
+        let mut group = $c.benchmark_group(concat!("emission/", stringify!($m)));
+        let (pb, pt) = (baseline::Params::default(), tuned::Params::default());
+        group.bench_function("baseline", |b| {
+            let mut xdot = [0.0; tuned::N_STATES];
+            b.iter(|| {
+                baseline::rhs(
+                    black_box(0.25),
+                    black_box(&x),
+                    black_box(&u),
+                    &pb,
+                    &mut xdot,
+                );
+                black_box(&xdot);
+            })
+        });
+        group.bench_function("tuned", |b| {
+            let mut xdot = [0.0; tuned::N_STATES];
+            b.iter(|| {
+                tuned::rhs(
+                    black_box(0.25),
+                    black_box(&x),
+                    black_box(&u),
+                    &pt,
+                    &mut xdot,
+                );
+                black_box(&xdot);
+            })
+        });
+        group.finish();
+    }};
+}
+
+fn emission(c: &mut Criterion) {
+    emission_group!(c, chain_4);
+    emission_group!(c, chain_16);
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2))
         .sample_size(25);
-    targets = rhs
+    targets = emission, rhs
 }
 criterion_main!(benches);

@@ -5,7 +5,8 @@
 //! * `benches/rhs.rs` times the right-hand side of every shipped model and of the n-link
 //!   spatial chains (n = 2, 4, 8, 16; see [`chain`]) twice in the same run: through the
 //!   emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
-//!   same random state.
+//!   same random state; and (group `emission/chain_<n>`) the 4- and 16-link chains' default
+//!   emission (`tuned`) against the emission before tuning ([`baseline`]).
 //! * `benches/derive.rs` times derivation + emission (parse the spec, derive the equations,
 //!   print the Rust module) per shipped model and per chain, with and without the
 //!   linearization (`jacobians`, descriptor form).
@@ -38,6 +39,13 @@ include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
 pub mod chain;
 pub mod registry;
+
+/// The chains of [`chain::BASELINE_SIZES`] links as the printer wrote them before its tuning
+/// (`gimbalgen_codegen::Emission::Baseline`: `let`s in graph order, no FMA variant), which
+/// `benches/rhs.rs` times against the default emission in the same run.
+pub mod baseline {
+    include!(concat!(env!("OUT_DIR"), "/baseline.rs"));
+}
 
 pub use registry::{Family, ModelInfo, ModelVisitor, models, visit_models};
 

@@ -1,6 +1,7 @@
-//! The chain family's emitted code: its op counts (the 16-link `rhs` under CasADi's 4,620
-//! operations for the symbolic articulated-body algorithm on the same chain), and its values
-//! against the evaluator tape of the same spec.
+//! The chain family's emitted code: its op counts (the 16-link `rhs` under 4,200, below
+//! CasADi's 4,620 operations for the symbolic articulated-body algorithm on the same chain),
+//! its values against the evaluator tape of the same spec, and the default emission against
+//! the emission before tuning (`baseline`).
 
 use gimbalgen_benches::chain::{CHAIN_SIZES, chain_name, chain_spec_json};
 use gimbalgen_benches::{Family, ModelInfo, ModelVisitor, chain_16, models, visit_models};
@@ -38,8 +39,8 @@ fn chain_16_rhs_has_fewer_operations_than_casadi_aba() {
         chain_16_ops.unwrap_or_else(|| panic!("16 is not among the chain sizes {CHAIN_SIZES:?}"));
     assert_eq!(ops, chain_16::RHS_OPS, "chain_16's emitted count");
     assert!(
-        ops < 4600,
-        "chain_16 rhs has {ops} operations; it must stay under 4600 (CasADi: {CASADI_CHAIN_16_OPS})"
+        ops < 4200,
+        "chain_16 rhs has {ops} operations; it must stay under 4200 (CasADi: {CASADI_CHAIN_16_OPS})"
     );
 }
 
@@ -92,4 +93,36 @@ fn emitted_chain_rhs_equals_the_evaluator_tape_at_random_states() {
     want.sort();
     check.checked.sort();
     assert_eq!(check.checked, want, "every chain is checked");
+}
+
+/// The default emission (on x86-64 with FMA: the fused variant, with its own sine and cosine)
+/// and the baseline one compute the same `rhs`, to the rounding of the fused operations.
+macro_rules! tuned_equals_baseline {
+    ($m:ident) => {{
+        use gimbalgen_benches::{baseline::$m as baseline, $m as tuned};
+        let mut rng = Rng::new(99);
+        for _ in 0..50 {
+            let (x, u) = (
+                rng.state::<{ tuned::N_STATES }>(),
+                rng.input::<{ tuned::N_INPUTS }>(),
+            );
+            let (mut a, mut b) = ([0.0; tuned::N_STATES], [0.0; tuned::N_STATES]);
+            tuned::rhs(0.5, &x, &u, &tuned::Params::default(), &mut a);
+            baseline::rhs(0.5, &x, &u, &baseline::Params::default(), &mut b);
+            for (i, (a, b)) in a.iter().zip(&b).enumerate() {
+                let rel = (a - b).abs() / 1f64.max(a.abs()).max(b.abs());
+                assert!(
+                    rel < 1e-12,
+                    "{}: xdot[{i}] tuned {a} vs baseline {b}",
+                    tuned::NAME
+                );
+            }
+        }
+    }};
+}
+
+#[test]
+fn tuned_chain_rhs_equals_the_baseline_emission() {
+    tuned_equals_baseline!(chain_4);
+    tuned_equals_baseline!(chain_16);
 }

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::emit::{EmitOptions, emit_module};
+use crate::emit::{Emission, EmitOptions, emit_module};
 use crate::error::CodegenError;
 use crate::model::DerivedModel;
 
@@ -77,6 +77,7 @@ pub struct Builder {
     runtime_impl: bool,
     linearization: bool,
     max_ops: usize,
+    emission: Emission,
     cargo_output: bool,
 }
 
@@ -113,6 +114,7 @@ impl Builder {
             runtime_impl: true,
             linearization: true,
             max_ops: crate::emit::MAX_EMIT_OPS,
+            emission: Emission::Tuned,
             cargo_output: true,
         }
     }
@@ -165,6 +167,13 @@ impl Builder {
     /// ([`CodegenError::TooLarge`]).
     pub fn max_ops(mut self, ops: usize) -> Builder {
         self.max_ops = ops;
+        self
+    }
+
+    /// How function bodies are written (default [`Emission::Tuned`]; [`Emission::Baseline`] is
+    /// the emission before tuning, for benchmarks that time both).
+    pub fn emission(mut self, emission: Emission) -> Builder {
+        self.emission = emission;
         self
     }
 
@@ -262,6 +271,7 @@ impl Builder {
                 runtime_impl: self.runtime_impl,
                 linearization: self.linearization,
                 max_ops: self.max_ops,
+                emission: self.emission,
             };
             let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
                 file: path.clone(),

@@ -50,6 +50,7 @@ pub fn run(args: &GenerateArgs, out: &mut dyn Write) -> Result<(), CliError> {
         runtime_impl: !args.no_runtime,
         linearization: !args.no_linearization,
         max_ops: args.max_ops,
+        ..EmitOptions::default()
     };
     let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
         file: args.spec.clone(),

@@ -1,11 +1,12 @@
 //! Rust syntax for scheduled terms ([`crate::expr::schedule`]): the [`Notation`] the Rust
-//! printer writes function bodies in, float literals, temporaries' names, and the pass that
-//! leaves integer literals unsuffixed (`x[0]`, not `x[0usize]`).
+//! printer writes function bodies in (plain, or with every `a * b ± c` fused into one
+//! `f64::mul_add` for the FMA variant of a function), float literals, temporaries' names, and
+//! the pass that leaves integer literals unsuffixed (`x[0]`, not `x[0usize]`).
 
 use proc_macro2::{Group, Literal, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
-use super::print::{Notation, Prec, Rendered};
+use super::print::{Notation, Prec, Rendered, print};
 use crate::expr::{Binary, Term, Unary};
 
 /// Rust tokens of scheduled terms: `var` writes a variable, `temp` a temporary.
@@ -14,6 +15,69 @@ pub struct RustSyntax<'a> {
     pub var: &'a dyn Fn(u32) -> TokenStream,
     /// Temporary `k`'s tokens (`v3`, or `w[3]` in a split function).
     pub temp: &'a dyn Fn(usize) -> TokenStream,
+    /// Write `a * b + c`, `a * b - c` and `c - a * b` as `f64::mul_add` (one rounding, one
+    /// instruction where the function enables `fma`), except inside the arguments of `sign`,
+    /// `abs`, `min` and `max`, whose branches then see the same value as the plain code; and
+    /// `sin`, `cos` as the module's `sin_fma`, `cos_fma` ([`super::function::fma_trig_items`]).
+    pub fma: bool,
+}
+
+impl RustSyntax<'_> {
+    /// The same notation without fusion.
+    fn unfused(&self) -> RustSyntax<'_> {
+        RustSyntax {
+            var: self.var,
+            temp: self.temp,
+            fma: false,
+        }
+    }
+
+    /// `term` printed at least as tight as `min` (parenthesized otherwise).
+    fn tight(&self, term: &Term, min: Prec) -> TokenStream {
+        let o = print(self, term);
+        let t = o.text;
+        if o.prec >= min {
+            t
+        } else {
+            quote! { (#t) }
+        }
+    }
+
+    /// `-term` printed as an argument: a negated number, the operand of a negation, or `-t`.
+    fn negated(&self, term: &Term) -> TokenStream {
+        match term {
+            Term::Num(v) => float(-v),
+            Term::Neg(a) => self.tight(a, Prec::Sum),
+            _ => {
+                let t = self.tight(term, Prec::Unary);
+                quote! { -#t }
+            }
+        }
+    }
+
+    /// `term` as one `f64::mul_add(a, b, c)` when it is a sum or difference with a product
+    /// operand.
+    fn fused(&self, term: &Term) -> Option<TokenStream> {
+        let product = |t: &Term| match t {
+            Term::Mul(a, b) => Some((a.clone(), b.clone())),
+            _ => None,
+        };
+        let arg = |t: &Term| self.tight(t, Prec::Sum);
+        let (a, b, c) = match term {
+            Term::Add(l, r) => match (product(r), product(l)) {
+                (Some((a, b)), _) => (arg(&a), arg(&b), arg(l)),
+                (None, Some((a, b))) => (arg(&a), arg(&b), arg(r)),
+                _ => return None,
+            },
+            Term::Sub(l, r) => match (product(l), product(r)) {
+                (Some((a, b)), _) => (arg(&a), arg(&b), self.negated(r)),
+                (None, Some((a, b))) => (self.negated(&a), arg(&b), arg(l)),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        Some(quote! { f64::mul_add(#a, #b, #c) })
+    }
 }
 
 impl Notation for RustSyntax<'_> {
@@ -34,6 +98,25 @@ impl Notation for RustSyntax<'_> {
             }
         };
         let r = Rendered::new;
+        if self.fma {
+            if let Some(t) = self.fused(term) {
+                return r(t, Prec::Atom);
+            }
+            // The arguments of the nonsmooth functions, as the plain code computes them.
+            if matches!(
+                term,
+                Term::Unary(Unary::Sign | Unary::Abs, _)
+                    | Term::Binary(Binary::Min | Binary::Max, ..)
+            ) {
+                let plain = self.unfused();
+                let o: Vec<_> = term
+                    .operands()
+                    .into_iter()
+                    .map(|a| print(&plain, a))
+                    .collect();
+                return plain.node(term, &o);
+            }
+        }
         match *term {
             Term::Num(v) => r(float(v), if v < 0.0 { Prec::Unary } else { Prec::Atom }),
             Term::Var(v) => r((self.var)(v), Prec::Atom),
@@ -72,6 +155,11 @@ impl Notation for RustSyntax<'_> {
                     // sign(0) = 0, unlike f64::signum: a helper the file emits when it is used
                     let a = &o[0].text;
                     quote! { sign(#a) }
+                } else if self.fma && matches!(f, Unary::Sin | Unary::Cos) {
+                    // the FMA variants' own sine and cosine (`fma_trig`), inlined there
+                    let a = &o[0].text;
+                    let m = format_ident!("{}_fma", f.name());
+                    quote! { #m(#a) }
                 } else {
                     let a = at(0, Prec::Atom);
                     let m = format_ident!("{}", f.name());

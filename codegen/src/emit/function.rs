@@ -1,21 +1,28 @@
 //! One generated function over `(t, x, u, p)`: its named bindings, its schedule's temporaries
 //! as `let`s (or, for a very long one, a work array filled by part functions), and the
-//! assignment of its outputs.
+//! assignment of its outputs; for [`Emission::Tuned`], the `let`s in demand order
+//! ([`super::order`]) and, when asked, a second body compiled for x86-64 with FMA.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::bindings::Bindings;
 use super::body::{RustSyntax, int, temp_ident};
+use super::order::register_order;
+use super::parts::split;
 use super::print::print;
-use crate::expr::schedule::MAX_INLINE_DEPTH;
+use super::rust::Emission;
+use crate::expr::schedule::{MAX_INLINE_DEPTH, temporaries};
 use crate::expr::{Entry, Graph, Id, OpCount, Schedule, Term};
 
 /// Temporaries beyond this count go to a work array filled by several functions, so that rustc
 /// does not face one huge function.
 const MAX_LET_TEMPS: usize = 2500;
-/// Temporaries per part function when split.
+/// Temporaries per part function when split ([`Emission::Baseline`]).
 const PART_TEMPS: usize = 1500;
+/// Temporaries per part when split ([`Emission::Tuned`], [`super::parts`]): small enough
+/// that the parts spread over rustc's threads.
+const TUNED_PART_TEMPS: usize = 600;
 
 /// One generated function over `(t, x, u, p)`.
 pub struct FnSpec<'a> {
@@ -31,6 +38,11 @@ pub struct FnSpec<'a> {
     pub roots: &'a [Id],
     /// Where root `i` is written.
     pub dest: &'a dyn Fn(usize) -> TokenStream,
+    /// How the body is written.
+    pub emission: Emission,
+    /// For a function that [`Emission::Tuned`] gives an FMA variant (`<name>_fma`) and its
+    /// dispatch: the name of its output parameter (which `out` declares).
+    pub fma: Option<&'a str>,
 }
 
 /// The variables `terms` read, indexed by variable.
@@ -64,7 +76,12 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
     } else {
         quote! {}
     };
-    let mut sch = Schedule::new(g, f.roots, MAX_INLINE_DEPTH);
+    let tuned = f.emission == Emission::Tuned;
+    let mut temps = temporaries(g, f.roots, MAX_INLINE_DEPTH);
+    if tuned && temps.len() <= MAX_LET_TEMPS {
+        temps = register_order(g, f.roots, &temps);
+    }
+    let mut sch = Schedule::with_temps(g, f.roots, &temps);
     // A function returning its last temporary returns that expression instead.
     if sig_out.is_none()
         && let Some(last) = sch.temps.len().checked_sub(1)
@@ -86,30 +103,108 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
         }
     };
     if sch.temps.len() <= MAX_LET_TEMPS {
-        let syntax = RustSyntax {
-            var: &var,
-            temp: &|k| {
-                let id = temp_ident(k);
-                quote! { #id }
-            },
+        let temp = |k| {
+            let id = temp_ident(k);
+            quote! { #id }
         };
         let used = used_vars(sch.temps.iter().chain(&sch.values));
         let (allow, inputs) = (allowances(b, &used), b.lets(&used));
-        let binds = sch.temps.iter().enumerate().map(|(k, e)| {
-            let id = temp_ident(k);
-            let e = print(&syntax, e).text;
-            quote! { let #id = #e; }
-        });
+        let body = |fma: bool| {
+            let syntax = RustSyntax {
+                var: &var,
+                temp: &temp,
+                fma,
+            };
+            let binds = sch.temps.iter().enumerate().map(|(k, e)| {
+                let id = temp_ident(k);
+                let e = print(&syntax, e).text;
+                quote! { let #id = #e; }
+            });
+            let end = finish(&syntax);
+            quote! {
+                #prelude
+                #inputs
+                #(#binds)*
+                #end
+            }
+        };
+        let plain = body(false);
+        let Some(out_arg) = f.fma.filter(|_| tuned && sig_out.is_some()) else {
+            return quote! {
+                #[doc = #doc]
+                #allow
+                pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
+                    #plain
+                }
+            };
+        };
+        let fused = body(true);
+        let fma_name = format_ident!("{}_fma", f.name);
+        let out_arg = format_ident!("{}", out_arg);
+        let doc = format!(
+            "{doc}\n\n On x86-64 with FMA and AVX2 (checked at the call; the check caches its answer) it runs\n `{fma_name}`, the same code compiled for them with each `a * b ± c` fused into one\n `f64::mul_add`: one rounding where this body rounds twice, so results may differ in the\n last bits (about one rounding of a product per fused operation)."
+        );
+        let fma_doc = format!(
+            " [`{}`] compiled for x86-64 CPUs with FMA and AVX2, each `a * b ± c` one `f64::mul_add`.",
+            f.name
+        );
+        return quote! {
+            #[doc = #doc]
+            #allow
+            pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) {
+                #[cfg(target_arch = "x86_64")]
+                if std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has the features the function is compiled for.
+                    unsafe { #fma_name(t, x, u, p, #out_arg) };
+                    return;
+                }
+                #plain
+            }
+
+            #[doc = #fma_doc]
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "fma,avx2")]
+            #allow
+            fn #fma_name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) {
+                #fused
+            }
+        };
+    }
+    if tuned {
+        let head = |terms: &[Term]| {
+            let used = used_vars(terms);
+            (allowances(b, &used), b.lets(&used))
+        };
+        let parts = split(
+            f.name,
+            &sch.temps,
+            &sch.values,
+            TUNED_PART_TEMPS,
+            &var,
+            &head,
+        );
+        let syntax = RustSyntax {
+            var: &var,
+            temp: &|k| {
+                let s = int(parts.slot[k]);
+                quote! { w[#s] }
+            },
+            fma: false,
+        };
+        let (allow, inputs) = head(&sch.values);
         let end = finish(&syntax);
+        let (items, calls, n) = (&parts.items, &parts.calls, int(parts.slots));
         return quote! {
             #[doc = #doc]
             #allow
             pub fn #name(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params #sig_out) #ret {
                 #prelude
                 #inputs
-                #(#binds)*
+                let mut w = [0.0; #n];
+                #(#calls)*
                 #end
             }
+            #(#items)*
         };
     }
     // Split: temporaries live in a stack array `w`, filled part by part.
@@ -119,6 +214,7 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
             let k = int(k);
             quote! { w[#k] }
         },
+        fma: false,
     };
     let n = int(sch.temps.len());
     let mut parts = Vec::new();
@@ -169,6 +265,7 @@ pub fn dense_function(
     name: &str,
     doc_head: &str,
     mats: &[(&str, &Vec<Entry>, (TokenStream, TokenStream))],
+    emission: Emission,
 ) -> TokenStream {
     let roots: Vec<Id> = mats
         .iter()
@@ -204,6 +301,16 @@ pub fn dense_function(
             prelude: quote! { #(#zeroing)* },
             roots: &roots,
             dest: &|k| targets[k].clone(),
+            emission,
+            fma: None,
         },
     )
+}
+
+/// The sine and cosine the FMA variants call (`sin_fma`, `cos_fma`; the items of
+/// `fma_trig.rs` without its tests), for x86-64 only.
+pub fn fma_trig_items() -> TokenStream {
+    let file: syn::File = syn::parse_str(include_str!("fma_trig.rs")).expect("fma_trig.rs is Rust");
+    let items = file.items.iter().filter(|i| matches!(i, syn::Item::Fn(_)));
+    quote! { #(#[cfg(target_arch = "x86_64")] #items)* }
 }

@@ -8,6 +8,7 @@ use quote::quote;
 use super::bindings::Bindings;
 use super::body::int;
 use super::function::{FnSpec, function};
+use super::rust::Emission;
 use crate::expr::Id;
 use crate::model::DerivedModel;
 
@@ -20,7 +21,7 @@ pub fn margins(m: &DerivedModel) -> Vec<Id> {
 }
 
 /// `N_CONDITIONS`, `CONDITIONS`, `parameter_margins` and `check_parameters`.
-pub fn check_parameters(m: &DerivedModel, bindings: &Bindings) -> TokenStream {
+pub fn check_parameters(m: &DerivedModel, bindings: &Bindings, emission: Emission) -> TokenStream {
     let roots = margins(m);
     let n = roots.len();
     let rows = m.requirements.iter().flat_map(|r| {
@@ -50,6 +51,8 @@ pub fn check_parameters(m: &DerivedModel, bindings: &Bindings) -> TokenStream {
                 let k = int(k);
                 quote! { margins[#k] }
             },
+            emission,
+            fma: None,
         },
     );
     quote! {

@@ -9,7 +9,7 @@ use quote::{format_ident, quote};
 use super::bindings::Bindings;
 use super::body::{float, int, unsuffixed};
 use super::contract;
-use super::function::{FnSpec, dense_function, function};
+use super::function::{FnSpec, dense_function, fma_trig_items, function};
 use super::requirements;
 use crate::error::CodegenError;
 use crate::expr::{Entry, Id, Node, OpCount, Unary};
@@ -32,6 +32,27 @@ pub struct EmitOptions {
     /// [`MAX_EMIT_OPS`]); a larger model is an error ([`CodegenError::TooLarge`]) before any
     /// code is built.
     pub max_ops: usize,
+    /// How function bodies are written (default [`Emission::Tuned`]).
+    pub emission: Emission,
+}
+
+/// How the printer writes function bodies. Both compute the same expressions; they differ in
+/// the order of the `let`s and in the FMA variant.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Emission {
+    /// Temporaries in demand order ([`super::order`]), so the optimizer keeps them in
+    /// registers; and on x86-64, `rhs` and `outputs` a second time compiled for CPUs with FMA
+    /// and AVX2, with every `a * b ± c` fused into one `f64::mul_add`, chosen at the call when
+    /// the CPU has them (`is_x86_feature_detected!`, which caches its answer). A fused
+    /// operation rounds once where the plain code rounds twice, so those two functions may
+    /// differ from the plain code (and from the evaluator) in the last bits: by about one
+    /// rounding of a product per fused operation (relative 1e-16 each), which the arguments of
+    /// `sign`, `abs`, `min` and `max` never see fused.
+    #[default]
+    Tuned,
+    /// Temporaries in graph order and no FMA variant: the emission before tuning, kept so a
+    /// benchmark can time both in one run.
+    Baseline,
 }
 
 /// The default limit of [`EmitOptions::max_ops`]: 500,000 operations, about 1 GB of memory
@@ -49,6 +70,7 @@ impl Default for EmitOptions {
             runtime_impl: true,
             linearization: true,
             max_ops: MAX_EMIT_OPS,
+            emission: Emission::Tuned,
         }
     }
 }
@@ -225,8 +247,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let fun = |name: &str,
                doc: String,
                out: Option<TokenStream>,
-               prelude: TokenStream,
                roots: &[Id],
+               fma: Option<&str>,
                dest: &dyn Fn(usize) -> TokenStream| {
         function(
             g,
@@ -235,9 +257,11 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                 name,
                 doc,
                 out,
-                prelude,
+                prelude: quote! {},
                 roots,
                 dest,
+                emission: opts.emission,
+                fma,
             },
         )
     };
@@ -245,8 +269,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "rhs",
         rhs_doc,
         out(quote! { xdot: &mut [f64; N_STATES] }),
-        quote! {},
         &m.rhs,
+        Some("xdot"),
         &|i| {
             let i = int(i);
             quote! { xdot[#i] }
@@ -256,8 +280,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "mass_matrix",
         mass_doc,
         out(quote! { m: &mut [[f64; N_SPEEDS]; N_SPEEDS] }),
-        quote! {},
         &mass_flat,
+        None,
         &|k| {
             let (i, j) = (int(k / nq.max(1)), int(k % nq.max(1)));
             quote! { m[#i][#j] }
@@ -267,8 +291,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "forcing",
         forcing_doc,
         out(quote! { f: &mut [f64; N_SPEEDS] }),
-        quote! {},
         &m.forcing,
+        None,
         &|i| {
             let i = int(i);
             quote! { f[#i] }
@@ -278,8 +302,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "outputs",
         outputs_doc,
         out(quote! { y: &mut [f64; N_OUTPUTS] }),
-        quote! {},
         &m.output_exprs,
+        Some("y"),
         &|i| {
             let i = int(i);
             quote! { y[#i] }
@@ -289,8 +313,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "energy",
         energy_doc,
         None,
-        quote! {},
         &[m.energy],
+        None,
         &|_| quote! {},
     ));
     if opts.linearization {
@@ -309,6 +333,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "jacobians",
             " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
             &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
+            opts.emission,
         ));
         functions.push(dense_function(
             g,
@@ -316,6 +341,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "output_jacobians",
             " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).",
             &[("c", &m.jac_c, os), ("d", &m.jac_d, oi)],
+            opts.emission,
         ));
         functions.push(dense_function(
             g,
@@ -323,6 +349,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "descriptor_mass",
             " The mass matrix `M` of the descriptor form [`descriptor`]: Kane's mass matrix\n `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and columns, the identity on the others.",
             &[("m", &m.desc_m, st.clone())],
+            opts.emission,
         ));
         functions.push(quote! {
             /// The linearization in descriptor form `M ẋ = K x + C u` at `(t, x, u)`, before
@@ -425,10 +452,21 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
+    // The FMA variants of `rhs` and `outputs` call the module's own sine and cosine.
+    let fma_trig = if opts.emission == Emission::Tuned
+        && g.reachable(&[&m.rhs[..], &m.output_exprs].concat())
+            .iter()
+            .any(|&id| matches!(g.node(id), Node::Unary(Unary::Sin | Unary::Cos, _)))
+    {
+        fma_trig_items()
+    } else {
+        quote! {}
+    };
+
     let provenance = contract::provenance(opts);
     let runtime = contract::runtime_impl(m, opts);
     let parameter_check = if opts.runtime_impl {
-        requirements::check_parameters(m, &bindings)
+        requirements::check_parameters(m, &bindings, opts.emission)
     } else {
         quote! {}
     };
@@ -513,6 +551,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             #(#functions)*
 
             #sign_fn
+            #fma_trig
 
             /// The model with its parameters bound.
             #[derive(Debug, Clone, Copy, Default, PartialEq)]
