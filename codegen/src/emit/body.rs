@@ -247,6 +247,49 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_fma_notation_fuses_products_into_sums_but_not_under_sign() {
+        let var = |v: u32| {
+            let id = format_ident!("{}", ["a", "b", "c"][v as usize]);
+            quote! { #id }
+        };
+        let temp = |k: usize| {
+            let id = temp_ident(k);
+            quote! { #id }
+        };
+        let syntax = RustSyntax {
+            var: &var,
+            temp: &temp,
+            fma: true,
+        };
+        let b = |t: Term| Box::new(t);
+        let (a, bb, c) = (Term::Var(0), Term::Var(1), Term::Var(2));
+        let ab = || Term::Mul(b(a.clone()), b(bb.clone()));
+        let text = |t: &Term| print(&syntax, t).text.to_string();
+        // a * b + c, c - a * b, a * b - 2
+        assert_eq!(
+            text(&Term::Add(b(c.clone()), b(ab()))),
+            "f64 :: mul_add (a , b , c)"
+        );
+        assert_eq!(
+            text(&Term::Sub(b(c.clone()), b(ab()))),
+            "f64 :: mul_add (- a , b , c)"
+        );
+        assert_eq!(
+            text(&Term::Sub(b(ab()), b(Term::Num(2.0)))),
+            "f64 :: mul_add (a , b , - 2.0)"
+        );
+        // the argument of sign as the plain code computes it; the sine is the module's own
+        let under_sign = Term::Unary(Unary::Sign, b(Term::Add(b(c.clone()), b(ab()))));
+        assert_eq!(text(&under_sign), "sign (c + a * b)");
+        assert_eq!(text(&Term::Unary(Unary::Sin, b(a.clone()))), "sin_fma (a)");
+        let plain = syntax.unfused();
+        assert_eq!(
+            print(&plain, &Term::Add(b(c), b(ab()))).text.to_string(),
+            "c + a * b"
+        );
+    }
+
+    #[test]
     fn usize_literals_lose_their_suffix() {
         let (i, n) = (3usize, 12usize);
         let t = unsuffixed(quote! { x[#i] = [0.0; #n]; f(#i, "7usize") });

@@ -62,7 +62,8 @@ fn quadrant_fma(x: f64) -> (f64, f64, i64) {
         8.333_333_333_322_49e-3,
     );
     let v = z * r;
-    let s = r - ((z * (0.5 * y - v * ps) - y) - v * -1.666_666_666_666_663_2e-1);
+    // fdlibm's `r - ((z * (y / 2 - v * ps) - y) - v * S1)`, with S1 = -1.666...e-1
+    let s = r - ((z * (0.5 * y - v * ps) - y) + v * 1.666_666_666_666_663_2e-1);
     let pc = f64::mul_add(
         z,
         f64::mul_add(

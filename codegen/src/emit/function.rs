@@ -145,7 +145,7 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
             "{doc}\n\n On x86-64 with FMA and AVX2 (checked at the call; the check caches its answer) it runs\n `{fma_name}`, the same code compiled for them with each `a * b ± c` fused into one\n `f64::mul_add`: one rounding where this body rounds twice, so results may differ in the\n last bits (about one rounding of a product per fused operation)."
         );
         let fma_doc = format!(
-            " [`{}`] compiled for x86-64 CPUs with FMA and AVX2, each `a * b ± c` one `f64::mul_add`.",
+            " [`{0}`] compiled for x86-64 CPUs with FMA and AVX2, each `a * b ± c` one `f64::mul_add`\n (call it only on such a CPU: [`{0}`] checks).",
             f.name
         );
         return quote! {
@@ -307,10 +307,17 @@ pub fn dense_function(
     )
 }
 
-/// The sine and cosine the FMA variants call (`sin_fma`, `cos_fma`; the items of
-/// `fma_trig.rs` without its tests), for x86-64 only.
-pub fn fma_trig_items() -> TokenStream {
+/// The sine and cosine the FMA variants call (`sin_fma` if `sin`, `cos_fma` if `cos`; the items
+/// of `fma_trig.rs` without its tests), for x86-64 only.
+pub fn fma_trig_items(sin: bool, cos: bool) -> TokenStream {
     let file: syn::File = syn::parse_str(include_str!("fma_trig.rs")).expect("fma_trig.rs is Rust");
-    let items = file.items.iter().filter(|i| matches!(i, syn::Item::Fn(_)));
+    let items = file.items.iter().filter(|i| match i {
+        syn::Item::Fn(f) => match f.sig.ident.to_string().as_str() {
+            "sin_fma" => sin,
+            "cos_fma" => cos,
+            _ => sin || cos,
+        },
+        _ => false,
+    });
     quote! { #(#[cfg(target_arch = "x86_64")] #items)* }
 }

@@ -453,12 +453,14 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     };
 
     // The FMA variants of `rhs` and `outputs` call the module's own sine and cosine.
-    let fma_trig = if opts.emission == Emission::Tuned
-        && g.reachable(&[&m.rhs[..], &m.output_exprs].concat())
-            .iter()
-            .any(|&id| matches!(g.node(id), Node::Unary(Unary::Sin | Unary::Cos, _)))
-    {
-        fma_trig_items()
+    let fma_trig = if opts.emission == Emission::Tuned {
+        let reached = g.reachable(&[&m.rhs[..], &m.output_exprs].concat());
+        let uses = |f: Unary| {
+            reached
+                .iter()
+                .any(|&id| matches!(g.node(id), Node::Unary(u, _) if u == f))
+        };
+        fma_trig_items(uses(Unary::Sin), uses(Unary::Cos))
     } else {
         quote! {}
     };
