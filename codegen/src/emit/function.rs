@@ -13,7 +13,7 @@ use super::parts::split;
 use super::print::print;
 use super::rust::Emission;
 use crate::expr::schedule::{MAX_INLINE_DEPTH, temporaries};
-use crate::expr::{Entry, Graph, Id, OpCount, Schedule, Term};
+use crate::expr::{Entry, Graph, Id, Node, OpCount, Schedule, Term, Unary};
 
 /// Temporaries beyond this count go to a work array filled by several functions, so that rustc
 /// does not face one huge function.
@@ -307,9 +307,17 @@ pub fn dense_function(
     )
 }
 
-/// The sine and cosine the FMA variants call (`sin_fma` if `sin`, `cos_fma` if `cos`; the items
-/// of `fma_trig.rs` without its tests), for x86-64 only.
-pub fn fma_trig_items(sin: bool, cos: bool) -> TokenStream {
+/// The sine and cosine the FMA variants of the functions of `roots` call (`sin_fma` if they
+/// take a sine, `cos_fma` if a cosine; the items of `fma_trig.rs` without its tests), for
+/// x86-64 only.
+pub fn fma_trig_items(g: &Graph, roots: &[Id]) -> TokenStream {
+    let reached = g.reachable(roots);
+    let uses = |f: Unary| {
+        reached
+            .iter()
+            .any(|&id| matches!(g.node(id), Node::Unary(u, _) if u == f))
+    };
+    let (sin, cos) = (uses(Unary::Sin), uses(Unary::Cos));
     let file: syn::File = syn::parse_str(include_str!("fma_trig.rs")).expect("fma_trig.rs is Rust");
     let items = file.items.iter().filter(|i| match i {
         syn::Item::Fn(f) => match f.sig.ident.to_string().as_str() {

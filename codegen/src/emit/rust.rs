@@ -452,15 +452,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
-    // The FMA variants of `rhs` and `outputs` call the module's own sine and cosine.
     let fma_trig = if opts.emission == Emission::Tuned {
-        let reached = g.reachable(&[&m.rhs[..], &m.output_exprs].concat());
-        let uses = |f: Unary| {
-            reached
-                .iter()
-                .any(|&id| matches!(g.node(id), Node::Unary(u, _) if u == f))
-        };
-        fma_trig_items(uses(Unary::Sin), uses(Unary::Cos))
+        fma_trig_items(g, &[&m.rhs[..], &m.output_exprs].concat())
     } else {
         quote! {}
     };
