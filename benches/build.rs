@@ -34,9 +34,11 @@ fn run() -> Result<(), String> {
     // Without the linearization: the benches time `rhs`, and the Jacobians and descriptor
     // form of the 16-link chain alone take rustc minutes at opt-level 3. Without the runtime's
     // `Model` impl: the chains are called through their functions only.
+    // With the FMA variant: `rhs` is what the benches time.
     gimbalgen_codegen::Builder::new()
         .spec_dir(&chains)
         .out_dir(&out)
+        .emission(gimbalgen_codegen::Emission::Fma)
         .linearization(false)
         .runtime_impl(false)
         .cargo_output(false)

@@ -1,7 +1,7 @@
 //! The right-hand side of every generated model — shipped specs and chains — through the
 //! emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
 //! same random state and input, in one criterion group per model; and the 4- and 16-link
-//! chains' default emission (`tuned`: registers-aware order, FMA variant on x86-64) against
+//! chains' emission (`tuned`: `Emission::Fma`, register order and FMA variant) against
 //! the emission before tuning (`baseline`), in groups `emission/chain_4`, `emission/chain_16`.
 
 use std::hint::black_box;

@@ -5,7 +5,7 @@
 //! * `benches/rhs.rs` times the right-hand side of every shipped model and of the n-link
 //!   spatial chains (n = 2, 4, 8, 16; see [`chain`]) twice in the same run: through the
 //!   emitted Rust (`emitted`) and through the evaluator tape of the same spec (`tape`), at the
-//!   same random state; and (group `emission/chain_<n>`) the 4- and 16-link chains' default
+//!   same random state; and (group `emission/chain_<n>`) the 4- and 16-link chains' FMA
 //!   emission (`tuned`) against the emission before tuning ([`baseline`]).
 //! * `benches/derive.rs` times derivation + emission (parse the spec, derive the equations,
 //!   print the Rust module) per shipped model and per chain, with and without the

@@ -95,7 +95,7 @@ fn emitted_chain_rhs_equals_the_evaluator_tape_at_random_states() {
     assert_eq!(check.checked, want, "every chain is checked");
 }
 
-/// The default emission (on x86-64 with FMA: the fused variant, with its own sine and cosine)
+/// The chains' emission (`Emission::Fma`: on x86-64 with FMA the fused variant, own sine/cosine)
 /// and the baseline one compute the same `rhs`, to the rounding of the fused operations.
 macro_rules! tuned_equals_baseline {
     ($m:ident) => {{

@@ -170,8 +170,9 @@ impl Builder {
         self
     }
 
-    /// How function bodies are written (default [`Emission::Tuned`]; [`Emission::Baseline`] is
-    /// the emission before tuning, for benchmarks that time both).
+    /// How function bodies are written (default [`Emission::Tuned`]; [`Emission::Fma`] adds
+    /// the FMA variants of `rhs` and `outputs`, [`Emission::Baseline`] is the emission before
+    /// tuning, for benchmarks that time both).
     pub fn emission(mut self, emission: Emission) -> Builder {
         self.emission = emission;
         self

@@ -13,16 +13,17 @@
 //! * [`emit`] prints the Rust module (and the equations as Markdown or LaTeX); [`Builder`] does it
 //!   all from a `build.rs`.
 //!
-//!   **Last bits.** By default ([`Emission::Tuned`]) a module's `rhs` and `outputs` have a second
-//!   body for x86-64 CPUs with FMA and AVX2, chosen at the call (no `-C target-cpu` needed):
+//!   **Last bits.** With [`Emission::Fma`] (opt-in: [`Builder::emission`]) a module's `rhs` and
+//!   `outputs` have a second body for x86-64 CPUs with FMA and AVX2, chosen at the call (no
+//!   `-C target-cpu` needed):
 //!   each `a * b ± c` there is one fused `f64::mul_add`, rounded once where the portable body
 //!   rounds twice, and `sin`/`cos` are the module's own (within 1 ulp of `f64::sin`/`f64::cos`
 //!   for angles under 1e5 rad). Their results may therefore differ from the portable body, from
 //!   other machines and from the [`Evaluator`] in the last bits: about one rounding (relative
 //!   1e-16) per fused operation, carried through the computation (on the 16-link chain,
 //!   relative 1e-14 at most). The arguments of `sign`, `abs`, `min` and `max` are never fused.
-//!   The other functions (mass matrix, forcing, Jacobians) are the same on every machine.
-//!   [`Emission::Baseline`] writes neither variant.
+//!   The other functions (mass matrix, forcing, Jacobians) are the same on every machine, and
+//!   the default [`Emission::Tuned`] computes bit for bit what [`Emission::Baseline`] does.
 //! * [`Evaluator`] runs a model from its spec without compiling anything; [`linearize()`] gives the
 //!   numeric A, B, C, D and descriptor form at an operating point, [`export`] writes them for
 //!   MATLAB/Octave, python-control and spreadsheets; [`report`] builds the equations report.

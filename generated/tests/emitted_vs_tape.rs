@@ -1,34 +1,14 @@
 //! The second computation path: for every shipped model, the emitted Rust functions equal the
-//! evaluator's tapes of the same derivation at 100 random states (to 1e-12; `rhs` and
-//! `outputs` to the looser bound their fused variant needs where it runs).
+//! evaluator's tapes of the same derivation at 100 random states.
 
 use gimbalgen_codegen::Evaluator;
 use gimbalgen_test_support::Rng;
 
-/// The tolerance of the functions computed as the tape computes them, operation for operation.
-const SAME_OPERATIONS: f64 = 1e-12;
-
-/// The tolerance of `rhs` and `outputs` where their FMA variant runs (x86-64 with FMA and
-/// AVX2): each fused `a * b ± c` rounds once where the tape rounds twice, and the models'
-/// solves amplify that change of relative 1e-16 (the balloon's `rhs` differs by up to 5e-11
-/// at these states, its portable body not at all).
-fn fused_tolerance() -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx2") {
-        return 1e-9;
-    }
-    SAME_OPERATIONS
-}
-
 fn assert_close(what: &str, emitted: &[f64], tape: &[f64]) {
-    assert_within(what, emitted, tape, SAME_OPERATIONS);
-}
-
-fn assert_within(what: &str, emitted: &[f64], tape: &[f64], tolerance: f64) {
     for (i, (a, b)) in emitted.iter().zip(tape).enumerate() {
         let scale = 1f64.max(a.abs()).max(b.abs());
         assert!(
-            (a - b).abs() <= tolerance * scale,
+            (a - b).abs() <= 1e-12 * scale,
             "{what}[{i}]: emitted {a} vs tape {b}"
         );
     }
@@ -50,7 +30,7 @@ macro_rules! check_model {
             let mut b = [0.0; m::N_STATES];
             m::rhs(t, &x, &u, &p, &mut a);
             eval.rhs(t, &x, &u, &mut b, &mut ws);
-            assert_within(concat!(stringify!($m), " rhs"), &a, &b, fused_tolerance());
+            assert_close(concat!(stringify!($m), " rhs"), &a, &b);
 
             let mut mm = [[0.0; m::N_SPEEDS]; m::N_SPEEDS];
             let mut mt = vec![0.0; m::N_SPEEDS * m::N_SPEEDS];
@@ -72,12 +52,7 @@ macro_rules! check_model {
             let mut yb = [0.0; m::N_OUTPUTS];
             m::outputs(t, &x, &u, &p, &mut ya);
             eval.outputs(t, &x, &u, &mut yb, &mut ws);
-            assert_within(
-                concat!(stringify!($m), " outputs"),
-                &ya,
-                &yb,
-                fused_tolerance(),
-            );
+            assert_close(concat!(stringify!($m), " outputs"), &ya, &yb);
 
             let ea = m::energy(t, &x, &u, &p);
             let eb = eval.energy(t, &x, &u, &mut ws);

@@ -1,17 +1,18 @@
 //! One generated function over `(t, x, u, p)`: its named bindings, its schedule's temporaries
 //! as `let`s (or, for a very long one, a work array filled by part functions), and the
-//! assignment of its outputs; for [`Emission::Tuned`], the `let`s in demand order
-//! ([`super::order`]) and, when asked, a second body compiled for x86-64 with FMA.
+//! assignment of its outputs; unless [`Emission::Baseline`], the `let`s in register order
+//! ([`super::order`]) and a long body's parts as modules ([`super::parts`]); for
+//! [`Emission::Fma`], a second body of `rhs` and `outputs` compiled for x86-64 with FMA.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::bindings::Bindings;
 use super::body::{RustSyntax, int, temp_ident};
+use super::emission::Emission;
 use super::order::register_order;
 use super::parts::split;
 use super::print::print;
-use super::rust::Emission;
 use crate::expr::schedule::{MAX_INLINE_DEPTH, temporaries};
 use crate::expr::{Entry, Graph, Id, Node, OpCount, Schedule, Term, Unary};
 
@@ -20,7 +21,7 @@ use crate::expr::{Entry, Graph, Id, Node, OpCount, Schedule, Term, Unary};
 const MAX_LET_TEMPS: usize = 2500;
 /// Temporaries per part function when split ([`Emission::Baseline`]).
 const PART_TEMPS: usize = 1500;
-/// Temporaries per part when split ([`Emission::Tuned`], [`super::parts`]): small enough
+/// Temporaries per part when split (not [`Emission::Baseline`], [`super::parts`]): small enough
 /// that the parts spread over rustc's threads.
 const TUNED_PART_TEMPS: usize = 600;
 
@@ -40,7 +41,7 @@ pub struct FnSpec<'a> {
     pub dest: &'a dyn Fn(usize) -> TokenStream,
     /// How the body is written.
     pub emission: Emission,
-    /// For a function that [`Emission::Tuned`] gives an FMA variant (`<name>_fma`) and its
+    /// For a function that [`Emission::Fma`] gives an FMA variant (`<name>_fma`) and its
     /// dispatch: the name of its output parameter (which `out` declares).
     pub fma: Option<&'a str>,
 }
@@ -76,7 +77,7 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
     } else {
         quote! {}
     };
-    let tuned = f.emission == Emission::Tuned;
+    let tuned = f.emission != Emission::Baseline;
     let mut temps = temporaries(g, f.roots, MAX_INLINE_DEPTH);
     if tuned && temps.len() <= MAX_LET_TEMPS {
         temps = register_order(g, f.roots, &temps);
@@ -129,7 +130,10 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
             }
         };
         let plain = body(false);
-        let Some(out_arg) = f.fma.filter(|_| tuned && sig_out.is_some()) else {
+        let Some(out_arg) = f
+            .fma
+            .filter(|_| f.emission == Emission::Fma && sig_out.is_some())
+        else {
             return quote! {
                 #[doc = #doc]
                 #allow

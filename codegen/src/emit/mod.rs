@@ -1,15 +1,15 @@
 //! Printers from a derived model to target code, one per target over one schedule
-//! ([`crate::expr::schedule`]): the Rust module ([`rust`]; its functions in [`function`], their
-//! named inputs in [`bindings`], the order of their `let`s in [`order`], a long one's
-//! parts in [`parts`], Rust syntax in
-//! [`body`], its contract with the runtime and the registry in [`contract`], its parameter
-//! check in [`requirements`]), and the equations report as Markdown ([`markdown`]) or LaTeX
+//! ([`crate::expr::schedule`]): the Rust module ([`rust`], written as [`emission`] says; its
+//! functions in [`function`], their named inputs in [`bindings`], the order of their `let`s in
+//! [`order`], a long one's parts in [`parts`], Rust syntax in [`body`], its contract with the
+//! runtime and the registry in [`contract`], its parameter check in [`requirements`]), and the equations report as Markdown ([`markdown`]) or LaTeX
 //! ([`latex`]). [`mod@print`] is the walk they share, [`section`] a report section's printing,
 //! [`number`] the report's numbers.
 
 pub mod bindings;
 pub mod body;
 pub mod contract;
+pub mod emission;
 #[cfg(test)]
 mod fma_trig;
 pub mod function;
@@ -23,4 +23,5 @@ pub mod requirements;
 pub mod rust;
 pub mod section;
 
-pub use rust::{Emission, EmitOptions, MAX_EMIT_OPS, emit_module};
+pub use emission::Emission;
+pub use rust::{EmitOptions, MAX_EMIT_OPS, emit_module};

@@ -1,4 +1,4 @@
-//! A long function's body in parts for [`Emission::Tuned`](super::rust::Emission::Tuned):
+//! A long function's body in parts (unless [`Emission::Baseline`](super::emission::Emission::Baseline)):
 //! each part is a module of its own (rustc gives it a codegen unit of its own, so LLVM
 //! optimizes the parts on parallel threads), computes its temporaries as `let`s, and passes
 //! through the work array `w` only the values that cross parts: it reads the earlier parts'

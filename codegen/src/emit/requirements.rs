@@ -7,8 +7,8 @@ use quote::quote;
 
 use super::bindings::Bindings;
 use super::body::int;
+use super::emission::Emission;
 use super::function::{FnSpec, function};
-use super::rust::Emission;
 use crate::expr::Id;
 use crate::model::DerivedModel;
 

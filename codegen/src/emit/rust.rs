@@ -9,6 +9,7 @@ use quote::{format_ident, quote};
 use super::bindings::Bindings;
 use super::body::{float, int, unsuffixed};
 use super::contract;
+use super::emission::Emission;
 use super::function::{FnSpec, dense_function, fma_trig_items, function};
 use super::requirements;
 use crate::error::CodegenError;
@@ -34,25 +35,6 @@ pub struct EmitOptions {
     pub max_ops: usize,
     /// How function bodies are written (default [`Emission::Tuned`]).
     pub emission: Emission,
-}
-
-/// How the printer writes function bodies. Both compute the same expressions; they differ in
-/// the order of the `let`s and in the FMA variant.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub enum Emission {
-    /// Temporaries in demand order ([`super::order`]), so the optimizer keeps them in
-    /// registers; and on x86-64, `rhs` and `outputs` a second time compiled for CPUs with FMA
-    /// and AVX2, with every `a * b ± c` fused into one `f64::mul_add`, chosen at the call when
-    /// the CPU has them (`is_x86_feature_detected!`, which caches its answer). A fused
-    /// operation rounds once where the plain code rounds twice, so those two functions may
-    /// differ from the plain code (and from the evaluator) in the last bits: by about one
-    /// rounding of a product per fused operation (relative 1e-16 each), which the arguments of
-    /// `sign`, `abs`, `min` and `max` never see fused.
-    #[default]
-    Tuned,
-    /// Temporaries in graph order and no FMA variant: the emission before tuning, kept so a
-    /// benchmark can time both in one run.
-    Baseline,
 }
 
 /// The default limit of [`EmitOptions::max_ops`]: 500,000 operations, about 1 GB of memory
@@ -452,7 +434,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
-    let fma_trig = if opts.emission == Emission::Tuned {
+    let fma_trig = if opts.emission == Emission::Fma {
         fma_trig_items(g, &[&m.rhs[..], &m.output_exprs].concat())
     } else {
         quote! {}
