@@ -11,7 +11,7 @@
 /// angles go to `f64::sin`.
 #[inline(always)]
 fn sin_fma(x: f64) -> f64 {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin();
     }
     let (s, c, n) = quadrant_fma(x);
@@ -22,7 +22,7 @@ fn sin_fma(x: f64) -> f64 {
 /// `cos x` for the FMA variants, as [`sin_fma`].
 #[inline(always)]
 fn cos_fma(x: f64) -> f64 {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.cos();
     }
     let (s, c, n) = quadrant_fma(x);
@@ -127,8 +127,8 @@ mod tests {
             -0.0,
         ] {
             let (s, c) = (sin_fma(x), cos_fma(x));
-            assert!(s == x.sin() || s.is_nan() && x.sin().is_nan() || ulps(s, x.sin()) <= 1);
-            assert!(c == x.cos() || c.is_nan() && x.cos().is_nan() || ulps(c, x.cos()) <= 1);
+            assert!(s == x.sin() || (s.is_nan() && x.sin().is_nan()) || ulps(s, x.sin()) <= 1);
+            assert!(c == x.cos() || (c.is_nan() && x.cos().is_nan()) || ulps(c, x.cos()) <= 1);
         }
     }
 }
