@@ -130,10 +130,9 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
             }
         };
         let plain = body(false);
-        let Some(out_arg) = f
-            .fma
-            .filter(|_| f.emission == Emission::Fma && sig_out.is_some())
-        else {
+        // (a function with nothing to compute has no variant)
+        let fma = f.emission == Emission::Fma && sig_out.is_some() && !f.roots.is_empty();
+        let Some(out_arg) = f.fma.filter(|_| fma) else {
             return quote! {
                 #[doc = #doc]
                 #allow
