@@ -36,9 +36,11 @@ fn run() -> Result<(), String> {
     // Without the linearization: the benches time `rhs`, and the Jacobians and descriptor
     // form of the 16-link chain alone take rustc minutes at opt-level 3. Without the runtime's
     // `Model` impl: the chains are called through their functions only.
+    // With the FMA variant: `rhs` is what the benches time.
     gimbalgen_codegen::Builder::new()
         .spec_dir(&chains)
         .out_dir(&out)
+        .emission(gimbalgen_codegen::Emission::Fma)
         .linearization(false)
         .runtime_impl(false)
         .lanes(true)
@@ -78,7 +80,32 @@ fn run() -> Result<(), String> {
             ));
         }
     }
-    write_if_changed(&out.join("models.rs"), &index)
+    write_if_changed(&out.join("models.rs"), &index)?;
+
+    // The 4- and 16-link chains once more as the printer wrote them before its tuning, for
+    // `benches/rhs.rs` to time both emissions in one run: modules `baseline::chain_4`, ...,
+    // declared by `baseline.rs` (their own `models.rs` is not used).
+    let mut builder = gimbalgen_codegen::Builder::new()
+        .out_dir(out.join("baseline"))
+        .emission(gimbalgen_codegen::Emission::Baseline)
+        .linearization(false)
+        .runtime_impl(false)
+        .cargo_output(false);
+    for n in chain::BASELINE_SIZES {
+        builder = builder.spec(chains.join(format!("{}.json", chain::chain_name(n))));
+    }
+    let made = builder.generate().map_err(|e| e.to_string())?;
+    let baseline: String = made
+        .iter()
+        .map(|m| {
+            format!(
+                "#[path = {:?}]\npub mod {};\n",
+                m.file.display().to_string(),
+                m.module
+            )
+        })
+        .collect();
+    write_if_changed(&out.join("baseline.rs"), &baseline)
 }
 
 /// The chains whose Jacobians are emitted and benchmarked.

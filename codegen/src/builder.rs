@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::emit::{EmitOptions, emit_module};
+use crate::emit::{Emission, EmitOptions, emit_module};
 use crate::error::CodegenError;
 use crate::model::{DerivedModel, JacobianMethod};
 
@@ -78,6 +78,7 @@ pub struct Builder {
     linearization: bool,
     jacobian_method: JacobianMethod,
     max_ops: usize,
+    emission: Emission,
     cargo_output: bool,
     lanes: bool,
 }
@@ -116,6 +117,7 @@ impl Builder {
             linearization: true,
             jacobian_method: JacobianMethod::default(),
             max_ops: crate::emit::MAX_EMIT_OPS,
+            emission: Emission::Tuned,
             cargo_output: true,
             lanes: false,
         }
@@ -187,6 +189,14 @@ impl Builder {
     /// to compile (portable and AVX2), instantiated where it is used.
     pub fn lanes(mut self, yes: bool) -> Builder {
         self.lanes = yes;
+        self
+    }
+
+    /// How function bodies are written (default [`Emission::Tuned`]; [`Emission::Fma`] adds
+    /// the FMA variants of `rhs` and `outputs`, [`Emission::Baseline`] is the emission before
+    /// tuning, for benchmarks that time both).
+    pub fn emission(mut self, emission: Emission) -> Builder {
+        self.emission = emission;
         self
     }
 
@@ -290,6 +300,7 @@ impl Builder {
                 linearization: self.linearization,
                 max_ops: self.max_ops,
                 lanes: self.lanes,
+                emission: self.emission,
             };
             let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
                 file: path.clone(),

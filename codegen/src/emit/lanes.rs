@@ -87,6 +87,8 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
             let id = temp_ident(k);
             quote! { #id }
         },
+        // Unfused, so that every lane is bit-identical to the portable `rhs`.
+        fma: false,
     });
     let mut used = Vec::new();
     for t in sch.temps.iter().chain(&sch.values) {

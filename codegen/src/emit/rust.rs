@@ -9,7 +9,8 @@ use quote::{format_ident, quote};
 use super::bindings::Bindings;
 use super::body::{float, int, unsuffixed};
 use super::contract;
-use super::function::{FnSpec, dense_function, function};
+use super::emission::Emission;
+use super::function::{FnSpec, dense_function, fma_trig_items, function};
 use super::requirements;
 use crate::error::CodegenError;
 use crate::expr::{Entry, Id, Node, OpCount, Unary};
@@ -35,6 +36,8 @@ pub struct EmitOptions {
     /// Emit the batched right-hand side `rhs_lanes` ([`super::lanes`]) and, with the runtime
     /// implementation, `SystemLanes` and `Family::instantiate_lanes`.
     pub lanes: bool,
+    /// How function bodies are written (default [`Emission::Tuned`]).
+    pub emission: Emission,
 }
 
 /// The default limit of [`EmitOptions::max_ops`]: 500,000 operations, about 1 GB of memory
@@ -53,6 +56,7 @@ impl Default for EmitOptions {
             linearization: true,
             max_ops: MAX_EMIT_OPS,
             lanes: false,
+            emission: Emission::Tuned,
         }
     }
 }
@@ -234,8 +238,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let fun = |name: &str,
                doc: String,
                out: Option<TokenStream>,
-               prelude: TokenStream,
                roots: &[Id],
+               fma: Option<&str>,
                dest: &dyn Fn(usize) -> TokenStream| {
         function(
             g,
@@ -244,9 +248,11 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
                 name,
                 doc,
                 out,
-                prelude,
+                prelude: quote! {},
                 roots,
                 dest,
+                emission: opts.emission,
+                fma,
             },
         )
     };
@@ -254,8 +260,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "rhs",
         rhs_doc,
         out(quote! { xdot: &mut [f64; N_STATES] }),
-        quote! {},
         &m.rhs,
+        Some("xdot"),
         &|i| {
             let i = int(i);
             quote! { xdot[#i] }
@@ -268,8 +274,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "mass_matrix",
         mass_doc,
         out(quote! { m: &mut [[f64; N_SPEEDS]; N_SPEEDS] }),
-        quote! {},
         &mass_flat,
+        None,
         &|k| {
             let (i, j) = (int(k / nq.max(1)), int(k % nq.max(1)));
             quote! { m[#i][#j] }
@@ -279,8 +285,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "forcing",
         forcing_doc,
         out(quote! { f: &mut [f64; N_SPEEDS] }),
-        quote! {},
         &m.forcing,
+        None,
         &|i| {
             let i = int(i);
             quote! { f[#i] }
@@ -290,8 +296,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "outputs",
         outputs_doc,
         out(quote! { y: &mut [f64; N_OUTPUTS] }),
-        quote! {},
         &m.output_exprs,
+        Some("y"),
         &|i| {
             let i = int(i);
             quote! { y[#i] }
@@ -301,8 +307,8 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         "energy",
         energy_doc,
         None,
-        quote! {},
         &[m.energy],
+        None,
         &|_| quote! {},
     ));
     if opts.linearization {
@@ -321,6 +327,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "jacobians",
             " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
             &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
+            opts.emission,
         ));
         functions.push(dense_function(
             g,
@@ -328,6 +335,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "output_jacobians",
             " The exact output Jacobians `C = ∂h/∂x` and `D = ∂h/∂u` at `(t, x, u)` (nonzeros in\n [`C_SPARSITY`], [`D_SPARSITY`]).",
             &[("c", &m.jac_c, os), ("d", &m.jac_d, oi)],
+            opts.emission,
         ));
         functions.push(dense_function(
             g,
@@ -335,6 +343,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             "descriptor_mass",
             " The mass matrix `M` of the descriptor form [`descriptor`]: Kane's mass matrix\n `Wᵀ M(q) W` (`W = ∂q̇/∂w`) on the generalized-speed rows and columns, the identity on the others.",
             &[("m", &m.desc_m, st.clone())],
+            opts.emission,
         ));
         functions.push(quote! {
             /// The linearization in descriptor form `M ẋ = K x + C u` at `(t, x, u)`, before
@@ -435,10 +444,16 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         quote! {}
     };
 
+    let fma_trig = if opts.emission == Emission::Fma {
+        fma_trig_items(g, &[&m.rhs[..], &m.output_exprs].concat())
+    } else {
+        quote! {}
+    };
+
     let provenance = contract::provenance(opts);
     let runtime = contract::runtime_impl(m, opts);
     let parameter_check = if opts.runtime_impl {
-        requirements::check_parameters(m, &bindings)
+        requirements::check_parameters(m, &bindings, opts.emission)
     } else {
         quote! {}
     };
@@ -523,6 +538,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
             #(#functions)*
 
             #sign_fn
+            #fma_trig
 
             /// The model with its parameters bound.
             #[derive(Debug, Clone, Copy, Default, PartialEq)]
