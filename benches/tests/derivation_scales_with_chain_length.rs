@@ -1,12 +1,13 @@
 //! Derivation work grows with the chain as the recursions do, checked by counting (no
 //! timing): doubling the chain from 32 to 64 links about doubles the right-hand side and the
 //! graph of the equations (the mass matrix's `n²` entries add a little), and at most
-//! quadruples the graph with the linearization (`n²` Jacobian entries). A derivation without
-//! the linearization builds none of it. Before these bounds held, the descriptor form alone was
-//! `n³` nodes and `check` of 100 links took 46 s.
+//! quadruples the graph with the linearization by forward mode (`n²` Jacobian entries); the
+//! analytical Jacobians apply a dense `M⁻¹` to `2n` columns, `n³` work, so they at most
+//! octuple it. A derivation without the linearization builds none of it. Before these bounds
+//! held, the descriptor form alone was `n³` nodes and `check` of 100 links took 46 s.
 
 use gimbalgen_benches::chain::{chain_name, chain_spec_json};
-use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, emit_module};
+use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, JacobianMethod, emit_module};
 use gimbalgen_spec::Spec;
 
 fn chain(n: usize) -> Spec {
@@ -21,21 +22,22 @@ struct Size {
     linearized_nodes: usize,
 }
 
-fn size(n: usize) -> Size {
+fn size(n: usize, method: JacobianMethod) -> Size {
     let spec = chain(n);
     let mut model =
         DerivedModel::derive_equations(&spec).unwrap_or_else(|e| panic!("{}: {e}", chain_name(n)));
     assert!(!model.is_linearized() && model.jac_a.is_empty() && model.desc_m.is_empty());
     let equation_nodes = model.graph.len();
-    model.linearize();
+    model.linearize_with(method);
     assert!(model.is_linearized() && !model.jac_a.is_empty());
+    assert_eq!(model.jacobian_method, method);
     let size = Size {
         rhs_ops: model.rhs_ops().total(),
         equation_nodes,
         linearized_nodes: model.graph.len(),
     };
     println!(
-        "{}: rhs {} ops, graph {} nodes, {} with the linearization",
+        "{}: rhs {} ops, graph {} nodes, {} with the linearization ({method:?})",
         chain_name(n),
         size.rhs_ops,
         size.equation_nodes,
@@ -46,7 +48,8 @@ fn size(n: usize) -> Size {
 
 #[test]
 fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_linearization() {
-    let (small, big) = (size(32), size(64));
+    let forward = JacobianMethod::ForwardMode;
+    let (small, big) = (size(32, forward), size(64, forward));
     let ratio = |a: usize, b: usize| b as f64 / a as f64;
     let rhs = ratio(small.rhs_ops, big.rhs_ops);
     assert!(rhs <= 2.2, "rhs ops grew {rhs:.2}x from 32 to 64 links");
@@ -59,6 +62,13 @@ fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_lineariza
     assert!(
         linearized <= 4.4,
         "the linearized graph grew {linearized:.2}x from 32 to 64 links"
+    );
+    let analytical = JacobianMethod::Analytical;
+    let (small_a, big_a) = (size(32, analytical), size(64, analytical));
+    let cubic = ratio(small_a.linearized_nodes, big_a.linearized_nodes);
+    assert!(
+        cubic <= 8.8,
+        "the analytically linearized graph grew {cubic:.2}x from 32 to 64 links"
     );
     // The Jacobians are most of a long chain's graph: a derivation that builds them anyway
     // fails here.
