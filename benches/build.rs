@@ -91,7 +91,7 @@ fn run() -> Result<(), String> {
         .linearization(false)
         .runtime_impl(false)
         .cargo_output(false);
-    for n in chain::BASELINE_SIZES {
+    for n in BASELINE_CHAINS {
         builder = builder.spec(chains.join(format!("{}.json", chain::chain_name(n))));
     }
     let made = builder.generate().map_err(|e| e.to_string())?;
@@ -107,6 +107,10 @@ fn run() -> Result<(), String> {
         .collect();
     write_if_changed(&out.join("baseline.rs"), &baseline)
 }
+
+/// The chains also generated with the baseline emission (`baseline::chain_4`,
+/// `baseline::chain_16`), which `benches/rhs.rs` times against the default one.
+const BASELINE_CHAINS: [usize; 2] = [4, 16];
 
 /// The chains whose Jacobians are emitted and benchmarked.
 const JACOBIAN_CHAINS: [usize; 2] = [8, 16];

@@ -16,10 +16,6 @@ use serde_json::{Value, json};
 /// The chain lengths benchmarked: `chain_2`, `chain_4`, `chain_8`, `chain_16`.
 pub const CHAIN_SIZES: [usize; 4] = [2, 4, 8, 16];
 
-/// The chain lengths also generated with the baseline emission (`baseline::chain_4`,
-/// `baseline::chain_16`), which `benches/rhs.rs` times against the default one.
-pub const BASELINE_SIZES: [usize; 2] = [4, 16];
-
 /// The model name of the `n`-link chain: `chain_<n>`.
 pub fn chain_name(n: usize) -> String {
     format!("chain_{n}")

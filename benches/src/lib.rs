@@ -44,7 +44,7 @@ include!(concat!(env!("OUT_DIR"), "/models.rs"));
 pub mod chain;
 pub mod registry;
 
-/// The chains of [`chain::BASELINE_SIZES`] links as the printer wrote them before its tuning
+/// The 4- and 16-link chains as the printer wrote them before its tuning
 /// (`gimbalgen_codegen::Emission::Baseline`: `let`s in graph order, no FMA variant), which
 /// `benches/rhs.rs` times against the default emission in the same run.
 pub mod baseline {
