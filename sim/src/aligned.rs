@@ -81,14 +81,7 @@ impl AlignedRk4 {
             }
         }
         self.evaluations += 4 * self.steps;
-        match x.iter().position(|v| !v.is_finite()) {
-            Some(i) => Err(SimError::NonFinite {
-                time: b,
-                name: plant.state_name(i).to_string(),
-                value: x[i],
-            }),
-            None => Ok(()),
-        }
+        crate::sampled::finite_state(plant, b, x)
     }
 }
 

@@ -262,6 +262,23 @@ pub fn simulate_sampled_linear(
 }
 
 /// The error of an exact zero-order-hold run asked of what cannot have one.
+/// `Ok` when every state of `x` is finite at `t`, else [`SimError::NonFinite`] naming the first
+/// one that is not: the check that ends each sample interval of a propagation.
+pub(crate) fn finite_state<M: Model + ?Sized>(
+    plant: &M,
+    t: f64,
+    x: &[f64],
+) -> Result<(), SimError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(SimError::NonFinite {
+            time: t,
+            name: plant.state_name(i).to_string(),
+            value: x[i],
+        }),
+        None => Ok(()),
+    }
+}
+
 fn exact_needs(what: &str) -> SimError {
     SimError::InvalidOption {
         option: "integrator",

@@ -139,14 +139,7 @@ impl<'p> Zoh<'p> {
         for (x, x0) in x.iter_mut().zip(x0) {
             *x += x0;
         }
-        match x.iter().position(|v| !v.is_finite()) {
-            Some(i) => Err(SimError::NonFinite {
-                time: b,
-                name: plant.state_name(i).to_string(),
-                value: x[i],
-            }),
-            None => Ok(()),
-        }
+        crate::sampled::finite_state(plant, b, x)
     }
 
     /// `Φ`, `Γ` for the interval length `h` and the inputs `u` (their scheduled entries).

@@ -218,15 +218,7 @@ impl Graph {
             self.derivatives(&pass, v, &mut memo);
             cols.push(fs.iter().map(|&f| memo[pass.at(f)]).collect());
         }
-        let mut out = Vec::new();
-        for i in 0..fs.len() {
-            for (j, col) in cols.iter().enumerate() {
-                if !self.is_const(col[i], 0.0) {
-                    out.push((i, j, col[i]));
-                }
-            }
-        }
-        out
+        self.nonzero_entries(fs.len(), &cols)
     }
 }
 
@@ -276,8 +268,16 @@ impl Graph {
             }
             cols.push(fs.iter().map(|f| memo[pos[f.index()] as usize]).collect());
         }
+        self.nonzero_entries(fs.len(), &cols)
+    }
+}
+
+impl Graph {
+    /// The structurally nonzero entries of the Jacobian whose column `j` is `cols[j]` (one
+    /// derivative per row), in row-major order.
+    fn nonzero_entries(&self, rows: usize, cols: &[Vec<Id>]) -> Vec<Entry> {
         let mut out = Vec::new();
-        for i in 0..fs.len() {
+        for i in 0..rows {
             for (j, col) in cols.iter().enumerate() {
                 if !self.is_const(col[i], 0.0) {
                     out.push((i, j, col[i]));
