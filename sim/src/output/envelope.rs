@@ -10,8 +10,8 @@ use super::OutputError;
 use super::figure::{FONT_FAMILY, Figure, save_figure};
 use super::legend::{GAP, SAMPLE, legend_layout};
 use super::plot::{
-    COLORS, DESC_FONT, LABEL_FONT, MARGIN, axis_labels, fail, line_width, padded_range, titled,
-    widest, y_label_area, y_title,
+    Axis, COLORS, DESC_FONT, LABEL_FONT, MARGIN, axis_labels, draw_axes, fail, line_width,
+    padded_range, time_title, titled, widest, y_label_area, y_title,
 };
 use gimbalgen_runtime::Trajectory;
 use plotters::coord::Shift;
@@ -276,25 +276,17 @@ impl Figure for EnvelopePlot<'_> {
             .y_label_area_size(y_label_area(label_width, s))
             .build_cartesian_2d(x_range, y_range)
             .map_err(fail)?;
-        chart
-            .configure_mesh()
-            .x_labels(10)
-            .y_labels(8)
-            .x_desc(match x_labels.annotation() {
-                Some(a) => format!("t [{a} s]"),
-                None => "t [s]".into(),
-            })
-            .y_desc(y_title(&names, &units, y_labels.annotation().as_deref()))
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .label_style(font.clone())
-            .axis_desc_style((FONT_FAMILY, DESC_FONT * s))
-            .bold_line_style(BLACK.mix(0.12).stroke_width(s))
-            .light_line_style(TRANSPARENT)
-            .axis_style(BLACK.mix(0.8).stroke_width(s))
-            .set_all_tick_mark_size(4 * s)
-            .draw()
-            .map_err(fail)?;
+        let y_desc = y_title(&names, &units, y_labels.annotation().as_deref());
+        draw_axes(
+            &mut chart,
+            [
+                Axis::new(10, time_title(x_labels.annotation().as_deref()), &x_fmt),
+                Axis::new(8, y_desc, &y_fmt),
+            ],
+            &font,
+            DESC_FONT * s,
+            s,
+        )?;
         for bins in &runs_of_bins {
             let band = |lo: &dyn Fn(&Drawn) -> f64, hi: &dyn Fn(&Drawn) -> f64| {
                 let mut points: Vec<(f64, f64)> = bins.iter().map(|b| (b.t, hi(b))).collect();

@@ -5,8 +5,8 @@
 use super::OutputError;
 use super::figure::{FONT_FAMILY, Figure, save_figure};
 use super::plot::{
-    COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_HEIGHT, axis_labels, fail, padded_range, titled,
-    widest, y_label_area,
+    Axis, COLORS, DESC_FONT, LABEL_FONT, MARGIN, TITLE_HEIGHT, axis_labels, draw_axes, fail,
+    padded_range, titled, widest, y_label_area,
 };
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -144,22 +144,16 @@ impl Figure for Grid<'_> {
                 .y_label_area_size(y_label_area(label_width, s))
                 .build_cartesian_2d(x_range, y_range)
                 .map_err(fail)?;
-            chart
-                .configure_mesh()
-                .x_labels(5)
-                .y_labels(5)
-                .x_desc(x_title)
-                .y_desc("runs")
-                .x_label_formatter(&x_fmt)
-                .y_label_formatter(&y_fmt)
-                .label_style(font.clone())
-                .axis_desc_style((FONT_FAMILY, (DESC_FONT - 2) * s))
-                .bold_line_style(BLACK.mix(0.12).stroke_width(s))
-                .light_line_style(TRANSPARENT)
-                .axis_style(BLACK.mix(0.8).stroke_width(s))
-                .set_all_tick_mark_size(4 * s)
-                .draw()
-                .map_err(fail)?;
+            draw_axes(
+                &mut chart,
+                [
+                    Axis::new(5, x_title, &x_fmt),
+                    Axis::new(5, "runs".to_string(), &y_fmt),
+                ],
+                &font,
+                (DESC_FONT - 2) * s,
+                s,
+            )?;
             let bars = h.counts.iter().enumerate().map(|(k, &c)| {
                 let (a, b) = h.edges(k);
                 Rectangle::new([(a, 0.0), (b, c as f64)], COLORS[0].mix(0.75).filled())

@@ -318,6 +318,61 @@ pub(crate) fn titled<DB: DrawingBackend>(
     Ok(body)
 }
 
+/// One axis of a chart: how many ticks, its title and how a tick is labelled.
+pub(crate) struct Axis<'a> {
+    ticks: usize,
+    title: String,
+    label: &'a dyn Fn(&f64) -> String,
+}
+
+impl<'a> Axis<'a> {
+    /// An axis of about `ticks` ticks titled `title`, tick values written by `label`.
+    pub(crate) fn new(ticks: usize, title: String, label: &'a dyn Fn(&f64) -> String) -> Self {
+        Axis {
+            ticks,
+            title,
+            label,
+        }
+    }
+}
+
+/// Draws the `[x, y]` axes of `chart` in the style of every plot of the crate: tick labels in
+/// `font`, titles `desc_size` px, a light grid at the major ticks only, grey axis lines and
+/// 4 px ticks, every length times `s`.
+pub(crate) fn draw_axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    [x, y]: [Axis<'_>; 2],
+    font: &TextStyle,
+    desc_size: u32,
+    s: u32,
+) -> Result<(), String> {
+    chart
+        .configure_mesh()
+        .x_labels(x.ticks)
+        .y_labels(y.ticks)
+        .x_desc(x.title)
+        .y_desc(y.title)
+        .x_label_formatter(x.label)
+        .y_label_formatter(y.label)
+        .label_style(font.clone())
+        .axis_desc_style((FONT_FAMILY, desc_size))
+        .bold_line_style(BLACK.mix(0.12).stroke_width(s))
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.mix(0.8).stroke_width(s))
+        .set_all_tick_mark_size(4 * s)
+        .draw()
+        .map_err(fail)
+}
+
+/// The title of a time axis, with the tick labels' common annotation (a factor or offset) in
+/// front of the unit when they have one.
+pub(crate) fn time_title(annotation: Option<&str>) -> String {
+    match annotation {
+        Some(a) => format!("t [{a} s]"),
+        None => "t [s]".to_string(),
+    }
+}
+
 /// The drawing error as text.
 pub(crate) fn fail<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> String {
     e.to_string()
@@ -378,32 +433,23 @@ impl Figure for TimePlot {
             let y_fmt = |v: &f64| labels.label(*v);
             let annotation = labels.annotation();
             let title = y_title(&panel.names, &panel.units, annotation.as_deref());
-            let x_title = match x_labels.annotation() {
-                Some(a) => format!("t [{a} s]"),
-                None => "t [s]".to_string(),
-            };
+            let x_title = time_title(x_labels.annotation().as_deref());
             let mut chart = ChartBuilder::on(&chart_area)
                 .margin(MARGIN * s)
                 .x_label_area_size(X_LABEL_AREA * s)
                 .y_label_area_size(y_label_area(label_width, s))
                 .build_cartesian_2d(self.t_range.clone(), panel.y_range.clone())
                 .map_err(fail)?;
-            chart
-                .configure_mesh()
-                .x_labels(X_LABELS)
-                .y_labels(Y_LABELS)
-                .x_desc(x_title)
-                .y_desc(title)
-                .x_label_formatter(&x_fmt)
-                .y_label_formatter(&y_fmt)
-                .label_style(label_font.clone())
-                .axis_desc_style((FONT_FAMILY, DESC_FONT * s))
-                .bold_line_style(BLACK.mix(0.12).stroke_width(s))
-                .light_line_style(TRANSPARENT)
-                .axis_style(BLACK.mix(0.8).stroke_width(s))
-                .set_all_tick_mark_size(4 * s)
-                .draw()
-                .map_err(fail)?;
+            draw_axes(
+                &mut chart,
+                [
+                    Axis::new(X_LABELS, x_title, &x_fmt),
+                    Axis::new(Y_LABELS, title, &y_fmt),
+                ],
+                &label_font,
+                DESC_FONT * s,
+                s,
+            )?;
             for (i, per_run) in panel.lines.iter().enumerate() {
                 let color = COLORS[i % COLORS.len()];
                 for (r, segments) in per_run.iter().enumerate() {
