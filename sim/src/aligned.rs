@@ -15,7 +15,7 @@
 
 use crate::analysis::poles::eigenvalues;
 use gimbalgen_runtime::integrate::InputFn;
-use gimbalgen_runtime::{Model, SimError};
+use gimbalgen_runtime::{LANES, Model, ModelLanes, SimError};
 use nalgebra::DMatrix;
 
 /// Most RK4 steps per sample interval a run may ask for.
@@ -82,6 +82,105 @@ impl AlignedRk4 {
         }
         self.evaluations += 4 * self.steps;
         crate::sampled::finite_state(plant, b, x)
+    }
+}
+
+/// [`AlignedRk4`] for [`LANES`] plants of one family stepped together: their right-hand sides
+/// in one batched call ([`ModelLanes::rhs_lanes`]), each lane's inputs its own, every lane doing
+/// the arithmetic of its own [`AlignedRk4::advance`].
+pub(crate) struct AlignedRk4Lanes {
+    steps: usize,
+    x: Vec<[f64; LANES]>,
+    k: [Vec<[f64; LANES]>; 4],
+    stage: Vec<[f64; LANES]>,
+    u: Vec<[f64; LANES]>,
+    /// One lane's state and inputs, for its input function.
+    lane_x: Vec<f64>,
+    lane_u: Vec<f64>,
+}
+
+/// Lane `l`'s inputs at `(t, x)` into `u`.
+pub(crate) type LaneInputs<'a> = dyn Fn(usize, f64, &[f64], &mut [f64]) + 'a;
+
+impl AlignedRk4Lanes {
+    /// `steps` RK4 steps per interval of plants with `n` states and `m` inputs.
+    pub(crate) fn new(steps: usize, n: usize, m: usize) -> Self {
+        let rows = |n: usize| vec![[0.0; LANES]; n];
+        Self {
+            steps,
+            x: rows(n),
+            k: std::array::from_fn(|_| rows(n)),
+            stage: rows(n),
+            u: rows(m),
+            lane_x: vec![0.0; n],
+            lane_u: vec![0.0; m],
+        }
+    }
+
+    /// The steps per interval.
+    pub(crate) fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Carries each lane's state `xs[l]` from `a` to `b` in place, lane `l`'s inputs by
+    /// `input(l, …)`.
+    pub(crate) fn advance(
+        &mut self,
+        plant: &dyn ModelLanes,
+        (a, b): (f64, f64),
+        xs: &mut [Vec<f64>; LANES],
+        input: &LaneInputs<'_>,
+    ) {
+        let h = (b - a) / self.steps as f64;
+        for (i, row) in self.x.iter_mut().enumerate() {
+            *row = std::array::from_fn(|l| xs[l][i]);
+        }
+        let Self {
+            k,
+            stage,
+            x,
+            u,
+            lane_x,
+            lane_u,
+            ..
+        } = self;
+        let [k1, k2, k3, k4] = k;
+        let mut eval = |t: f64, x: &[[f64; LANES]], dx: &mut [[f64; LANES]]| {
+            for l in 0..LANES {
+                lane_x.iter_mut().zip(x).for_each(|(v, r)| *v = r[l]);
+                input(l, t, lane_x, lane_u);
+                u.iter_mut().zip(lane_u.iter()).for_each(|(r, v)| r[l] = *v);
+            }
+            plant.rhs_lanes(t, x, u, dx);
+        };
+        for s in 0..self.steps {
+            // the last step ends exactly on b, whatever the rounding of a + s·h
+            let t = a + s as f64 * h;
+            let t_half = t + 0.5 * h;
+            let t_end = if s + 1 == self.steps { b } else { t + h };
+            eval(t, x, k1);
+            axpy_lanes(stage, x, 0.5 * h, k1);
+            eval(t_half, stage, k2);
+            axpy_lanes(stage, x, 0.5 * h, k2);
+            eval(t_half, stage, k3);
+            axpy_lanes(stage, x, h, k3);
+            eval(t_end, stage, k4);
+            let sixth = h / 6.0;
+            for i in 0..x.len() {
+                let (a, b, c, d) = (k1[i], k2[i], k3[i], k4[i]);
+                x[i] = std::array::from_fn(|l| x[i][l] + sixth * (a[l] + 2.0 * (b[l] + c[l]) + d[l]));
+            }
+        }
+        for (l, lane) in xs.iter_mut().enumerate() {
+            lane.iter_mut().zip(&*x).for_each(|(v, r)| *v = r[l]);
+        }
+    }
+}
+
+/// `out = x + c·k`, lane by lane.
+fn axpy_lanes(out: &mut [[f64; LANES]], x: &[[f64; LANES]], c: f64, k: &[[f64; LANES]]) {
+    for ((o, x), k) in out.iter_mut().zip(x).zip(k) {
+        *o = std::array::from_fn(|l| x[l] + c * k[l]);
     }
 }
 

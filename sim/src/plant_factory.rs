@@ -9,7 +9,7 @@
 //! let factory = GeneratedPlants(&gimbalgen_models::balloon_pointing::Family);
 //! ```
 
-use gimbalgen_runtime::{LinearPlant, LinearPlantError, Model, ModelFamily};
+use gimbalgen_runtime::{LANES, LinearPlant, LinearPlantError, Model, ModelFamily, ModelLanes};
 
 /// Builds a model's plants for given parameter values (in the model's parameter order).
 pub trait PlantFactory: Sync {
@@ -32,6 +32,13 @@ pub trait PlantFactory: Sync {
         u0: &[f64],
         scheduled: &[usize],
     ) -> Result<LinearPlant, LinearPlantError>;
+    /// The right-hand sides of [`LANES`] nonlinear models, lane `l` with `params[l]`, evaluated
+    /// together, each lane exactly as its model's (a generated module's `rhs_lanes`); `None`
+    /// (the default) when the model has none or a lane's values do not bind.
+    fn nonlinear_lanes(&self, params: [&[f64]; LANES]) -> Option<Box<dyn ModelLanes>> {
+        let _ = params;
+        None
+    }
 }
 
 /// The plants of a generated model: its registry [`ModelFamily`] (`gimbalgen_models::MODELS`,
@@ -67,5 +74,8 @@ impl PlantFactory for GeneratedPlants {
         scheduled: &[usize],
     ) -> Result<LinearPlant, LinearPlantError> {
         LinearPlant::linearize(&*self.model(params)?, x0, u0, scheduled)
+    }
+    fn nonlinear_lanes(&self, params: [&[f64]; LANES]) -> Option<Box<dyn ModelLanes>> {
+        self.0.instantiate_lanes(params).ok().flatten()
     }
 }

@@ -20,12 +20,13 @@
 //! sample time, then a matrix–vector product per sample (see [`crate::zoh`]).
 
 use crate::aligned::{AlignedRk4, MAX_STEPS_PER_SAMPLE};
-use crate::control::{Controller, Measurement};
+use crate::control::Controller;
+use crate::sample_loop::SampleLoop;
 use crate::zoh::Zoh;
 use gimbalgen_runtime::Model;
 use gimbalgen_runtime::Trajectory;
 use gimbalgen_runtime::integrate::{
-    Dopri5Options, InputFn, RosenbrockOptions, check_inputs, check_outputs, check_start_time,
+    Dopri5Options, InputFn, RosenbrockOptions, check_start_time,
     check_state_length,
 };
 use gimbalgen_runtime::{
@@ -171,7 +172,7 @@ impl SampledOptions {
 
     /// The sample instants: `t0 + k·T` for `k = 0..=K`, then `t_end` when it is not one of them
     /// (within `1e-9·T`). Returns the instants and whether the last is a sample.
-    fn instants(&self) -> (Vec<f64>, bool) {
+    pub(crate) fn instants(&self) -> (Vec<f64>, bool) {
         let intervals = (self.t_end - self.t0) / self.sample_time;
         let whole = (intervals + 1e-9).floor() as usize;
         let mut times: Vec<f64> = (0..=whole)
@@ -287,6 +288,18 @@ fn exact_needs(what: &str) -> SimError {
     }
 }
 
+/// Fails on invalid options, an `x0` of the wrong length or a run whose records would take
+/// too much memory: the checks before a sampled run of `plant`.
+pub(crate) fn check_run<M: Model + ?Sized>(
+    plant: &M,
+    x0: &[f64],
+    opts: &SampledOptions,
+) -> Result<(), SimError> {
+    opts.validate()?;
+    check_state_length(plant, x0)?;
+    check_trajectory_size(plant, opts)
+}
+
 /// The sampled loop of [`simulate_sampled_events`] with `stepper` (and its events) between the
 /// samples.
 fn run_sampled<M: Model + ?Sized>(
@@ -298,85 +311,20 @@ fn run_sampled<M: Model + ?Sized>(
     mut progress: Option<&mut dyn FnMut(f64)>,
     mut stepper: Propagator<'_>,
 ) -> Result<SampledRun, SimError> {
-    opts.validate()?;
+    check_run(plant, x0, opts)?;
     let events = stepper.events();
-    check_state_length(plant, x0)?;
-    check_trajectory_size(plant, opts)?;
-    let channels = controller.channels().to_vec();
-    if let Some(&bad) = channels.iter().find(|&&c| c >= plant.n_inputs()) {
-        return Err(SimError::InvalidOption {
-            option: "controller channel",
-            value: bad.to_string(),
-            reason: format!(
-                "model `{}` has {} inputs; a controller may drive only those",
-                plant.name(),
-                plant.n_inputs()
-            ),
-        });
-    }
-    let limits = controller.channel_limits();
-    controller.reset();
-
-    let (times, last_is_sample) = opts.instants();
-    let mut trajectory = Trajectory::new(plant);
-    trajectory.t.reserve(times.len());
-    trajectory.x.reserve(times.len());
-    trajectory.u.reserve(times.len());
-    trajectory.y.reserve(times.len());
-    trajectory.output_names.extend(controller.signal_names());
-    let signal_units = controller.signal_units(&trajectory);
-    trajectory.output_units.extend(signal_units);
-    let n_signals = trajectory.output_names.len() - plant.n_outputs();
-
     let mut x = x0.to_vec();
-    let mut u = vec![0.0; plant.n_inputs()];
-    exogenous(opts.t0, &x, &mut u);
-    events.start(opts.t0, &mut x, &u);
+    let mut run = SampleLoop::new(plant, controller, exogenous, opts, &mut x, events)?;
     let mut stopped_at = None;
-    let mut held = vec![0.0; channels.len()];
-    let mut signals = vec![0.0; n_signals];
-    let mut y = vec![0.0; plant.n_outputs()];
-    let mut record = vec![0.0; plant.n_outputs() + n_signals];
-
-    for (k, &t) in times.iter().enumerate() {
-        let is_sample = k + 1 < times.len() || last_is_sample;
-        let inputs = |t: f64, x: &[f64], u: &mut [f64], held: &[f64]| {
-            exogenous(t, x, u);
-            for (&c, &h) in channels.iter().zip(held) {
-                u[c] = h;
-            }
-        };
-        if is_sample {
-            inputs(t, &x, &mut u, &held);
-            plant.outputs(t, &x, &u, &mut y);
-            let m = Measurement { t, x: &x, y: &y };
-            controller.sample(&m, opts.sample_time, &mut held, &mut signals);
-        }
-        inputs(t, &x, &mut u, &held);
-        if is_sample {
-            // the held commands jump here: a hybrid plant's modes are set again for them (a
-            // stuck bearing whose new holding torque is past breakaway slides)
-            events.start(t, &mut x, &u);
-        }
-        check_inputs(plant, t, &u)?;
-        plant.outputs(t, &x, &u, &mut y);
-        check_outputs(plant, t, &y)?;
-        record[..y.len()].copy_from_slice(&y);
-        record[y.len()..].copy_from_slice(&signals);
-        trajectory.push(t, &x, &u, &record);
-
-        if stopped_at.is_some() {
-            break;
-        }
-        if let Some(&t_next) = times.get(k + 1) {
-            let closed = |t: f64, x: &[f64], u: &mut [f64]| inputs(t, x, u, &held);
+    for k in 0..run.times.len() {
+        run.at(plant, k, &mut x, events)?;
+        if let Some(&t_next) = run.times.get(k + 1) {
+            let t = run.times[k];
+            let closed = |t: f64, x: &[f64], u: &mut [f64]| run.inputs(t, x, u);
             let stop = stepper.advance(plant, (t, t_next), &mut x, &closed)?;
             if let Some(t_stop) = stop {
                 // record the stop as the interval's last record, with the commands held
-                inputs(t_stop, &x, &mut u, &held);
-                plant.outputs(t_stop, &x, &u, &mut y);
-                record[..y.len()].copy_from_slice(&y);
-                trajectory.push(t_stop, &x, &u, &record);
+                run.stop(plant, t_stop, &x);
                 stopped_at = Some(t_stop);
                 break;
             }
@@ -385,14 +333,7 @@ fn run_sampled<M: Model + ?Sized>(
             }
         }
     }
-    Ok(SampledRun {
-        trajectory,
-        sample_time: opts.sample_time,
-        channel_limits: channels.into_iter().zip(limits).collect(),
-        rhs_evaluations: stepper.evaluations(),
-        step_attempts: stepper.attempts(),
-        stopped_at,
-    })
+    Ok(run.finish(stepper.evaluations(), stepper.attempts(), stopped_at))
 }
 
 /// What carries the plant between samples: an integrator with the events it locates, the
@@ -414,14 +355,14 @@ enum Propagator<'p> {
 }
 
 /// The budget of a propagator without an integrator's own step control: its steps so far.
-struct Charge {
+pub(crate) struct Charge {
     budget: Budget,
     started: Instant,
-    steps: usize,
+    pub(crate) steps: usize,
 }
 
 impl Charge {
-    fn new(budget: Budget) -> Self {
+    pub(crate) fn new(budget: Budget) -> Self {
         Self {
             budget,
             started: Instant::now(),
@@ -430,7 +371,7 @@ impl Charge {
     }
 
     /// Charges `steps` more at `time`; fails when the budget is used up.
-    fn take(&mut self, steps: usize, time: f64) -> Result<(), SimError> {
+    pub(crate) fn take(&mut self, steps: usize, time: f64) -> Result<(), SimError> {
         self.steps += steps;
         if let Some(max_steps) = self.budget.max_steps.filter(|&n| self.steps > n) {
             return Err(SimError::TooManySteps { max_steps, time });

@@ -21,6 +21,8 @@ use crate::summary::{Metric, RunSummary, SignalRequest, summarize};
 use gimbalgen_runtime::{Chain, Events, LinearPlant, Method, Model, NoEvents, Trajectory};
 use std::path::{Path, PathBuf};
 
+mod lockstep;
+
 /// A scenario checked against its model: names resolved, profiles and tables loaded, the
 /// controller built on the nominal parameters.
 pub struct Prepared<'f> {

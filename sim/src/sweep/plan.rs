@@ -114,17 +114,30 @@ impl Plan {
             }
             _ => Setup::Shared(prepared),
         };
-        let mut setup = RunSetup {
-            params: Vec::new(),
-            prepared,
-        };
-        setup.params = setup.prepared().nominal_params().to_vec();
+        let params = self.plant_params(match &prepared {
+            Setup::Shared(p) => p.nominal_params(),
+            Setup::Own(p) => p.nominal_params(),
+        }, values);
+        Ok(RunSetup { prepared, params })
+    }
+
+    /// Whether a run may change the scenario (a variable is one of its fields), so that it
+    /// is prepared again for the run; otherwise every run runs the plan's prepared scenario
+    /// with its own plant parameters ([`plant_params`](Self::plant_params)).
+    pub fn varies_scenario(&self) -> bool {
+        self.scenario.is_some()
+    }
+
+    /// The plant's parameters of the run with the variables' values `values`: `nominal` (its
+    /// prepared scenario's) with the varied plant parameters set.
+    pub fn plant_params(&self, nominal: &[f64], values: &[f64]) -> Vec<f64> {
+        let mut params = nominal.to_vec();
         for (t, &v) in self.targets.iter().zip(values) {
             if let Target::Param(i) = t {
-                setup.params[*i] = v;
+                params[*i] = v;
             }
         }
-        Ok(setup)
+        params
     }
 
     /// How many runs `shard` has; fails on a shard with none (one past the run count).

@@ -7,6 +7,7 @@ use super::plan::Plan;
 use super::shard::Shard;
 use super::table::{SweepRow, SweepTable};
 use crate::scenario::{Prepared, ScenarioError, ScenarioRun};
+use gimbalgen_runtime::LANES;
 #[cfg(feature = "parallel")]
 use rayon::prelude::*;
 
@@ -52,21 +53,28 @@ pub fn run_sweep_observed<E: From<ScenarioError>, T: Send>(
 ) -> Result<(), E> {
     let total = plan.shard_len(shard)?;
     let batch = BATCH_PER_THREAD * thread_count();
+    // Runs of the plan's prepared scenario go in groups of LANES in lockstep where it runs so
+    // (its own groups one run each otherwise); a batch is a whole number of groups.
+    let lockstep = !plan.varies_scenario() && prepared.runs_in_lockstep();
+    let group = if lockstep { LANES } else { 1 };
     let mut start = 0;
     while start < total {
         let end = total.min(start + batch);
-        let runs = (start..end).map(|k| shard.index - 1 + k * shard.count);
+        let runs: Vec<usize> = (start..end)
+            .map(|k| shard.index - 1 + k * shard.count)
+            .collect();
+        let groups = runs.chunks(group);
         #[cfg(feature = "parallel")]
-        let rows: Vec<(SweepRow, Option<T>)> = runs
+        let rows: Vec<Vec<(SweepRow, Option<T>)>> = groups
             .collect::<Vec<_>>()
             .into_par_iter()
-            .map(|r| run_one(prepared, plan, r, done, observe))
+            .map(|g| run_group(prepared, plan, (g, lockstep), done, observe))
             .collect();
         #[cfg(not(feature = "parallel"))]
-        let rows: Vec<(SweepRow, Option<T>)> = runs
-            .map(|r| run_one(prepared, plan, r, done, observe))
+        let rows: Vec<Vec<(SweepRow, Option<T>)>> = groups
+            .map(|g| run_group(prepared, plan, (g, lockstep), done, observe))
             .collect();
-        for (r, observed) in rows {
+        for (r, observed) in rows.into_iter().flatten() {
             row(r, observed)?;
         }
         start = end;
@@ -93,24 +101,42 @@ pub fn collect_sweep(
     })
 }
 
-/// Run `r` of `plan`: its row, with the error if it failed, and what `observe` takes from it.
-fn run_one<T>(
+/// The runs `runs` of `plan`: their rows, with the error of each that failed, and what
+/// `observe` takes from each: one after another, or with `lockstep` (runs of the plan's
+/// prepared scenario) in lockstep.
+fn run_group<T>(
     prepared: &Prepared<'_>,
     plan: &Plan,
-    r: usize,
+    (runs, lockstep): (&[usize], bool),
     done: &(dyn Fn() + Sync),
     observe: &(dyn Fn(&ScenarioRun) -> T + Sync),
-) -> (SweepRow, Option<T>) {
-    let values = plan.run(r);
-    let result = plan
-        .setup(prepared, &values)
-        .and_then(|setup| setup.prepared().run(Some(&setup.params), None));
-    done();
-    let observed = result.as_ref().ok().map(observe);
-    (
-        row_of(&prepared.metric_names(), r, values, result.as_ref()),
-        observed,
-    )
+) -> Vec<(SweepRow, Option<T>)> {
+    let values: Vec<Vec<f64>> = runs.iter().map(|&r| plan.run(r)).collect();
+    let results = if lockstep {
+        let nominal = prepared.nominal_params();
+        let params: Vec<Vec<f64>> = (values.iter())
+            .map(|v| plan.plant_params(nominal, v))
+            .collect();
+        let params: Vec<&[f64]> = params.iter().map(Vec::as_slice).collect();
+        prepared.run_lockstep(&params)
+    } else {
+        (values.iter())
+            .map(|v| {
+                plan.setup(prepared, v)
+                    .and_then(|setup| setup.prepared().run(Some(&setup.params), None))
+            })
+            .collect()
+    };
+    let metrics = prepared.metric_names();
+    runs.iter()
+        .zip(values)
+        .zip(results)
+        .map(|((&r, values), result)| {
+            done();
+            let observed = result.as_ref().ok().map(observe);
+            (row_of(&metrics, r, values, result.as_ref()), observed)
+        })
+        .collect()
 }
 
 /// The row of run `r` with the variables' values `values` and the outcome `result`, in the
