@@ -107,3 +107,146 @@ enum State<'c, 'e> {
     Running(SampleLoop<'c, 'e>),
     Failed(SimError),
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::{Pid, PidLoop, PidLoops, SignalRef};
+    use crate::profile::Profile;
+    use crate::sampled::{Budget, simulate_sampled};
+
+    /// `ẋ = a·x + u + d`, inputs `[u, d]`, output `x`.
+    struct Growth(f64);
+
+    impl Model for Growth {
+        fn name(&self) -> &str {
+            "growth"
+        }
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn n_inputs(&self) -> usize {
+            2
+        }
+        fn n_outputs(&self) -> usize {
+            1
+        }
+        fn state_name(&self, _: usize) -> &str {
+            "x"
+        }
+        fn input_name(&self, i: usize) -> &str {
+            ["u", "d"][i]
+        }
+        fn output_name(&self, _: usize) -> &str {
+            "y"
+        }
+        fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
+            xdot[0] = self.0 * x[0] + u[0] + u[1];
+        }
+        fn outputs(&self, _t: f64, x: &[f64], _u: &[f64], y: &mut [f64]) {
+            y[0] = x[0];
+        }
+        fn energy(&self, _t: f64, _x: &[f64], _u: &[f64]) -> f64 {
+            0.0
+        }
+    }
+
+    /// The lanes of four [`Growth`] plants, each lane by its own `rhs`.
+    struct Lanes([Growth; LANES]);
+
+    impl ModelLanes for Lanes {
+        fn rhs_lanes(&self, t: f64, x: &[[f64; LANES]], u: &[[f64; LANES]], dx: &mut [[f64; LANES]]) {
+            for (l, plant) in self.0.iter().enumerate() {
+                let mut d = [0.0];
+                plant.rhs(t, &[x[0][l]], &[u[0][l], u[1][l]], &mut d);
+                dx[0][l] = d[0];
+            }
+        }
+    }
+
+    /// `u = k (1 − y)`.
+    fn proportional(k: f64) -> PidLoops {
+        PidLoops::new(vec![PidLoop {
+            pid: Pid::new(k, 0.0, 0.0).unwrap(),
+            measured: SignalRef::Output(0),
+            rate: None,
+            command: Profile::Constant(1.0),
+            input: 0,
+            input_name: "u".into(),
+        }])
+    }
+
+    #[test]
+    fn each_lane_runs_as_it_runs_alone_and_a_diverging_lane_fails_alone() {
+        // lane 2 grows 1e4 per second under a weak loop: it overflows within the run
+        let rates = [-1.0, 0.5, 1e4, -3.0];
+        let gains = [2.0, 4.0, 1.0, 0.5];
+        let opts = SampledOptions {
+            t0: 0.0,
+            t_end: 1.0,
+            sample_time: 0.05,
+            method: IntervalMethod::Rk4Aligned { steps_per_sample: 3 },
+            budget: Budget::default(),
+        };
+        // a disturbance that changes between samples, which every stage of a step sees
+        let exogenous = |t: f64, _x: &[f64], u: &mut [f64]| {
+            u[0] = 0.0;
+            u[1] = (7.0 * t).sin();
+        };
+        let x0 = [0.1];
+        let plants = rates.map(Growth);
+        let alone: Vec<_> = (plants.iter().zip(gains))
+            .map(|(p, k)| simulate_sampled(p, &mut proportional(k), &x0, &exogenous, &opts, None))
+            .collect();
+        let mut controllers = gains.map(proportional);
+        let batched = Lanes(rates.map(Growth));
+        let together = simulate_sampled_lanes(
+            &batched,
+            std::array::from_fn(|l| &plants[l] as &dyn Model),
+            controllers.each_mut().map(|c| c as &mut dyn Controller),
+            &x0,
+            &exogenous,
+            &opts,
+        );
+        assert_eq!(together.as_slice(), alone.as_slice());
+        assert!(matches!(&together[2], Err(SimError::NonFinite { name, .. }) if name == "x"));
+        for l in [0, 1, 3] {
+            let run = together[l].as_ref().unwrap();
+            assert_eq!(run.trajectory.t.len(), 21);
+            assert_eq!(run.rhs_evaluations, 20 * 3 * 4);
+        }
+    }
+
+    #[test]
+    fn a_used_up_budget_fails_every_lane_as_alone_and_other_methods_are_refused() {
+        let mut opts = SampledOptions {
+            t0: 0.0,
+            t_end: 1.0,
+            sample_time: 0.1,
+            method: IntervalMethod::Rk4Aligned { steps_per_sample: 2 },
+            budget: Budget {
+                max_steps: Some(7),
+                max_wall_s: None,
+            },
+        };
+        let exogenous = |_: f64, _x: &[f64], u: &mut [f64]| u.fill(0.0);
+        let plant = Growth(-1.0);
+        let alone = simulate_sampled(&plant, &mut proportional(1.0), &[0.0], &exogenous, &opts, None);
+        assert!(matches!(alone, Err(SimError::TooManySteps { max_steps: 7, .. })));
+        let batched = Lanes([-1.0; LANES].map(Growth));
+        let run = |opts: &SampledOptions| {
+            let mut controllers: [PidLoops; LANES] = std::array::from_fn(|_| proportional(1.0));
+            simulate_sampled_lanes(
+                &batched,
+                [&plant as &dyn Model; LANES],
+                controllers.each_mut().map(|c| c as &mut dyn Controller),
+                &[0.0],
+                &exogenous,
+                opts,
+            )
+        };
+        assert!(run(&opts).iter().all(|r| *r == alone));
+        opts.method = IntervalMethod::ExactZoh;
+        assert!(run(&opts).iter().all(|r| matches!(r, Err(SimError::InvalidOption { .. }))));
+    }
+}

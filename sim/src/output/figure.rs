@@ -155,9 +155,11 @@ pub(crate) fn downsample(big: &[u8], width: usize, height: usize, factor: usize)
 /// the image's colours if it has that few, else its 256 most frequent ones, every other colour
 /// drawn as the nearest of those (they are the rare in-between shades of anti-aliased edges).
 pub(crate) fn palette(rgb: &[u8]) -> (Vec<u8>, Vec<u8>) {
+    // Counted run by run of equal pixels (a plot's rows are mostly long runs of white), so
+    // that the map is looked up once a run rather than once a pixel.
     let mut counts: HashMap<[u8; 3], usize> = HashMap::new();
-    for p in rgb.chunks_exact(3) {
-        *counts.entry([p[0], p[1], p[2]]).or_default() += 1;
+    for (colour, run) in runs(rgb) {
+        *counts.entry(colour).or_default() += run;
     }
     let mut by_count: Vec<([u8; 3], usize)> = counts.into_iter().collect();
     // Most frequent first; ties by colour, so the file is the same on every run.
@@ -178,11 +180,24 @@ pub(crate) fn palette(rgb: &[u8]) -> (Vec<u8>, Vec<u8>) {
             .unwrap_or(0);
         index.insert(*c, nearest as u8);
     }
-    let pixels = rgb
-        .chunks_exact(3)
-        .map(|p| index[&[p[0], p[1], p[2]]])
-        .collect();
+    let mut pixels = Vec::with_capacity(rgb.len() / 3);
+    for (colour, run) in runs(rgb) {
+        pixels.extend(std::iter::repeat_n(index[&colour], run));
+    }
     (kept.concat(), pixels)
+}
+
+/// The RGB image `rgb` as runs of equal pixels: each run's colour and length, in order.
+fn runs(rgb: &[u8]) -> impl Iterator<Item = ([u8; 3], usize)> + '_ {
+    let mut pixels = rgb.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).peekable();
+    std::iter::from_fn(move || {
+        let colour = pixels.next()?;
+        let mut run = 1;
+        while pixels.next_if_eq(&colour).is_some() {
+            run += 1;
+        }
+        Some((colour, run))
+    })
 }
 
 /// Writes the RGB image as an indexed PNG ([`palette`]).
