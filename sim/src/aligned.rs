@@ -168,7 +168,8 @@ impl AlignedRk4Lanes {
             let sixth = h / 6.0;
             for i in 0..x.len() {
                 let (a, b, c, d) = (k1[i], k2[i], k3[i], k4[i]);
-                x[i] = std::array::from_fn(|l| x[i][l] + sixth * (a[l] + 2.0 * (b[l] + c[l]) + d[l]));
+                x[i] =
+                    std::array::from_fn(|l| x[i][l] + sixth * (a[l] + 2.0 * (b[l] + c[l]) + d[l]));
             }
         }
         for (l, lane) in xs.iter_mut().enumerate() {

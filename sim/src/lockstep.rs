@@ -155,7 +155,13 @@ mod tests {
     struct Lanes([Growth; LANES]);
 
     impl ModelLanes for Lanes {
-        fn rhs_lanes(&self, t: f64, x: &[[f64; LANES]], u: &[[f64; LANES]], dx: &mut [[f64; LANES]]) {
+        fn rhs_lanes(
+            &self,
+            t: f64,
+            x: &[[f64; LANES]],
+            u: &[[f64; LANES]],
+            dx: &mut [[f64; LANES]],
+        ) {
             for (l, plant) in self.0.iter().enumerate() {
                 let mut d = [0.0];
                 plant.rhs(t, &[x[0][l]], &[u[0][l], u[1][l]], &mut d);
@@ -185,7 +191,9 @@ mod tests {
             t0: 0.0,
             t_end: 1.0,
             sample_time: 0.05,
-            method: IntervalMethod::Rk4Aligned { steps_per_sample: 3 },
+            method: IntervalMethod::Rk4Aligned {
+                steps_per_sample: 3,
+            },
             budget: Budget::default(),
         };
         // a disturbance that changes between samples, which every stage of a step sees
@@ -223,7 +231,9 @@ mod tests {
             t0: 0.0,
             t_end: 1.0,
             sample_time: 0.1,
-            method: IntervalMethod::Rk4Aligned { steps_per_sample: 2 },
+            method: IntervalMethod::Rk4Aligned {
+                steps_per_sample: 2,
+            },
             budget: Budget {
                 max_steps: Some(7),
                 max_wall_s: None,
@@ -231,8 +241,18 @@ mod tests {
         };
         let exogenous = |_: f64, _x: &[f64], u: &mut [f64]| u.fill(0.0);
         let plant = Growth(-1.0);
-        let alone = simulate_sampled(&plant, &mut proportional(1.0), &[0.0], &exogenous, &opts, None);
-        assert!(matches!(alone, Err(SimError::TooManySteps { max_steps: 7, .. })));
+        let alone = simulate_sampled(
+            &plant,
+            &mut proportional(1.0),
+            &[0.0],
+            &exogenous,
+            &opts,
+            None,
+        );
+        assert!(matches!(
+            alone,
+            Err(SimError::TooManySteps { max_steps: 7, .. })
+        ));
         let batched = Lanes([-1.0; LANES].map(Growth));
         let run = |opts: &SampledOptions| {
             let mut controllers: [PidLoops; LANES] = std::array::from_fn(|_| proportional(1.0));
@@ -247,6 +267,10 @@ mod tests {
         };
         assert!(run(&opts).iter().all(|r| *r == alone));
         opts.method = IntervalMethod::ExactZoh;
-        assert!(run(&opts).iter().all(|r| matches!(r, Err(SimError::InvalidOption { .. }))));
+        assert!(
+            run(&opts)
+                .iter()
+                .all(|r| matches!(r, Err(SimError::InvalidOption { .. })))
+        );
     }
 }

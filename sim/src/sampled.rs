@@ -26,8 +26,7 @@ use crate::zoh::Zoh;
 use gimbalgen_runtime::Model;
 use gimbalgen_runtime::Trajectory;
 use gimbalgen_runtime::integrate::{
-    Dopri5Options, InputFn, RosenbrockOptions, check_start_time,
-    check_state_length,
+    Dopri5Options, InputFn, RosenbrockOptions, check_start_time, check_state_length,
 };
 use gimbalgen_runtime::{
     EventOptions, Events, NoEvents, SimError, Span, StiffFailure, integrate_events, invalid_option,

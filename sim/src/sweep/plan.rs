@@ -114,10 +114,13 @@ impl Plan {
             }
             _ => Setup::Shared(prepared),
         };
-        let params = self.plant_params(match &prepared {
-            Setup::Shared(p) => p.nominal_params(),
-            Setup::Own(p) => p.nominal_params(),
-        }, values);
+        let params = self.plant_params(
+            match &prepared {
+                Setup::Shared(p) => p.nominal_params(),
+                Setup::Own(p) => p.nominal_params(),
+            },
+            values,
+        );
         Ok(RunSetup { prepared, params })
     }
 

@@ -68,7 +68,9 @@ impl Prepared<'_> {
         let runs = simulate_sampled_lanes(
             batched.as_ref(),
             plants,
-            controllers.each_mut().map(|c| c.as_mut() as &mut dyn Controller),
+            controllers
+                .each_mut()
+                .map(|c| c.as_mut() as &mut dyn Controller),
             &self.x0,
             &exogenous,
             &self.options,
