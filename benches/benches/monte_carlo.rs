@@ -3,7 +3,10 @@
 //! first 50 of its 1,000 draws, each run as `gimbalgen sweep` runs it (the draw's plant built,
 //! the closed loop run, its summary computed), with the sweep file's integrator (`rk4_aligned`,
 //! one RK4 step per 0.05 s sample) and with the scenario's own (Dormand–Prince at rtol 1e-11,
-//! what the sweep ran before). Criterion's throughput is runs per second.
+//! what the sweep ran before), and with the sweep file's integrator in lockstep lanes as
+//! `gimbalgen sweep` runs it now (`rk4_aligned_lanes`: four draws' plants stepped together,
+//! their right-hand sides by `rhs_lanes`, [`Prepared::run_lockstep`]). Criterion's throughput
+//! is runs per second.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -55,6 +58,24 @@ fn runs(prepared: &Prepared<'_>, plan: &Plan) -> f64 {
         .sum()
 }
 
+/// The first [`RUNS`] runs of `plan` in lockstep, [`LANES`](gimbalgen_sim::runtime::LANES) at a time (the last group padded);
+/// the sum of a metric, as [`runs`].
+fn runs_in_lockstep(prepared: &Prepared<'_>, plan: &Plan) -> f64 {
+    let nominal = prepared.nominal_params();
+    let params: Vec<Vec<f64>> = (0..RUNS)
+        .map(|r| plan.plant_params(nominal, &plan.run(r)))
+        .collect();
+    let params: Vec<&[f64]> = params.iter().map(Vec::as_slice).collect();
+    prepared
+        .run_lockstep(&params)
+        .into_iter()
+        .map(|run| {
+            let run = run.unwrap_or_else(|e| fail(&e.to_string()));
+            run.summary.metrics().first().map_or(0.0, |(_, v)| *v)
+        })
+        .sum()
+}
+
 fn monte_carlo(c: &mut Criterion) {
     let factory = GeneratedPlants(&gimbalgen_models::balloon_pointing::Family);
     let mut group = c.benchmark_group("balloon_monte_carlo_50_runs");
@@ -68,6 +89,7 @@ fn monte_carlo(c: &mut Criterion) {
         max_step: None,
     };
     for (name, integrator) in [("rk4_aligned", None), ("dopri5_rtol_1e-11", Some(dopri5))] {
+        let sweep_files_own = integrator.is_none();
         let (sweep, scenario) = scenario(integrator);
         let prepared = Prepared::new(&scenario, &scenarios(), &factory, sweep.plant)
             .unwrap_or_else(|e| fail(&e.to_string()));
@@ -75,6 +97,15 @@ fn monte_carlo(c: &mut Criterion) {
             .plan(&prepared)
             .unwrap_or_else(|e| fail(&e.to_string()));
         group.bench_function(name, |b| b.iter(|| black_box(runs(&prepared, &plan))));
+        if sweep_files_own {
+            assert!(
+                prepared.runs_in_lockstep(),
+                "the sweep file's runs go in lockstep"
+            );
+            group.bench_function("rk4_aligned_lanes", |b| {
+                b.iter(|| black_box(runs_in_lockstep(&prepared, &plan)))
+            });
+        }
     }
     group.finish();
 }
