@@ -130,23 +130,23 @@ pub(crate) fn save_figure(figure: &impl Figure, path: &Path) -> Result<(), Outpu
 /// Averages each `factor`×`factor` square of the RGB image `big` (`width·factor` wide) into one
 /// pixel of a `width`×`height` image.
 pub(crate) fn downsample(big: &[u8], width: usize, height: usize, factor: usize) -> Vec<u8> {
-    let big_w = width * factor;
+    let row = width * factor * 3;
     let n = (factor * factor) as u32;
     let mut out = Vec::with_capacity(width * height * 3);
-    for y in 0..height {
-        for x in 0..width {
-            let mut sum = [0u32; 3];
-            for dy in 0..factor {
-                let row = (y * factor + dy) * big_w;
-                for dx in 0..factor {
-                    let p = (row + x * factor + dx) * 3;
+    let mut sums = vec![0u32; width * 3];
+    // a band of `factor` drawn rows makes one output row: each drawn row added square by square
+    for band in big.chunks_exact(row * factor).take(height) {
+        sums.fill(0);
+        for drawn in band.chunks_exact(row) {
+            for (sum, square) in sums.chunks_exact_mut(3).zip(drawn.chunks_exact(3 * factor)) {
+                for p in square.chunks_exact(3) {
                     for c in 0..3 {
-                        sum[c] += u32::from(big[p + c]);
+                        sum[c] += u32::from(p[c]);
                     }
                 }
             }
-            out.extend(sum.map(|v| ((v + n / 2) / n) as u8));
         }
+        out.extend(sums.iter().map(|&v| ((v + n / 2) / n) as u8));
     }
     out
 }
