@@ -48,7 +48,7 @@ pub(crate) fn simulate_sampled_lanes(
         let mut x = x0.to_vec();
         check_run(plant, x0, opts)
             .and_then(|()| SampleLoop::new(plant, controller, exogenous, opts, &mut x, &NoEvents))
-            .map_or_else(State::Failed, State::Running)
+            .map_or_else(State::Failed, |run| State::Running(Box::new(run)))
     });
     let (times, _) = opts.instants();
     let (n, m) = (plants[0].n_states(), plants[0].n_inputs());
@@ -104,7 +104,7 @@ pub(crate) fn simulate_sampled_lanes(
 
 /// Where a lane's run is.
 enum State<'c, 'e> {
-    Running(SampleLoop<'c, 'e>),
+    Running(Box<SampleLoop<'c, 'e>>),
     Failed(SimError),
 }
 

@@ -7,7 +7,7 @@
 
 use gimbalgen_runtime::LANES;
 use gimbalgen_sim::plant_factory::{GeneratedPlants, PlantFactory};
-use gimbalgen_sim::scenario::{Prepared, Scenario};
+use gimbalgen_sim::scenario::{IntegratorSpec, PlantKind, Prepared, Scenario};
 use gimbalgen_sim::sweep::{
     Plan, Shard, Statistics, SweepRow, SweepSpec, collect_sweep, merge, row_of,
 };
@@ -177,4 +177,27 @@ fn a_draw_whose_plant_does_not_bind_fails_alone_beside_runs_that_succeed() {
     assert!(table.rows[1].metrics.iter().all(|v| v.is_nan()));
     // the two that run differ: the failed lane did not stand in for either
     assert_ne!(table.rows[0].metrics, table.rows[2].metrics);
+}
+
+#[test]
+fn lockstep_applies_only_to_the_aligned_rk4_on_the_nonlinear_plant_without_a_wall_clock_budget() {
+    let f = factory();
+    let (spec, scenario) = sweep(None);
+    let lockstep = |scenario: &Scenario, kind| {
+        Prepared::new(scenario, &scenarios(), &f, kind)
+            .unwrap()
+            .runs_in_lockstep()
+    };
+    assert!(lockstep(&scenario, spec.plant));
+    assert!(!lockstep(&scenario, Some(PlantKind::Linear)));
+    let mut timed = scenario.clone();
+    timed.max_wall_s = Some(60.0);
+    assert!(!lockstep(&timed, spec.plant));
+    // the scenario's own integrator (Dormand–Prince) adapts its steps run by run
+    let (_, own) = sweep(Some(
+        r#"{ "scenario": "balloon_step.json", "plant": "nonlinear",
+             "monte_carlo": { "runs": 2, "seed": 1, "parameters": { "LC": { "relative_uniform": 0.1 } } } }"#,
+    ));
+    assert!(!matches!(own.integrator, IntegratorSpec::Rk4Aligned { .. }));
+    assert!(!lockstep(&own, spec.plant));
 }

@@ -13,12 +13,15 @@ use gimbalgen_runtime::{LANES, Model};
 impl Prepared<'_> {
     /// Whether [`run_lockstep`](Self::run_lockstep) can run its runs in lockstep: a nonlinear
     /// plant without a hybrid element, carried between samples by the sample-aligned RK4
-    /// steps (which locate no events). The plant factory must also evaluate its right-hand
-    /// sides in lanes ([`PlantFactory::nonlinear_lanes`](crate::PlantFactory::nonlinear_lanes)).
+    /// steps (which locate no events), without a wall-clock budget (which a run keeps alone:
+    /// in lockstep its clock would also count the other lanes' work). The plant factory must
+    /// also evaluate its right-hand sides in lanes
+    /// ([`PlantFactory::nonlinear_lanes`](crate::PlantFactory::nonlinear_lanes)).
     pub fn runs_in_lockstep(&self) -> bool {
         self.kind == PlantKind::Nonlinear
             && self.hybrid.is_none()
             && self.stop_when.is_none()
+            && self.options.budget.max_wall_s.is_none()
             && matches!(self.options.method, IntervalMethod::Rk4Aligned { .. })
     }
 
