@@ -10,6 +10,11 @@
 //! controller keeps the nominal design); a scenario field's draws change the scenario, which is
 //! prepared again for the run.
 //!
+//! A sweep that varies only plant parameters, on the sample-aligned RK4 steps of a nonlinear
+//! plant whose model has batched right-hand sides, runs its runs [`LANES`] at a time in
+//! lockstep ([`Prepared::run_lockstep`]); each row is the one its run gets alone (the same
+//! arithmetic lane by lane), so the groups, shards and thread counts do not change the rows.
+//!
 //! Memory stays bounded however many runs a sweep has: a [`Plan`] finds a run's values from its
 //! index (a grid's combinations are not listed), [`run_sweep`] runs them in batches and hands
 //! the rows on in run order as each batch finishes, and [`Statistics`] accumulates the
@@ -25,6 +30,9 @@
 //!   [`percentiles`] in bounded memory;
 //! * [`variables`]: what a sweep varies (a plant parameter, a scenario field by path);
 //! * [`merge`](mod@merge): joining shard files ([`merge()`]).
+//!
+//! [`LANES`]: gimbalgen_runtime::LANES
+//! [`Prepared::run_lockstep`]: crate::scenario::Prepared::run_lockstep
 
 pub mod merge;
 pub mod percentiles;

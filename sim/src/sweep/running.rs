@@ -1,7 +1,9 @@
 //! Running a sweep: the runs of a [`Plan`] in batches, in parallel with the feature
 //! `parallel`, their rows handed on in run order ([`run_sweep`], [`collect_sweep`]);
 //! [`run_sweep_observed`] also hands on something small taken from each run as it finishes
-//! (e.g. its profile for an envelope plot), in run order with its row.
+//! (e.g. its profile for an envelope plot), in run order with its row. Runs of the plan's own
+//! prepared scenario go in lockstep groups where it runs so
+//! ([`Prepared::runs_in_lockstep`]).
 
 use super::plan::Plan;
 use super::shard::Shard;
