@@ -18,7 +18,7 @@ use crate::expr::{Entry, Graph, Id, Node, OpCount, Schedule, Term, Unary};
 
 /// Temporaries beyond this count go to a work array filled by several functions, so that rustc
 /// does not face one huge function.
-const MAX_LET_TEMPS: usize = 2500;
+pub(super) const MAX_LET_TEMPS: usize = 2500;
 /// Temporaries per part function when split ([`Emission::Baseline`]).
 const PART_TEMPS: usize = 1500;
 /// Temporaries per part when split (not [`Emission::Baseline`], [`super::parts`]): small enough
@@ -311,9 +311,10 @@ pub fn dense_function(
 }
 
 /// The sine and cosine the FMA variants of the functions of `roots` call (`sin_fma` if they
-/// take a sine, `cos_fma` if a cosine; the items of `fma_trig.rs` without its tests), for
-/// x86-64 only.
-pub fn fma_trig_items(g: &Graph, roots: &[Id]) -> TokenStream {
+/// take a sine, `cos_fma` if a cosine; the items of `fma_trig.rs` without its tests), or with
+/// `lanes` those of the FMA copy of `rhs_lanes` (`sin_lanes`, `cos_lanes`: the items named
+/// `*_lanes`, which call the others), for x86-64 only.
+pub fn fma_trig_items(g: &Graph, roots: &[Id], lanes: bool) -> TokenStream {
     let reached = g.reachable(roots);
     let uses = |f: Unary| {
         reached
@@ -323,11 +324,15 @@ pub fn fma_trig_items(g: &Graph, roots: &[Id]) -> TokenStream {
     let (sin, cos) = (uses(Unary::Sin), uses(Unary::Cos));
     let file: syn::File = syn::parse_str(include_str!("fma_trig.rs")).expect("fma_trig.rs is Rust");
     let items = file.items.iter().filter(|i| match i {
-        syn::Item::Fn(f) => match f.sig.ident.to_string().as_str() {
-            "sin_fma" => sin,
-            "cos_fma" => cos,
-            _ => sin || cos,
-        },
+        syn::Item::Fn(f) => {
+            let name = f.sig.ident.to_string();
+            name.ends_with("_lanes") == lanes
+                && match name.as_str() {
+                    "sin_fma" | "sin_lanes" => sin,
+                    "cos_fma" | "cos_lanes" => cos,
+                    _ => sin || cos,
+                }
+        }
         _ => false,
     });
     quote! { #(#[cfg(target_arch = "x86_64")] #items)* }

@@ -2,14 +2,19 @@
 //! (4) states at once in structure-of-arrays form (`x[i][l]` is state `i` of lane `l`), every
 //! temporary a `Lanes<LANES>` (an emitted `[f64; LANES]` whose operators work lane by lane),
 //! so that LLVM packs each operation's lanes into vector instructions. Each lane computes
-//! exactly what `rhs` computes for it (the same operations in the same order, no fused
-//! multiply–add), so lanes are bit-identical to scalar calls and a NaN in one lane stays in it.
-//! The functions are not generic: they compile once, in the crate that generates them.
+//! exactly what `rhs` computes for it on the same CPU (the same operations in the same order,
+//! the same roundings), so lanes are bit-identical to scalar calls and a NaN in one lane stays
+//! in it. The functions are not generic: they compile once, in the crate that generates them.
 //!
-//! On x86-64 the body is compiled twice: for the build's target (SSE2 by default, two `f64` a
-//! register) and under `#[target_feature(enable = "avx2")]` (four), picked at each call by
-//! `is_x86_feature_detected!` (std caches the CPU query). The AVX2 copy fuses nothing either:
-//! Rust never contracts `a * b + c` into an FMA by itself.
+//! On x86-64 the body is compiled twice, the copy picked at each call by
+//! `is_x86_feature_detected!` (std caches the CPU query), for the build's target (SSE2 by
+//! default, two `f64` a register) and:
+//! - [`Emission::Tuned`] and [`Emission::Baseline`]: under `avx2` (four a register), unfused as
+//!   the scalar `rhs`, every `sin`, `cos`, ... the library's, lane by lane;
+//! - [`Emission::Fma`] (whose `rhs` runs `rhs_fma` on CPUs with FMA and AVX2): under `fma,avx2`
+//!   with every `a * b ± c` fused exactly where `rhs_fma` fuses it and `sin`, `cos` as
+//!   `sin_lanes`, `cos_lanes` (`fma_trig.rs`: `rhs_fma`'s `sin_fma`, `cos_fma` lane by lane,
+//!   branch-free, so vectorized); without those features both run the plain body.
 //!
 //! With the runtime implementation, `SystemLanes` implements `gimbalgen_runtime::ModelLanes`
 //! over `gimbalgen_runtime::LANES` lanes, and `Family::instantiate_lanes` builds it.
@@ -19,21 +24,81 @@ use quote::{format_ident, quote};
 
 use super::bindings::Bindings;
 use super::body::{RustSyntax, float, temp_ident};
+use super::emission::Emission;
+use super::function::{MAX_LET_TEMPS, fma_trig_items};
+use super::order::register_order;
 use super::print::{Notation, Prec, Rendered, print};
-use crate::expr::schedule::MAX_INLINE_DEPTH;
+use crate::expr::schedule::{MAX_INLINE_DEPTH, temporaries};
 use crate::expr::{Binary, Graph, Id, Schedule, Term, Unary};
 use crate::layout::{Layout, VarKind};
 
 /// Rust tokens of scheduled terms over the emitted `Lanes` values: numbers are
 /// splatted, functions mapped lane by lane; sums, products and negations are the scalar
-/// printer's, on the type's operators.
-struct LaneSyntax<'a>(RustSyntax<'a>);
+/// printer's, on the type's operators. With `fma`, what the scalar printer fuses
+/// ([`RustSyntax::fma`]) is one `Lanes::mul_add` and `sin`, `cos` are `sin_lanes`,
+/// `cos_lanes`.
+struct LaneSyntax<'a> {
+    plain: RustSyntax<'a>,
+    fma: bool,
+}
+
+impl LaneSyntax<'_> {
+    /// `term` printed at least as tight as `min` (parenthesized otherwise).
+    fn tight(&self, term: &Term, min: Prec) -> TokenStream {
+        let o = print(self, term);
+        let t = o.text;
+        if o.prec >= min {
+            t
+        } else {
+            quote! { (#t) }
+        }
+    }
+
+    /// `-term` as an argument, as the scalar printer writes it.
+    fn negated(&self, term: &Term) -> TokenStream {
+        match term {
+            Term::Num(v) => {
+                let v = float(-v);
+                quote! { Lanes::splat(#v) }
+            }
+            Term::Neg(a) => self.tight(a, Prec::Sum),
+            _ => {
+                let t = self.tight(term, Prec::Unary);
+                quote! { -#t }
+            }
+        }
+    }
+
+    /// `term` as one `Lanes::mul_add(a, b, c)` where the scalar printer writes one
+    /// `f64::mul_add(a, b, c)`.
+    fn fused(&self, term: &Term) -> Option<TokenStream> {
+        let product = |t: &Term| match t {
+            Term::Mul(a, b) => Some((a.clone(), b.clone())),
+            _ => None,
+        };
+        let arg = |t: &Term| self.tight(t, Prec::Sum);
+        let (a, b, c) = match term {
+            Term::Add(l, r) => match (product(r), product(l)) {
+                (Some((a, b)), _) => (arg(&a), arg(&b), arg(l)),
+                (None, Some((a, b))) => (arg(&a), arg(&b), arg(r)),
+                _ => return None,
+            },
+            Term::Sub(l, r) => match (product(l), product(r)) {
+                (Some((a, b)), _) => (arg(&a), arg(&b), self.negated(r)),
+                (None, Some((a, b))) => (self.negated(&a), arg(&b), arg(l)),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        Some(quote! { Lanes::mul_add(#a, #b, #c) })
+    }
+}
 
 impl Notation for LaneSyntax<'_> {
     type Text = TokenStream;
 
     fn temp(&self, k: usize) -> TokenStream {
-        self.0.temp(k)
+        self.plain.temp(k)
     }
 
     fn node(&self, term: &Term, o: &[Rendered<TokenStream>]) -> Rendered<TokenStream> {
@@ -46,6 +111,28 @@ impl Notation for LaneSyntax<'_> {
             }
         };
         let atom = |t: TokenStream| Rendered::new(t, Prec::Atom);
+        if self.fma {
+            if let Some(t) = self.fused(term) {
+                return atom(t);
+            }
+            // The arguments of the nonsmooth functions, as the plain code computes them.
+            if matches!(
+                term,
+                Term::Unary(Unary::Sign | Unary::Abs, _)
+                    | Term::Binary(Binary::Min | Binary::Max, ..)
+            ) {
+                let plain = LaneSyntax {
+                    plain: RustSyntax { ..self.plain },
+                    fma: false,
+                };
+                let o: Vec<_> = term
+                    .operands()
+                    .into_iter()
+                    .map(|a| print(&plain, a))
+                    .collect();
+                return plain.node(term, &o);
+            }
+        }
         match *term {
             Term::Num(v) => {
                 let v = float(v);
@@ -54,6 +141,10 @@ impl Notation for LaneSyntax<'_> {
             Term::Unary(Unary::Sign, _) => {
                 let a = a();
                 atom(quote! { #a.map(sign) })
+            }
+            Term::Unary(f @ (Unary::Sin | Unary::Cos), _) if self.fma => {
+                let (a, m) = (a(), format_ident!("{}_lanes", f.name()));
+                atom(quote! { Lanes(#m(#a.0)) })
             }
             Term::Unary(f, _) => {
                 let (a, m) = (a(), format_ident!("{}", f.name()));
@@ -72,61 +163,95 @@ impl Notation for LaneSyntax<'_> {
                 };
                 atom(quote! { #a.zip(#b, f64::#m) })
             }
-            _ => self.0.node(term, o),
+            _ => self.plain.node(term, o),
         }
     }
 }
 
-/// `rhs_lanes` (the dispatch), its AVX2 copy and the shared body, for the roots `rhs` computes.
-pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> TokenStream {
-    let sch = Schedule::new(g, roots, MAX_INLINE_DEPTH);
+/// `rhs_lanes` (the dispatch), its x86-64 copy and the body (see the module doc), for the
+/// roots `rhs` computes with `emission`.
+pub fn rhs_lanes(
+    g: &Graph,
+    b: &Bindings,
+    layout: &Layout,
+    roots: &[Id],
+    emission: Emission,
+) -> TokenStream {
+    // the scalar `rhs`'s temporaries, in its order
+    let mut temps = temporaries(g, roots, MAX_INLINE_DEPTH);
+    let tuned = emission != Emission::Baseline && temps.len() <= MAX_LET_TEMPS;
+    if tuned {
+        temps = register_order(g, roots, &temps);
+    }
+    // the scalar `rhs` has an FMA variant (`super::function::function`)
+    let fused = tuned && emission == Emission::Fma && !roots.is_empty();
+    let sch = Schedule::with_temps(g, roots, &temps);
     let var = |v: u32| b.var(v);
-    let syntax = LaneSyntax(RustSyntax {
-        var: &var,
-        temp: &|k| {
-            let id = temp_ident(k);
-            quote! { #id }
-        },
-        // Unfused, so that every lane is bit-identical to the portable `rhs`.
-        fma: false,
-    });
+    let temp = |k| {
+        let id = temp_ident(k);
+        quote! { #id }
+    };
     let mut used = Vec::new();
     for t in sch.temps.iter().chain(&sch.values) {
         t.mark_vars(&mut used);
     }
-    let lets = used.iter().enumerate().filter(|&(_, &u)| u).map(|(v, _)| {
-        let name = b.var(v as u32);
-        match layout.classify(v as u32) {
-            VarKind::Time => quote! { let t: Lanes<LANES> = Lanes::splat(t); },
-            VarKind::State(i) => quote! { let #name = Lanes(x[#i]); },
-            VarKind::Input(i) => quote! { let #name = Lanes(u[#i]); },
-            VarKind::Param(i) => {
-                let f = super::rust::ident(&layout.params[i].name);
-                quote! { let #name: Lanes<LANES> = Lanes(core::array::from_fn(|k| p[k].#f)); }
+    let lets: Vec<_> = used
+        .iter()
+        .enumerate()
+        .filter(|&(_, &u)| u)
+        .map(|(v, _)| {
+            let name = b.var(v as u32);
+            match layout.classify(v as u32) {
+                VarKind::Time => quote! { let t: Lanes<LANES> = Lanes::splat(t); },
+                VarKind::State(i) => quote! { let #name = Lanes(x[#i]); },
+                VarKind::Input(i) => quote! { let #name = Lanes(u[#i]); },
+                VarKind::Param(i) => {
+                    let f = super::rust::ident(&layout.params[i].name);
+                    quote! { let #name: Lanes<LANES> = Lanes(core::array::from_fn(|k| p[k].#f)); }
+                }
             }
+        })
+        .collect();
+    let body = |fma: bool| {
+        let syntax = LaneSyntax {
+            plain: RustSyntax {
+                var: &var,
+                temp: &temp,
+                fma: false,
+            },
+            fma,
+        };
+        let binds = sch.temps.iter().enumerate().map(|(k, e)| {
+            let id = temp_ident(k);
+            let e = print(&syntax, e).text;
+            quote! { let #id: Lanes<LANES> = #e; }
+        });
+        let sets = sch.values.iter().enumerate().map(|(i, e)| {
+            let e = print(&syntax, e).text;
+            quote! { xdot[#i] = (#e).0; }
+        });
+        quote! {
+            #(#lets)*
+            #(#binds)*
+            #(#sets)*
         }
-    });
-    let binds = sch.temps.iter().enumerate().map(|(k, e)| {
-        let id = temp_ident(k);
-        let e = print(&syntax, e).text;
-        quote! { let #id: Lanes<LANES> = #e; }
-    });
-    let sets = sch.values.iter().enumerate().map(|(i, e)| {
-        let e = print(&syntax, e).text;
-        quote! { xdot[#i] = (#e).0; }
-    });
+    };
     let allow = if b.any_not_snake_case(&used) {
         quote! { #[allow(unused_variables, non_snake_case, clippy::approx_constant)] }
     } else {
         quote! { #[allow(unused_variables, clippy::approx_constant)] }
     };
     let ops = sch.ops();
+    let copy = if fused {
+        "On x86-64 CPUs with FMA and AVX2\n (where [`rhs`] runs `rhs_fma`) the lanes run four to a register with the same fused\n operations and sines and cosines as `rhs_fma`"
+    } else {
+        "On x86-64 CPUs with AVX2 the lanes run\n four to a register"
+    };
     let doc = format!(
         " [`rhs`] for [`LANES`] states at once, structure of arrays: `x[i][l]` is state `i` of lane\n \
          `l`, `p[l]` lane `l`'s parameters, `t` shared. Every lane computes exactly what [`rhs`]\n \
-         computes for it (bit-identical; a non-finite lane leaves the others alone). On x86-64\n \
-         CPUs with AVX2 the lanes run four to a register, otherwise as the build's target allows\n \
-         (two with SSE2).\n\n Cost per lane: {ops}."
+         computes for it on this CPU (bit-identical; a non-finite lane leaves the others alone).\n \
+         {copy}, otherwise as the build's target allows (two with SSE2).\n\n Cost per lane: {ops}."
     );
     let sig = quote! {
         (
@@ -137,30 +262,73 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
             xdot: &mut [[f64; LANES]; N_STATES],
         )
     };
+    let functions = if fused {
+        let (plain, fused) = (body(false), body(true));
+        let trig = fma_trig_items(g, roots, true);
+        quote! {
+            #[doc = #doc]
+            #allow
+            pub fn rhs_lanes #sig {
+                #[cfg(target_arch = "x86_64")]
+                if std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has the features the function is compiled for.
+                    return unsafe { rhs_lanes_fma(t, x, u, p, xdot) };
+                }
+                #plain
+            }
+
+            /// [`rhs_lanes`] compiled for FMA and AVX2 (four lanes a register), fused as
+            /// `rhs_fma`.
+            ///
+            /// # Safety
+            ///
+            /// The CPU must have FMA and AVX2.
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "fma,avx2")]
+            #allow
+            unsafe fn rhs_lanes_fma #sig {
+                #fused
+            }
+
+            #trig
+        }
+    } else {
+        let plain = body(false);
+        quote! {
+            #[doc = #doc]
+            pub fn rhs_lanes #sig {
+                #[cfg(target_arch = "x86_64")]
+                if std::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2, checked just above.
+                    return unsafe { rhs_lanes_avx2(t, x, u, p, xdot) };
+                }
+                rhs_lanes_body(t, x, u, p, xdot)
+            }
+
+            /// [`rhs_lanes`] compiled for AVX2 (four lanes a register).
+            ///
+            /// # Safety
+            ///
+            /// The CPU must have AVX2.
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            unsafe fn rhs_lanes_avx2 #sig {
+                rhs_lanes_body(t, x, u, p, xdot)
+            }
+
+            /// The body of [`rhs_lanes`], inlined into its two copies.
+            #[inline(always)]
+            #allow
+            fn rhs_lanes_body #sig {
+                #plain
+            }
+        }
+    };
     quote! {
         /// The states [`rhs_lanes`] evaluates at once.
         pub const LANES: usize = 4;
 
-        #[doc = #doc]
-        pub fn rhs_lanes #sig {
-            #[cfg(target_arch = "x86_64")]
-            if std::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2, checked just above.
-                return unsafe { rhs_lanes_avx2(t, x, u, p, xdot) };
-            }
-            rhs_lanes_body(t, x, u, p, xdot)
-        }
-
-        /// [`rhs_lanes`] compiled for AVX2 (four lanes a register).
-        ///
-        /// # Safety
-        ///
-        /// The CPU must have AVX2.
-        #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = "avx2")]
-        unsafe fn rhs_lanes_avx2 #sig {
-            rhs_lanes_body(t, x, u, p, xdot)
-        }
+        #functions
 
         /// One value a lane, the type of [`rhs_lanes`]'s temporaries: arithmetic lane by lane,
         /// which LLVM packs into vector instructions.
@@ -182,6 +350,11 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
             #[inline(always)]
             pub fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
                 Lanes(core::array::from_fn(|k| f(self.0[k], other.0[k])))
+            }
+            /// `self * b + c` in every lane with one rounding (`f64::mul_add`).
+            #[inline(always)]
+            pub fn mul_add(self, b: Self, c: Self) -> Self {
+                Lanes(core::array::from_fn(|k| f64::mul_add(self.0[k], b.0[k], c.0[k])))
             }
         }
 
@@ -223,15 +396,6 @@ pub fn rhs_lanes(g: &Graph, b: &Bindings, layout: &Layout, roots: &[Id]) -> Toke
             fn neg(self) -> Self {
                 self.map(|a| -a)
             }
-        }
-
-        /// The body of [`rhs_lanes`], inlined into its two copies.
-        #[inline(always)]
-        #allow
-        fn rhs_lanes_body #sig {
-            #(#lets)*
-            #(#binds)*
-            #(#sets)*
         }
     }
 }

@@ -268,7 +268,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         },
     ));
     if opts.lanes {
-        functions.push(super::lanes::rhs_lanes(g, &bindings, l, &m.rhs));
+        functions.push(super::lanes::rhs_lanes(g, &bindings, l, &m.rhs, opts.emission));
     }
     functions.push(fun(
         "mass_matrix",
@@ -445,7 +445,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     };
 
     let fma_trig = if opts.emission == Emission::Fma {
-        fma_trig_items(g, &[&m.rhs[..], &m.output_exprs].concat())
+        fma_trig_items(g, &[&m.rhs[..], &m.output_exprs].concat(), false)
     } else {
         quote! {}
     };
