@@ -93,22 +93,26 @@ fn quadrant_fma(x: f64) -> (f64, f64, u64) {
 /// [`sin_fma`] of every lane, for the FMA copy of `rhs_lanes`: the same operations lane by
 /// lane, so each lane is bit for bit [`sin_fma`] of it, with the quadrant picked by bit
 /// operations instead of branches so that LLVM computes the lanes together in vector registers.
+/// (Plain loops of `#[inline(always)]` functions: `array::map` of this much code stays a
+/// call, compiled without the caller's FMA.)
 #[inline(always)]
 fn sin_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
-    let v = x.map(|a| {
+    let mut v = [0.0; L];
+    for (v, &a) in v.iter_mut().zip(&x) {
         let (s, c, n) = quadrant_fma(a);
-        pick_lanes(s, c, n)
-    });
+        *v = pick_lanes(s, c, n);
+    }
     beyond_lanes(x, v, f64::sin)
 }
 
 /// [`cos_fma`] of every lane, as [`sin_lanes`]: `cos x = sin(x + π/2)`, one quadrant on.
 #[inline(always)]
 fn cos_lanes<const L: usize>(x: [f64; L]) -> [f64; L] {
-    let v = x.map(|a| {
+    let mut v = [0.0; L];
+    for (v, &a) in v.iter_mut().zip(&x) {
         let (s, c, n) = quadrant_fma(a);
-        pick_lanes(s, c, n + 1)
-    });
+        *v = pick_lanes(s, c, n + 1);
+    }
     beyond_lanes(x, v, f64::cos)
 }
 
@@ -125,10 +129,14 @@ fn pick_lanes(s: f64, c: f64, n: u64) -> f64 {
 /// `f(x)` as [`sin_fma`] and [`cos_fma`] do; one vector test when every lane is inside.
 #[inline(always)]
 fn beyond_lanes<const L: usize>(x: [f64; L], mut v: [f64; L], f: fn(f64) -> f64) -> [f64; L] {
-    if x.iter().fold(false, |out, a| out | !(a.abs() < 1e5)) {
-        for (v, &x) in v.iter_mut().zip(&x) {
-            if !(x.abs() < 1e5) {
-                *v = call_lanes(f, x);
+    let mut beyond = false;
+    for a in x {
+        beyond |= !(a.abs() < 1e5);
+    }
+    if beyond {
+        for (v, &a) in v.iter_mut().zip(&x) {
+            if !(a.abs() < 1e5) {
+                *v = call_lanes(f, a);
             }
         }
     }
