@@ -1,22 +1,21 @@
 //! The batched right-hand side `rhs_lanes` of every model generated with it — each shipped
-//! model and each benchmark chain — gives every lane exactly (bit for bit) what the scalar
-//! `rhs` gives that lane's state, input and parameters; a NaN or an infinity
-//! in one lane changes no other lane. The chains' scalar `rhs` is emitted with FMA
-//! (`Emission::Fma`, one rounding per fused `a * b ± c`) and `rhs_lanes` is not, so there the
-//! lanes agree to 1e-12 of the largest derivative, not bit for bit.
+//! model (`Emission::Tuned`: library sines lane by lane) and each benchmark chain
+//! (`Emission::Fma`: on a CPU with FMA and AVX2 `rhs` runs `rhs_fma` and `rhs_lanes` its
+//! fused copy with the vectorized `sin_lanes`, `cos_lanes`) — gives every lane exactly (bit for
+//! bit) what the scalar `rhs` gives that lane's state, input and parameters; a NaN or an
+//! infinity in one lane changes no other lane.
 
 use gimbalgen_test_support::Rng;
 
-/// Whether `a` and `b` are the same `f64` (any NaN equals any NaN), or, when `within` is
-/// nonzero, finite and no further apart than it.
-fn same(a: f64, b: f64, within: f64) -> bool {
-    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()) || (a - b).abs() <= within
+/// Whether `a` and `b` are the same `f64` (any NaN equals any NaN).
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
 /// Checks `rhs_lanes` of module `$m` against `rhs` lane by lane; lane 1 gets a NaN
 /// state and lane 2 an infinite one when `$poison`.
 macro_rules! check_lanes {
-    ($m:path, $seed:expr, $poison:expr, $fused:expr) => {{
+    ($m:path, $seed:expr, $poison:expr) => {{
         use $m as m;
         const L: usize = m::LANES;
         let mut rng = Rng::new($seed);
@@ -41,14 +40,9 @@ macro_rules! check_lanes {
         for l in 0..L {
             let mut single = [0.0; m::N_STATES];
             m::rhs(t, &xs[l], &us[l], &ps[l], &mut single);
-            let largest = single
-                .iter()
-                .filter(|v| v.is_finite())
-                .fold(1.0f64, |m, v| m.max(v.abs()));
-            let within = if $fused { 1e-12 * largest } else { 0.0 };
             for i in 0..m::N_STATES {
                 assert!(
-                    same(batched[i][l], single[i], within),
+                    same(batched[i][l], single[i]),
                     "{} ({} lanes, poisoned {}): lane {l}, xdot[{i}] = {} batched, {} single",
                     m::NAME,
                     L,
@@ -75,13 +69,12 @@ macro_rules! check_lanes {
     }};
 }
 
-/// Every check for module `$m`: clean and poisoned, two draws each; `$fused` when its scalar
-/// `rhs` fuses products into sums.
+/// Every check for module `$m`: clean and poisoned, two draws each.
 macro_rules! check_model {
-    ($m:path, $fused:expr) => {{
+    ($m:path) => {{
         for seed in [11, 12] {
-            check_lanes!($m, seed, false, $fused);
-            check_lanes!($m, seed, true, $fused);
+            check_lanes!($m, seed, false);
+            check_lanes!($m, seed, true);
         }
         1
     }};
@@ -92,7 +85,7 @@ fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
     let mut checked = 0;
     macro_rules! shipped {
         ($m:ident) => {
-            checked += check_model!(gimbalgen_models::$m, false)
+            checked += check_model!(gimbalgen_models::$m)
         };
     }
     gimbalgen_models::for_each_model!(shipped);
@@ -100,11 +93,11 @@ fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
 }
 
 #[test]
-fn every_chains_lanes_equal_its_fused_scalar_rhs_to_rounding() {
+fn every_chains_lanes_equal_its_fused_scalar_rhs_bit_for_bit() {
     let mut checked = 0;
     macro_rules! chain {
         ($m:ident) => {
-            checked += check_model!(gimbalgen_benches::$m, true)
+            checked += check_model!(gimbalgen_benches::$m)
         };
     }
     gimbalgen_benches::for_each_model!(chain);
