@@ -14,8 +14,9 @@ pub enum Emission {
     /// `Tuned`, and on x86-64 `rhs` and `outputs` a second time compiled for CPUs with FMA and
     /// AVX2, with every `a * b ± c` one `f64::mul_add` and their own sine and cosine (within
     /// 1 ulp), chosen at the call when the CPU has them (`is_x86_feature_detected!`, which
-    /// caches its answer). A fused operation rounds once where the plain code rounds twice, so
-    /// these two functions may differ from the plain code (and from the evaluator) in the last
+    /// caches its answer); `rhs_lanes` likewise, lane for lane the operations of `rhs_fma`
+    /// ([`super::lanes`]). A fused operation rounds once where the plain code rounds twice, so
+    /// these functions may differ from the plain code (and from the evaluator) in the last
     /// bits: about one rounding of a product per fused operation (relative 1e-16 each), which
     /// the arguments of `sign`, `abs`, `min` and `max` never see fused. Opt-in: a
     /// simulation's adaptive steps carry such differences into a trajectory (relative 5e-9

@@ -206,8 +206,16 @@ mod tests {
             let (s, c) = (sin_lanes(a), cos_lanes(a));
             for l in 0..4 {
                 let (ws, wc) = (sin_fma(a[l]), cos_fma(a[l]));
-                assert!(s[l].to_bits() == ws.to_bits() || s[l].is_nan() && ws.is_nan(), "sin {}", a[l]);
-                assert!(c[l].to_bits() == wc.to_bits() || c[l].is_nan() && wc.is_nan(), "cos {}", a[l]);
+                assert!(
+                    s[l].to_bits() == ws.to_bits() || s[l].is_nan() && ws.is_nan(),
+                    "sin {}",
+                    a[l]
+                );
+                assert!(
+                    c[l].to_bits() == wc.to_bits() || c[l].is_nan() && wc.is_nan(),
+                    "cos {}",
+                    a[l]
+                );
             }
             x += 4.0 * step;
         }
@@ -215,7 +223,16 @@ mod tests {
 
     #[test]
     fn lanes_are_the_scalar_functions_bit_for_bit_in_and_beyond_the_kernels_range() {
-        let specials = [1e5, -1e5, 1e300, f64::INFINITY, f64::NAN, 0.0, -0.0, 99_999.9];
+        let specials = [
+            1e5,
+            -1e5,
+            1e300,
+            f64::INFINITY,
+            f64::NAN,
+            0.0,
+            -0.0,
+            99_999.9,
+        ];
         for (i, &odd) in specials.iter().enumerate() {
             // one lane beyond the range among lanes inside it, and all four beyond
             let a = [0.3, odd, -2.0, 7.5];

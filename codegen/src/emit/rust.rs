@@ -268,7 +268,13 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         },
     ));
     if opts.lanes {
-        functions.push(super::lanes::rhs_lanes(g, &bindings, l, &m.rhs, opts.emission));
+        functions.push(super::lanes::rhs_lanes(
+            g,
+            &bindings,
+            l,
+            &m.rhs,
+            opts.emission,
+        ));
     }
     functions.push(fun(
         "mass_matrix",
