@@ -6,15 +6,17 @@
 //! the same roundings), so lanes are bit-identical to scalar calls and a NaN in one lane stays
 //! in it. The functions are not generic: they compile once, in the crate that generates them.
 //!
-//! On x86-64 the body is compiled twice, the copy picked at each call by
-//! `is_x86_feature_detected!` (std caches the CPU query), for the build's target (SSE2 by
-//! default, two `f64` a register) and:
-//! - [`Emission::Tuned`] and [`Emission::Baseline`]: under `avx2` (four a register), unfused as
-//!   the scalar `rhs`, every `sin`, `cos`, ... the library's, lane by lane;
-//! - [`Emission::Fma`] (whose `rhs` runs `rhs_fma` on CPUs with FMA and AVX2): under `fma,avx2`
-//!   with every `a * b ± c` fused exactly where `rhs_fma` fuses it and `sin`, `cos` as
-//!   `sin_lanes`, `cos_lanes` (`fma_trig.rs`: `rhs_fma`'s `sin_fma`, `cos_fma` lane by lane,
-//!   branch-free, so vectorized); without those features both run the plain body.
+//! Which copies of the body there are, each picked at the call by `is_x86_feature_detected!`
+//! (std caches the CPU query):
+//! - [`Emission::Tuned`] and [`Emission::Baseline`]: the body compiled for the build's target
+//!   (SSE2 by default, two `f64` a register) and on x86-64 again under `avx2` (four a
+//!   register), both unfused as the scalar `rhs`, every `sin`, `cos`, ... the library's, lane
+//!   by lane;
+//! - [`Emission::Fma`] (whose `rhs` runs `rhs_fma` on x86-64 CPUs with FMA and AVX2): the body
+//!   under `fma,avx2` with every `a * b ± c` fused exactly where `rhs_fma` fuses it and `sin`,
+//!   `cos` as `sin_lanes`, `cos_lanes` (`fma_trig.rs`: `rhs_fma`'s `sin_fma`, `cos_fma` lane by
+//!   lane, branch-free, so vectorized); without those features `rhs_lanes` calls the scalar
+//!   `rhs` (then its plain body) lane by lane, which saves compiling a plain copy.
 //!
 //! With the runtime implementation, `SystemLanes` implements `gimbalgen_runtime::ModelLanes`
 //! over `gimbalgen_runtime::LANES` lanes, and `Family::instantiate_lanes` builds it.
@@ -242,16 +244,16 @@ pub fn rhs_lanes(
         quote! { #[allow(unused_variables, clippy::approx_constant)] }
     };
     let ops = sch.ops();
-    let copy = if fused {
-        "On x86-64 CPUs with FMA and AVX2\n (where [`rhs`] runs `rhs_fma`) the lanes run four to a register with the same fused\n operations and sines and cosines as `rhs_fma`"
+    let copies = if fused {
+        "On x86-64 CPUs with FMA and AVX2\n (where [`rhs`] runs `rhs_fma`) the lanes run four to a register with the same fused\n operations and sines and cosines as `rhs_fma`; elsewhere it calls [`rhs`] lane by lane."
     } else {
-        "On x86-64 CPUs with AVX2 the lanes run\n four to a register"
+        "On x86-64 CPUs with AVX2 the lanes run\n four to a register, otherwise as the build's target allows (two with SSE2)."
     };
     let doc = format!(
         " [`rhs`] for [`LANES`] states at once, structure of arrays: `x[i][l]` is state `i` of lane\n \
          `l`, `p[l]` lane `l`'s parameters, `t` shared. Every lane computes exactly what [`rhs`]\n \
          computes for it on this CPU (bit-identical; a non-finite lane leaves the others alone).\n \
-         {copy}, otherwise as the build's target allows (two with SSE2).\n\n Cost per lane: {ops}."
+         {copies}\n\n Cost per lane: {ops}."
     );
     let sig = quote! {
         (
@@ -263,18 +265,25 @@ pub fn rhs_lanes(
         )
     };
     let functions = if fused {
-        let (plain, fused) = (body(false), body(true));
+        let fused = body(true);
         let trig = fma_trig_items(g, roots, true);
         quote! {
             #[doc = #doc]
-            #allow
             pub fn rhs_lanes #sig {
                 #[cfg(target_arch = "x86_64")]
                 if std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx2") {
                     // SAFETY: the CPU has the features the function is compiled for.
                     return unsafe { rhs_lanes_fma(t, x, u, p, xdot) };
                 }
-                #plain
+                // Where `rhs` runs its plain body: the same, a lane at a time (one copy of the
+                // body less to compile, for CPUs the FMA variant is not for).
+                for (l, p) in p.iter().enumerate() {
+                    let mut lane = [0.0; N_STATES];
+                    rhs(t, &x.map(|s| s[l]), &u.map(|s| s[l]), p, &mut lane);
+                    for (row, v) in xdot.iter_mut().zip(lane) {
+                        row[l] = v;
+                    }
+                }
             }
 
             /// [`rhs_lanes`] compiled for FMA and AVX2 (four lanes a register), fused as
