@@ -131,11 +131,11 @@ fn pick_lanes(s: f64, c: f64, n: u64) -> f64 {
 fn beyond_lanes<const L: usize>(x: [f64; L], mut v: [f64; L], f: fn(f64) -> f64) -> [f64; L] {
     let mut beyond = false;
     for a in x {
-        beyond |= !(a.abs() < 1e5);
+        beyond |= a.is_nan() || a.abs() >= 1e5;
     }
     if beyond {
         for (v, &a) in v.iter_mut().zip(&x) {
-            if !(a.abs() < 1e5) {
+            if a.is_nan() || a.abs() >= 1e5 {
                 *v = call_lanes(f, a);
             }
         }
