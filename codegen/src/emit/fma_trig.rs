@@ -129,11 +129,12 @@ fn pick_lanes(s: f64, c: f64, n: u64) -> f64 {
 /// `f(x)` as [`sin_fma`] and [`cos_fma`] do; one vector test when every lane is inside.
 #[inline(always)]
 fn beyond_lanes<const L: usize>(x: [f64; L], mut v: [f64; L], f: fn(f64) -> f64) -> [f64; L] {
-    let mut beyond = false;
+    // (one vector comparison: `<` is false for NaN)
+    let mut inside = true;
     for a in x {
-        beyond |= a.is_nan() || a.abs() >= 1e5;
+        inside &= a.abs() < 1e5;
     }
-    if beyond {
+    if !inside {
         for (v, &a) in v.iter_mut().zip(&x) {
             if a.is_nan() || a.abs() >= 1e5 {
                 *v = call_lanes(f, a);
