@@ -8,7 +8,8 @@
 //!
 //! `∂q̈/∂x = M⁻¹ (dQ/dx − ∂τ/∂q · ∂q/∂x − ∂τ/∂q̇ · ∂q̇/∂x)`,
 //!
-//! at `q̈` the articulated-body result already in the graph (shared with the right-hand side),
+//! at `q̈ = M⁻¹ (Q − τ(q, q̇, 0))` (the articulated-body result's value, from the same
+//! factorization, so the Jacobians' code needs no articulated-body recursion),
 //! `q̇` the rates the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small
 //! expressions), and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
 //! actuator's, then cost nothing). Those columns
@@ -129,7 +130,22 @@ fn acceleration_seeds(
     if !geometry_is_fixed(g, tree, layout) {
         return None;
     }
-    let parts = rnea_partials(g, tree, qdd);
+    // The partials at the accelerations `M⁻¹ (Q − τ(q, q̇, 0))`, with `M⁻¹` from the LTDL
+    // factorization: the same values as the articulated-body `q̈`, without recomputing that
+    // recursion in the Jacobians' code.
+    let mut inverse: Vec<Vec<Id>> = Vec::new();
+    let mut solve = |g: &mut Graph, mass: &[Vec<Id>], parent: &[Option<usize>], r: &[Id]| {
+        inverse = Ltdl::factor(g, mass, parent)?.inverse(g);
+        let qdd = inverse
+            .iter()
+            .map(|row| {
+                let pairs: Vec<(Id, Id)> = row.iter().copied().zip(r.iter().copied()).collect();
+                g.dot(&pairs)
+            })
+            .collect();
+        Some(qdd)
+    };
+    let parts = rnea_partials(g, tree, &mut solve)?;
     let nc = tree.coords.len();
     let zero = g.zero();
     // What the columns' motion is, in the states and inputs: each coordinate's angle, rate and
@@ -143,7 +159,7 @@ fn acceleration_seeds(
         })
         .chain(tree.base_accel)
         .collect();
-    let flat: Vec<Id> = [&parts.dq, &parts.dv, &parts.da]
+    let flat: Vec<Id> = [&parts.dq, &parts.dv, &parts.da, &inverse]
         .into_iter()
         .flat_map(|m| m.iter().flatten().copied())
         .chain(parts.d_base.iter().flatten().copied())
@@ -158,23 +174,11 @@ fn acceleration_seeds(
     let dq = rows(take(nf * nc), nc);
     let dv = rows(take(nf * nc), nc);
     let da = rows(take(nf * nc), nc);
+    let inverse = rows(take(nf * nf), nf);
     let d_base = rows(take(nf * 3), 3);
     let applied = take(nf);
     let accel = take(nf);
     let motion = take(3 * nc + 3);
-
-    // The mass matrix: the acceleration partials on the free columns, in free order.
-    let mut free_coord = vec![0; nf];
-    for (c, coord) in tree.coords.iter().enumerate() {
-        if let Motion::Free { index } = coord.motion {
-            free_coord[index] = c;
-        }
-    }
-    let mass: Vec<Vec<Id>> = da
-        .iter()
-        .map(|row| free_coord.iter().map(|&c| row[c]).collect())
-        .collect();
-    let inverse = Ltdl::factor(g, &mass, &parts.free_parent)?.inverse(g);
 
     let dense = |g: &mut Graph, fs: &[Id]| {
         let mut m = vec![vec![g.zero(); vars.len()]; fs.len()];

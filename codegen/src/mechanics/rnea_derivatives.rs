@@ -5,7 +5,8 @@
 //! Everything is in the base (world) frame, where moving a joint `j` turns the whole subtree
 //! beyond it rigidly: a motion vector `m` carried by that subtree changes by `S_j × m`, an
 //! inertia `I` by `S_j ×* I − I S_j ×`, so no transform needs differentiating. With the
-//! velocities `v`, accelerations `a` (with `q̈` the articulated-body result), body forces
+//! velocities `v`, accelerations `a` (at the `q̈` the caller solves for from the mass matrix and the residual at
+//! zero free accelerations), body forces
 //! `f = I a + v ×* I v`, and over each subtree the composite inertia `Iᶜ`, force `F`, momentum
 //! `H` and inertia rate `İᶜ = Σ (v ×* I − I v ×)`, and per joint `Ψ̇ = v_λ × S`,
 //! `Ψ̈ = a_λ × S + v_λ × Ψ̇`:
@@ -43,21 +44,30 @@ pub struct RneaPartials {
     pub d_base: Vec<[Id; 3]>,
     /// The applied generalized forces `Q` (with `τ(q̈) = Q` the equations of motion).
     pub applied: Vec<Id>,
-    /// The free parent of each free coordinate: the nearest ancestor joint that is free.
-    pub free_parent: Vec<Option<usize>>,
 }
 
 /// Per-link world-frame quantities of the forward pass.
 struct WorldLink {
     s: Sv,
     v: Sv,
-    a: Sv,
+    /// The acceleration with the free coordinates' accelerations zero.
+    a0: Sv,
+    /// The body's own spatial inertia.
+    body: Inertia6,
 }
 
-/// The partials at the free accelerations `qdd` (expressions, e.g. the articulated-body result).
+/// The free accelerations from the mass matrix: given the free coordinates' mass matrix (free
+/// order, zero between branches), each free coordinate's free parent and the residual
+/// `Q − τ(q, q̇, 0)`, returns `q̈ = M⁻¹ (Q − τ(q, q̇, 0))`.
+pub type Solve<'a> =
+    dyn FnMut(&mut Graph, &[Vec<Id>], &[Option<usize>], &[Id]) -> Option<Vec<Id>> + 'a;
+
+/// The partials at the free accelerations that `solve` gives (the equations of motion's, so
+/// the Jacobian routine needs no articulated-body recursion of its own); `None` when `solve`
+/// gives none.
 // Link `i` indexes several per-link arrays at once; an index loop reads best.
 #[allow(clippy::needless_range_loop)]
-pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
+pub fn rnea_partials(g: &mut Graph, tree: &Tree, solve: &mut Solve) -> Option<RneaPartials> {
     let n = tree.links.len();
     let nf = tree.n_free();
     let kin = tree.kinematics(g);
@@ -68,7 +78,8 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
     };
     let base_acc = tree.base_acceleration(g);
 
-    // Outward: poses, joint axes, velocities, accelerations, inertias, forces (world frame).
+    // Outward: poses, joint axes, velocities, accelerations at zero free accelerations,
+    // inertias, forces (world frame).
     let mut rot: Vec<M3> = Vec::with_capacity(n);
     let mut pos: Vec<V3> = Vec::with_capacity(n);
     let mut world: Vec<WorldLink> = Vec::with_capacity(n);
@@ -80,14 +91,14 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
     for i in 0..n {
         let link = &tree.links[i];
         let (rp, pp, vp, ap) = match link.parent {
-            Some(p) => (rot[p], pos[p], world[p].v, world[p].a),
+            Some(p) => (rot[p], pos[p], world[p].v, world[p].a0),
             None => (identity, [zero; 3], Sv::zero(g), base_acc),
         };
         let x = &kin.xform[i];
         let r = m_mul(g, &rp, &m_transpose(&x.e));
         let off = m_vec(g, &rp, x.r);
         let p = v_add(g, pp, off);
-        let (s, v, a) = match link.coord {
+        let (s, v, a0) = match link.coord {
             Some(c) => {
                 let coord = &tree.coords[c];
                 let axis = link.axis.map(|k| g.constant(k));
@@ -96,22 +107,24 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
                     ang: w,
                     lin: v_cross(g, p, w),
                 };
-                let qdd_i = tree.free_index(i).map_or(coord.qdd, |f| qdd[f]);
                 let vj = Sv::scale(g, coord.qd, s);
                 let v = Sv::add(g, vp, vj);
-                let aj = Sv::scale(g, qdd_i, s);
-                let a = Sv::add(g, ap, aj);
                 let c = Sv::cross_motion(g, v, vj);
-                (s, v, Sv::add(g, a, c))
+                let mut a = Sv::add(g, ap, c);
+                if tree.free_index(i).is_none() {
+                    let aj = Sv::scale(g, coord.qdd, s);
+                    a = Sv::add(g, a, aj);
+                }
+                (s, v, a)
             }
             None => (Sv::zero(g), vp, ap),
         };
-        let (inr, dot) = match &link.body {
+        let (body, dot) = match &link.body {
             Some(b) => world_inertia(g, &r, p, v, b.mass, b.com, &b.inertia),
             None => (Inertia6::zero(g), Inertia6::zero(g)),
         };
-        let h = inr.apply(g, v);
-        let ia = inr.apply(g, a);
+        let h = body.apply(g, v);
+        let ia = body.apply(g, a0);
         let vh = Sv::cross_force(g, v, h);
         force.push(Sv::add(g, ia, vh));
         momentum.push(h);
@@ -126,8 +139,8 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
         });
         rot.push(r);
         pos.push(p);
-        world.push(WorldLink { s, v, a });
-        inertia.push(inr);
+        world.push(WorldLink { s, v, a0, body });
+        inertia.push(body);
         rate.push(dot);
     }
 
@@ -142,6 +155,82 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
         }
     }
 
+    // The mass matrix `∂τ/∂q̈` (every column), the applied forces and the residual at zero
+    // free accelerations.
+    let nc = tree.coords.len();
+    let alpha: Vec<Sv> = (0..n).map(|i| inertia[i].apply(g, world[i].s)).collect();
+    let mut applied = vec![zero; nf];
+    let mut residual = vec![zero; nf];
+    let mut d_base = vec![[zero; 3]; nf];
+    let mut da = vec![vec![zero; nc]; nf];
+    let mut free_parent = vec![None; nf];
+    let mut free_coord = vec![0; nf];
+    for d in 0..n {
+        let Some(cd) = tree.links[d].coord else {
+            continue;
+        };
+        let fd = tree.free_index(d);
+        if let Some(f) = fd {
+            let s = world[d].s;
+            let projected = Sv::dot(g, s, load[d]);
+            applied[f] = g.add(tree.gen_force[f], projected);
+            let bias = Sv::dot(g, s, force[d]);
+            residual[f] = g.sub(applied[f], bias);
+            // The base's acceleration moves every body of the subtree alike.
+            d_base[f] = alpha[d].lin;
+            free_coord[f] = cd;
+        }
+        let mut up = Some(d);
+        while let Some(u) = up {
+            up = tree.links[u].parent;
+            let Some(cu) = tree.links[u].coord else {
+                continue;
+            };
+            let fu = tree.free_index(u);
+            if let Some(f) = fd {
+                da[f][cu] = Sv::dot(g, alpha[d], world[u].s);
+                if let (Some(p), true) = (fu, u != d && free_parent[f].is_none()) {
+                    free_parent[f] = Some(p);
+                }
+            }
+            if let (Some(f), true) = (fu, u != d) {
+                da[f][cd] = Sv::dot(g, world[u].s, alpha[d]);
+            }
+        }
+    }
+    let mass: Vec<Vec<Id>> = da
+        .iter()
+        .map(|row| free_coord.iter().map(|&c| row[c]).collect())
+        .collect();
+    let qdd = solve(g, &mass, &free_parent, &residual)?;
+
+    // The accelerations and forces at those free accelerations: each body's acceleration
+    // gains what the free joints at and above it add, `Σ S q̈`, and its force `I` times that.
+    let mut extra: Vec<Sv> = Vec::with_capacity(n);
+    let mut accel: Vec<Sv> = Vec::with_capacity(n);
+    let mut gained: Vec<Sv> = Vec::with_capacity(n);
+    for i in 0..n {
+        let above = match tree.links[i].parent {
+            Some(p) => extra[p],
+            None => Sv::zero(g),
+        };
+        let e = match tree.free_index(i) {
+            Some(f) => {
+                let sq = Sv::scale(g, qdd[f], world[i].s);
+                Sv::add(g, above, sq)
+            }
+            None => above,
+        };
+        accel.push(Sv::add(g, world[i].a0, e));
+        gained.push(world[i].body.apply(g, e));
+        extra.push(e);
+    }
+    for i in (0..n).rev() {
+        if let Some(p) = tree.links[i].parent {
+            gained[p] = Sv::add(g, gained[p], gained[i]);
+        }
+    }
+
     // Per joint (every link with a coordinate): the vectors the pair terms dot.
     struct Joint {
         s: Sv,
@@ -153,19 +242,18 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
         g_v: Sv,
     }
     let mut joints: Vec<Option<Joint>> = (0..n).map(|_| None).collect();
-    let mut applied = vec![zero; nf];
-    let mut d_base = vec![[zero; 3]; nf];
     for i in 0..n {
         if tree.links[i].coord.is_none() {
             continue;
         }
         let (vp, ap) = match tree.links[i].parent {
-            Some(p) => (world[p].v, world[p].a),
+            Some(p) => (world[p].v, accel[p]),
             None => (Sv::zero(g), base_acc),
         };
         let s = world[i].s;
-        let (ic, id, fc, hc) = (&inertia[i], &rate[i], force[i], momentum[i]);
-        let alpha = ic.apply(g, s);
+        let fc = Sv::add(g, force[i], gained[i]);
+        let (ic, id, hc) = (&inertia[i], &rate[i], momentum[i]);
+        let alpha = alpha[i];
         let ids = id.apply(g, s);
         let sh = Sv::cross_force(g, s, hc);
         let beta = Sv::sub(g, ids, sh);
@@ -184,12 +272,6 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
         let ipd2 = Sv::add(g, ipd, ipd);
         let g_v = Sv::add(g, ipd2, ids);
         let g_v = Sv::add(g, g_v, sh);
-        if let Some(f) = tree.free_index(i) {
-            let projected = Sv::dot(g, s, load[i]);
-            applied[f] = g.add(tree.gen_force[f], projected);
-            // The base's acceleration moves every body of the subtree alike.
-            d_base[f] = alpha.lin;
-        }
         joints[i] = Some(Joint {
             s,
             alpha,
@@ -201,11 +283,8 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
         });
     }
 
-    let nc = tree.coords.len();
     let mut dq = vec![vec![zero; nc]; nf];
     let mut dv = vec![vec![zero; nc]; nf];
-    let mut da = vec![vec![zero; nc]; nf];
-    let mut free_parent = vec![None; nf];
     // Each pair of a joint `d` and a joint `u` at or above it.
     for d in 0..n {
         let (Some(jd), Some(cd)) = (&joints[d], tree.links[d].coord) else {
@@ -218,7 +297,6 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
             let (Some(ju), Some(cu)) = (&joints[u], tree.links[u].coord) else {
                 continue;
             };
-            let fu = tree.free_index(u);
             if let Some(f) = fd {
                 let x = Sv::dot(g, jd.alpha, ju.psi_dd);
                 let y = Sv::dot(g, jd.beta, ju.psi_d);
@@ -227,26 +305,20 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, qdd: &[Id]) -> RneaPartials {
                 let x2 = g.add(x, x);
                 let y = Sv::dot(g, jd.beta, ju.s);
                 dv[f][cu] = g.add(x2, y);
-                da[f][cu] = Sv::dot(g, jd.alpha, ju.s);
-                if let (Some(p), true) = (fu, u != d && free_parent[f].is_none()) {
-                    free_parent[f] = Some(p);
-                }
             }
-            if let (Some(f), true) = (fu, u != d) {
+            if let (Some(f), true) = (tree.free_index(u), u != d) {
                 dq[f][cd] = Sv::dot(g, ju.s, jd.g_q);
                 dv[f][cd] = Sv::dot(g, ju.s, jd.g_v);
-                da[f][cd] = Sv::dot(g, ju.s, jd.alpha);
             }
         }
     }
-    RneaPartials {
+    Some(RneaPartials {
         dq,
         dv,
         da,
         d_base,
         applied,
-        free_parent,
-    }
+    })
 }
 
 /// A body's spatial inertia about the world origin in world axes, and its rate of change
