@@ -146,6 +146,7 @@ fn acceleration_seeds(
         Some(qdd)
     };
     let parts = rnea_partials(g, tree, &mut solve)?;
+    let (above_q, above_v) = parts.above_times(g, tree, &inverse);
     let nc = tree.coords.len();
     let zero = g.zero();
     // What the columns' motion is, in the states and inputs: each coordinate's angle, rate and
@@ -159,14 +160,16 @@ fn acceleration_seeds(
         })
         .chain(tree.base_accel)
         .collect();
-    let flat: Vec<Id> = [&parts.dq, &parts.dv, &parts.da, &inverse]
-        .into_iter()
-        .flat_map(|m| m.iter().flatten().copied())
-        .chain(parts.d_base.iter().flatten().copied())
-        .chain(parts.applied.iter().copied())
-        .chain(qdd.iter().copied())
-        .chain(motion.iter().copied())
-        .collect();
+    let flat: Vec<Id> = [
+        &parts.dq, &parts.dv, &parts.da, &above_q, &above_v, &inverse,
+    ]
+    .into_iter()
+    .flat_map(|m| m.iter().flatten().copied())
+    .chain(parts.d_base.iter().flatten().copied())
+    .chain(parts.applied.iter().copied())
+    .chain(qdd.iter().copied())
+    .chain(motion.iter().copied())
+    .collect();
     let mut sub = g.substitute(&flat, rates).into_iter();
     let mut take = |k: usize| sub.by_ref().take(k).collect::<Vec<Id>>();
     let rows =
@@ -174,6 +177,8 @@ fn acceleration_seeds(
     let dq = rows(take(nf * nc), nc);
     let dv = rows(take(nf * nc), nc);
     let da = rows(take(nf * nc), nc);
+    let above_q = rows(take(nf * nc), nc);
+    let above_v = rows(take(nf * nc), nc);
     let inverse = rows(take(nf * nf), nf);
     let d_base = rows(take(nf * 3), 3);
     let applied = take(nf);
@@ -207,9 +212,19 @@ fn acceleration_seeds(
                 g.sub(d_applied[k][c], t)
             })
             .collect();
-        for (col, row) in columns.iter_mut().zip(&inverse) {
+        for (r, (col, row)) in columns.iter_mut().zip(&inverse).enumerate() {
             let pairs: Vec<(Id, Id)> = row.iter().copied().zip(b.iter().copied()).collect();
-            col.push(g.dot(&pairs));
+            let below = g.dot(&pairs);
+            let above: Vec<(Id, Id)> = (0..nc)
+                .flat_map(|j| {
+                    [
+                        (above_q[r][j], d_motion[3 * j][c]),
+                        (above_v[r][j], d_motion[3 * j + 1][c]),
+                    ]
+                })
+                .collect();
+            let above = g.dot(&above);
+            col.push(g.sub(below, above));
         }
     }
     let mut seeds: Vec<(Id, Vec<Id>)> = Vec::with_capacity(nf);

@@ -34,9 +34,10 @@ use crate::expr::{Graph, Id};
 /// [`Tree::coords`] order), each at the others fixed.
 #[derive(Debug, Clone)]
 pub struct RneaPartials {
-    /// `∂τ/∂q`.
+    /// `∂τ/∂q` on the rows at and below each column's joint; zero on the rows above it, whose
+    /// products [`RneaPartials::above_times`] forms.
     pub dq: Vec<Vec<Id>>,
-    /// `∂τ/∂q̇`.
+    /// `∂τ/∂q̇`, likewise.
     pub dv: Vec<Vec<Id>>,
     /// `∂τ/∂q̈`: on the free columns, the mass matrix (zero between branches).
     pub da: Vec<Vec<Id>>,
@@ -44,6 +45,53 @@ pub struct RneaPartials {
     pub d_base: Vec<[Id; 3]>,
     /// The applied generalized forces `Q` (with `τ(q̈) = Q` the equations of motion).
     pub applied: Vec<Id>,
+    /// Each free coordinate's joint axis `S` (world frame).
+    axes: Vec<Sv>,
+    /// Each link's `(G_q, G_v)` when it has a coordinate: `∂τᵢ/∂q_j = Sᵢ·G_q` and `∂τᵢ/∂q̇_j =
+    /// Sᵢ·G_v` for `i` above its joint `j`.
+    above: Vec<Option<(Sv, Sv)>>,
+}
+
+impl RneaPartials {
+    /// `X ∂τ/∂q` and `X ∂τ/∂q̇` over the rows above each column's joint only (the part `dq`
+    /// and `dv` leave out), for `x` with one column per free coordinate: row `r`, column `j`
+    /// is `Wᵣ·G_j` with `Wᵣ = Σ xᵣᵢ Sᵢ` over the free joints `i` above `j`, a sum the tree
+    /// accumulates outward, so the products cost O(rows × links) rather than a dense
+    /// product's O(rows × links²).
+    pub fn above_times(
+        &self,
+        g: &mut Graph,
+        tree: &Tree,
+        x: &[Vec<Id>],
+    ) -> (Vec<Vec<Id>>, Vec<Vec<Id>>) {
+        let nc = tree.coords.len();
+        let zero = g.zero();
+        let mut xq = vec![vec![zero; nc]; x.len()];
+        let mut xv = vec![vec![zero; nc]; x.len()];
+        for (r, row) in x.iter().enumerate() {
+            // `w[l]`: the sum over the free joints at and above link `l`.
+            let mut w: Vec<Sv> = Vec::with_capacity(tree.links.len());
+            for (l, link) in tree.links.iter().enumerate() {
+                let above = match link.parent {
+                    Some(p) => w[p],
+                    None => Sv::zero(g),
+                };
+                if let (Some(c), Some((gq, gv))) = (link.coord, self.above[l]) {
+                    xq[r][c] = Sv::dot(g, above, gq);
+                    xv[r][c] = Sv::dot(g, above, gv);
+                }
+                let here = match tree.free_index(l) {
+                    Some(f) => {
+                        let xs = Sv::scale(g, row[f], self.axes[f]);
+                        Sv::add(g, above, xs)
+                    }
+                    None => above,
+                };
+                w.push(here);
+            }
+        }
+        (xq, xv)
+    }
 }
 
 /// Per-link world-frame quantities of the forward pass.
@@ -287,37 +335,42 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, solve: &mut Solve) -> Option<Rn
     let mut dv = vec![vec![zero; nc]; nf];
     // Each pair of a joint `d` and a joint `u` at or above it.
     for d in 0..n {
-        let (Some(jd), Some(cd)) = (&joints[d], tree.links[d].coord) else {
+        let (Some(jd), Some(f)) = (&joints[d], tree.free_index(d)) else {
             continue;
         };
-        let fd = tree.free_index(d);
         let mut up = Some(d);
         while let Some(u) = up {
             up = tree.links[u].parent;
             let (Some(ju), Some(cu)) = (&joints[u], tree.links[u].coord) else {
                 continue;
             };
-            if let Some(f) = fd {
-                let x = Sv::dot(g, jd.alpha, ju.psi_dd);
-                let y = Sv::dot(g, jd.beta, ju.psi_d);
-                dq[f][cu] = g.add(x, y);
-                let x = Sv::dot(g, jd.alpha, ju.psi_d);
-                let x2 = g.add(x, x);
-                let y = Sv::dot(g, jd.beta, ju.s);
-                dv[f][cu] = g.add(x2, y);
-            }
-            if let (Some(f), true) = (tree.free_index(u), u != d) {
-                dq[f][cd] = Sv::dot(g, ju.s, jd.g_q);
-                dv[f][cd] = Sv::dot(g, ju.s, jd.g_v);
-            }
+            let x = Sv::dot(g, jd.alpha, ju.psi_dd);
+            let y = Sv::dot(g, jd.beta, ju.psi_d);
+            dq[f][cu] = g.add(x, y);
+            let x = Sv::dot(g, jd.alpha, ju.psi_d);
+            let x2 = g.add(x, x);
+            let y = Sv::dot(g, jd.beta, ju.s);
+            dv[f][cu] = g.add(x2, y);
         }
     }
+    let mut axes = vec![Sv::zero(g); nf];
+    for (i, w) in world.iter().enumerate() {
+        if let Some(f) = tree.free_index(i) {
+            axes[f] = w.s;
+        }
+    }
+    let above = joints
+        .iter()
+        .map(|j| j.as_ref().map(|j| (j.g_q, j.g_v)))
+        .collect();
     Some(RneaPartials {
         dq,
         dv,
         da,
         d_base,
         applied,
+        axes,
+        above,
     })
 }
 
