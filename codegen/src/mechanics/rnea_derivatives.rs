@@ -157,7 +157,9 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, solve: &mut Solve) -> Option<Rn
                 };
                 let vj = Sv::scale(g, coord.qd, s);
                 let v = Sv::add(g, vp, vj);
-                let c = Sv::cross_motion(g, v, vj);
+                // `v × q̇ S = q̇ (v_λ × S) = q̇ Ψ̇`, as `S × S = 0`.
+                let psi_d = Sv::cross_motion(g, vp, s);
+                let c = Sv::scale(g, coord.qd, psi_d);
                 let mut a = Sv::add(g, ap, c);
                 if tree.free_index(i).is_none() {
                     let aj = Sv::scale(g, coord.qdd, s);
