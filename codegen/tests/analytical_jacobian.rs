@@ -120,13 +120,30 @@ fn worst(got: &[f64], want: &[f64], scale: f64) -> (f64, usize) {
 fn analytical_jacobians_equal_forward_mode_and_finite_differences() {
     let mut rng = Rng::new(11);
     for (name, spec) in specs() {
-        let analytical = DerivedModel::derive_with(&spec, JacobianMethod::Analytical).unwrap();
+        check(&name, &spec, &mut rng);
+    }
+}
+
+/// A 32-link chain: long enough that the route sums `M⁻¹` times the partials below each joint
+/// over the tree instead of forming the entries (the short chains above form them).
+#[test]
+fn long_chain_jacobians_by_the_tree_sums_equal_forward_mode_and_finite_differences() {
+    let spec =
+        gimbalgen_spec::from_str(&chain::chain_spec_json(32), &chain::chain_name(32)).unwrap();
+    check(&chain::chain_name(32), &spec, &mut Rng::new(32));
+}
+
+/// The analytical `A`, `B` of `spec` against forward mode and finite differences at three
+/// random points.
+fn check(name: &str, spec: &Spec, rng: &mut Rng) {
+    {
+        let analytical = DerivedModel::derive_with(spec, JacobianMethod::Analytical).unwrap();
         assert_eq!(
             analytical.jacobian_method,
             JacobianMethod::Analytical,
             "{name} fell back to forward mode"
         );
-        let forward = DerivedModel::derive_with(&spec, JacobianMethod::ForwardMode).unwrap();
+        let forward = DerivedModel::derive_with(spec, JacobianMethod::ForwardMode).unwrap();
         assert_eq!(forward.jacobian_method, JacobianMethod::ForwardMode);
         let (ea, ef) = (Evaluator::new(analytical), Evaluator::new(forward));
         let layout = &ea.model.layout;

@@ -8,17 +8,22 @@
 //!
 //! `∂q̈/∂x = M⁻¹ (dQ/dx − ∂τ/∂q · ∂q/∂x − ∂τ/∂q̇ · ∂q̇/∂x)`,
 //!
-//! at `q̈ = M⁻¹ (Q − τ(q, q̇, 0))` (the articulated-body result's value, from the same
-//! factorization, so the Jacobians' code needs no articulated-body recursion),
-//! `q̇` the rates the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small
-//! expressions), and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
-//! actuator's, then cost nothing). Those columns
-//! then seed forward mode over the right-hand side ([`Graph::jacobian_seeded`]): the
-//! acceleration nodes' derivatives are given, so every other row — coordinate rates, the
-//! balloon's body-rate speeds (`ω·e` of the outward pass's accelerations), Dahl and LuGre
-//! states — is differentiated exactly by the ordinary chain rule, without entering the
-//! articulated-body recursion. The cost is O(n²) entries plus the dense solves, where forward
-//! mode through the recursion is O(n) per state with a large constant.
+//! at `q̈ = M⁻¹ (Q − τ(q, q̇, 0))` (the articulated-body result's value, by solves with the
+//! same factorization, so the Jacobians' code needs no articulated-body recursion), `q̇` the rates
+//! the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small expressions),
+//! and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
+//! actuator's, then cost nothing). `M⁻¹` never multiplies a dense `∂τ/∂q` or `∂τ/∂q̇`: their
+//! entries above each column's joint are `Sᵢ·G_j`, so `M⁻¹` times them is `Wᵣ·G_j` with `Wᵣ`
+//! a sum of the axes `Sᵢ` weighted by row `r` of `M⁻¹`, accumulated outward; the entries at
+//! and below it are dots of per-joint vectors, formed and multiplied for a short chain, and
+//! for a long one summed inward the same way (see [`RneaPartials`](super::rnea_derivatives::RneaPartials)).
+//! So the products are O(n²) and only the factorization and `M⁻¹` are O(n³) (a third of a
+//! dense inverse's work each), where forward mode through the recursion is O(n) per state
+//! with a large constant. Those columns then seed forward mode over the right-hand side
+//! ([`Graph::jacobian_seeded`]): the acceleration nodes' derivatives are given, so every other
+//! row — coordinate rates, the balloon's body-rate speeds (`ω·e` of the outward pass's
+//! accelerations), Dahl and LuGre states — is differentiated exactly by the ordinary chain
+//! rule, without entering the articulated-body recursion.
 //!
 //! Prescribed and locked coordinates and the base's acceleration may depend on anything (the
 //! azimuth–elevation gimbal's roll is an input): their columns of the partials carry the chain
@@ -130,24 +135,35 @@ fn acceleration_seeds(
     if !geometry_is_fixed(g, tree, layout) {
         return None;
     }
-    // The partials at the accelerations `M⁻¹ (Q − τ(q, q̇, 0))`, with `M⁻¹` from the LTDL
-    // factorization: the same values as the articulated-body `q̈`, without recomputing that
-    // recursion in the Jacobians' code.
+    // The partials at the accelerations `M⁻¹ (Q − τ(q, q̇, 0))` by the LTDL factorization's
+    // solves (as accurate as the articulated-body `q̈` on a 32-link chain, where multiplying by
+    // `M⁻¹` loses a digit), without recomputing that recursion in the Jacobians' code.
     let mut inverse: Vec<Vec<Id>> = Vec::new();
     let mut solve = |g: &mut Graph, mass: &[Vec<Id>], parent: &[Option<usize>], r: &[Id]| {
-        inverse = Ltdl::factor(g, mass, parent)?.inverse(g);
-        let qdd = inverse
-            .iter()
-            .map(|row| {
-                let pairs: Vec<(Id, Id)> = row.iter().copied().zip(r.iter().copied()).collect();
-                g.dot(&pairs)
-            })
-            .collect();
-        Some(qdd)
+        let factors = Ltdl::factor(g, mass, parent)?;
+        inverse = factors.inverse(g);
+        Some(factors.solve(g, r))
     };
     let parts = rnea_partials(g, tree, &mut solve)?;
-    let (above_q, above_v) = parts.above_times(g, tree, &inverse);
     let nc = tree.coords.len();
+    // `M⁻¹ ∂τ/∂q` and `M⁻¹ ∂τ/∂q̇` over the rows above each column's joint by the outward
+    // sums; over the rows at and below it, as entries the columns' `M⁻¹ b` multiplies, or by
+    // the inward sums, whichever [`entries_below_pay`] estimates the fewer operations.
+    let (mut summed_q, mut summed_v) = parts.above_times(g, tree, &inverse);
+    let (dq, dv) = if entries_below_pay(tree) {
+        parts.below(g, tree)
+    } else {
+        let (below_q, below_v) = parts.below_times(g, tree, &inverse);
+        for (sum, part) in [(&mut summed_q, below_q), (&mut summed_v, below_v)] {
+            for (row, add) in sum.iter_mut().zip(part) {
+                for (e, a) in row.iter_mut().zip(add) {
+                    *e = g.add(*e, a);
+                }
+            }
+        }
+        let zero = g.zero();
+        (vec![vec![zero; nc]; nf], vec![vec![zero; nc]; nf])
+    };
     let zero = g.zero();
     // What the columns' motion is, in the states and inputs: each coordinate's angle, rate and
     // (when not free) acceleration, and the base's acceleration.
@@ -160,16 +176,14 @@ fn acceleration_seeds(
         })
         .chain(tree.base_accel)
         .collect();
-    let flat: Vec<Id> = [
-        &parts.dq, &parts.dv, &parts.da, &above_q, &above_v, &inverse,
-    ]
-    .into_iter()
-    .flat_map(|m| m.iter().flatten().copied())
-    .chain(parts.d_base.iter().flatten().copied())
-    .chain(parts.applied.iter().copied())
-    .chain(qdd.iter().copied())
-    .chain(motion.iter().copied())
-    .collect();
+    let flat: Vec<Id> = [&dq, &dv, &parts.da, &summed_q, &summed_v, &inverse]
+        .into_iter()
+        .flat_map(|m| m.iter().flatten().copied())
+        .chain(parts.d_base.iter().flatten().copied())
+        .chain(parts.applied.iter().copied())
+        .chain(qdd.iter().copied())
+        .chain(motion.iter().copied())
+        .collect();
     let mut sub = g.substitute(&flat, rates).into_iter();
     let mut take = |k: usize| sub.by_ref().take(k).collect::<Vec<Id>>();
     let rows =
@@ -177,8 +191,8 @@ fn acceleration_seeds(
     let dq = rows(take(nf * nc), nc);
     let dv = rows(take(nf * nc), nc);
     let da = rows(take(nf * nc), nc);
-    let above_q = rows(take(nf * nc), nc);
-    let above_v = rows(take(nf * nc), nc);
+    let summed_q = rows(take(nf * nc), nc);
+    let summed_v = rows(take(nf * nc), nc);
     let inverse = rows(take(nf * nf), nf);
     let d_base = rows(take(nf * 3), 3);
     let applied = take(nf);
@@ -218,8 +232,8 @@ fn acceleration_seeds(
             let above: Vec<(Id, Id)> = (0..nc)
                 .flat_map(|j| {
                     [
-                        (above_q[r][j], d_motion[3 * j][c]),
-                        (above_v[r][j], d_motion[3 * j + 1][c]),
+                        (summed_q[r][j], d_motion[3 * j][c]),
+                        (summed_v[r][j], d_motion[3 * j + 1][c]),
                     ]
                 })
                 .collect();
@@ -236,6 +250,25 @@ fn acceleration_seeds(
         }
     }
     Some(seeds)
+}
+
+/// Whether forming the Newton–Euler partials' entries at and below each joint and letting the
+/// dense `M⁻¹` multiply them costs fewer operations than [`below_times`](super::rnea_derivatives::RneaPartials::below_times)'s sums,
+/// by a count per pair of joints (four 6-vector dots, then two multiply-adds per row of `M⁻¹`
+/// and per derivative) against one per row and joint (two 6-vector updates and four dots): the
+/// entries pay for short chains, the sums from about two dozen joints in a line.
+fn entries_below_pay(tree: &Tree) -> bool {
+    let nf = tree.n_free();
+    let joints = tree.links.iter().filter(|l| l.coord.is_some()).count();
+    let pairs: usize = (0..tree.links.len())
+        .filter(|&d| tree.free_index(d).is_some())
+        .map(|d| {
+            std::iter::successors(Some(d), |&u| tree.links[u].parent)
+                .filter(|&u| tree.links[u].coord.is_some())
+                .count()
+        })
+        .sum();
+    pairs * (47 + 4 * nf) <= nf * (24 * nf + 47 * joints)
 }
 
 /// True when the tree's geometry and inertias depend on time and parameters only, and each

@@ -53,6 +53,35 @@ impl Ltdl {
         })
     }
 
+    /// `M⁻¹ b` by the two triangular solves and the diagonal (leaves first through `Lᵀ`, roots
+    /// first through `L`), which is more accurate than multiplying `b` by [`Ltdl::inverse`].
+    pub fn solve(&self, g: &mut Graph, b: &[Id]) -> Vec<Id> {
+        let n = self.inv_d.len();
+        let mut z = b.to_vec();
+        for k in (0..n).rev() {
+            let mut i = self.parent[k];
+            while let Some(ii) = i {
+                let p = g.mul(self.l[k][ii], z[k]);
+                z[ii] = g.sub(z[ii], p);
+                i = self.parent[ii];
+            }
+        }
+        let mut x: Vec<Id> = z
+            .iter()
+            .zip(&self.inv_d)
+            .map(|(&v, &d)| g.mul(v, d))
+            .collect();
+        for k in 0..n {
+            let mut i = self.parent[k];
+            while let Some(ii) = i {
+                let p = g.mul(self.l[k][ii], x[ii]);
+                x[k] = g.sub(x[k], p);
+                i = self.parent[ii];
+            }
+        }
+        x
+    }
+
     /// `M⁻¹`, symmetric, as `V D⁻¹ Vᵀ` with `V = L⁻¹`: column `b` of `Vᵀ = L⁻ᵀ` is nonzero
     /// only on `b` and its ancestors, so entry `(a, b)` sums over their common ancestors.
     pub fn inverse(&self, g: &mut Graph) -> Vec<Vec<Id>> {
@@ -133,6 +162,34 @@ mod tests {
                 let want = if r == c { 1.0 } else { 0.0 };
                 assert!((mx - want).abs() < 1e-14, "(M M⁻¹)[{r}][{c}] = {mx}");
             }
+        }
+    }
+
+    #[test]
+    fn solves_a_branched_tree_system() {
+        let parent = [None, Some(0), Some(0), Some(2)];
+        let m = [
+            [4.0, 1.0, 0.5, 0.25],
+            [1.0, 3.0, 0.0, 0.0],
+            [0.5, 0.0, 2.0, 0.3],
+            [0.25, 0.0, 0.3, 1.5],
+        ];
+        let want = [0.3, -1.2, 0.7, 2.0];
+        let b: Vec<f64> = m
+            .iter()
+            .map(|r| r.iter().zip(&want).map(|(a, x)| a * x).sum())
+            .collect();
+        let mut g = Graph::new();
+        let mass: Vec<Vec<Id>> = m
+            .iter()
+            .map(|r| r.iter().map(|&v| g.constant(v)).collect())
+            .collect();
+        let rhs: Vec<Id> = b.iter().map(|&v| g.constant(v)).collect();
+        let x = Ltdl::factor(&mut g, &mass, &parent)
+            .unwrap()
+            .solve(&mut g, &rhs);
+        for (got, want) in value(&g, &x).iter().zip(want) {
+            assert!((got - want).abs() < 1e-14, "{got} vs {want}");
         }
     }
 

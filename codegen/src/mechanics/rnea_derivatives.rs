@@ -1,15 +1,15 @@
 //! The analytical partial derivatives of recursive Newton–Euler inverse dynamics (Carpentier and
 //! Mansard, RSS 2018), unrolled symbolically: `∂τ/∂q`, `∂τ/∂q̇` and the mass matrix `∂τ/∂q̈` of
-//! the free coordinates, in O(n) per entry-free pass plus a few operations per pair of joints.
+//! the free coordinates: O(n) per-joint vectors, whose dots are the entries, and products of a
+//! matrix with the entries in O(rows × n) by sums over the tree instead of forming them.
 //!
 //! Everything is in the base (world) frame, where moving a joint `j` turns the whole subtree
 //! beyond it rigidly: a motion vector `m` carried by that subtree changes by `S_j × m`, an
 //! inertia `I` by `S_j ×* I − I S_j ×`, so no transform needs differentiating. With the
-//! velocities `v`, accelerations `a` (at the `q̈` the caller solves for from the mass matrix and the residual at
-//! zero free accelerations), body forces
-//! `f = I a + v ×* I v`, and over each subtree the composite inertia `Iᶜ`, force `F`, momentum
-//! `H` and inertia rate `İᶜ = Σ (v ×* I − I v ×)`, and per joint `Ψ̇ = v_λ × S`,
-//! `Ψ̈ = a_λ × S + v_λ × Ψ̇`:
+//! velocities `v`, accelerations `a` (at the `q̈` the caller solves for from the mass matrix
+//! and the residual at zero free accelerations), body forces `f = I a + v ×* I v`, and over
+//! each subtree the composite inertia `Iᶜ`, force `F`, momentum `H` and inertia rate `İᶜ = Σ
+//! (v ×* I − I v ×)`, and per joint `Ψ̇ = v_λ × S`, `Ψ̈ = a_λ × S + v_λ × Ψ̇`:
 //!
 //! * for `i` in the subtree of `j`: `∂τ_i/∂q_j = αᵢ·Ψ̈_j + βᵢ·Ψ̇_j`, `∂τ_i/∂q̇_j = 2 αᵢ·Ψ̇_j +
 //!   βᵢ·S_j`, `M_ij = αᵢ·S_j`, with `αᵢ = Iᶜᵢ Sᵢ`, `βᵢ = İᶜᵢ Sᵢ − Sᵢ ×* Hᵢ`;
@@ -34,25 +34,103 @@ use crate::expr::{Graph, Id};
 /// [`Tree::coords`] order), each at the others fixed.
 #[derive(Debug, Clone)]
 pub struct RneaPartials {
-    /// `∂τ/∂q` on the rows at and below each column's joint; zero on the rows above it, whose
-    /// products [`RneaPartials::above_times`] forms.
-    pub dq: Vec<Vec<Id>>,
-    /// `∂τ/∂q̇`, likewise.
-    pub dv: Vec<Vec<Id>>,
     /// `∂τ/∂q̈`: on the free columns, the mass matrix (zero between branches).
     pub da: Vec<Vec<Id>>,
     /// `∂τ/∂a₀` for the base's linear acceleration `a₀` (the tree's `base_accel`).
     pub d_base: Vec<[Id; 3]>,
     /// The applied generalized forces `Q` (with `τ(q̈) = Q` the equations of motion).
     pub applied: Vec<Id>,
-    /// Each free coordinate's joint axis `S` (world frame).
-    axes: Vec<Sv>,
-    /// Each link's `(G_q, G_v)` when it has a coordinate: `∂τᵢ/∂q_j = Sᵢ·G_q` and `∂τᵢ/∂q̇_j =
-    /// Sᵢ·G_v` for `i` above its joint `j`.
-    above: Vec<Option<(Sv, Sv)>>,
+    /// Per link with a coordinate, the vectors `∂τ/∂q` and `∂τ/∂q̇` are dots of.
+    joints: Vec<Option<Joint>>,
+}
+
+/// One joint's world-frame vectors (see the module doc).
+#[derive(Debug, Clone, Copy)]
+struct Joint {
+    s: Sv,
+    alpha: Sv,
+    beta: Sv,
+    psi_d: Sv,
+    psi_dd: Sv,
+    g_q: Sv,
+    g_v: Sv,
 }
 
 impl RneaPartials {
+    /// `∂τ/∂q` and `∂τ/∂q̇` on the rows at and below each column's joint, zero on the rows
+    /// above it (whose products with a matrix [`RneaPartials::above_times`] forms): rows are
+    /// the free coordinates, columns every coordinate.
+    pub fn below(&self, g: &mut Graph, tree: &Tree) -> (Vec<Vec<Id>>, Vec<Vec<Id>>) {
+        let zero = g.zero();
+        let (nf, nc) = (tree.n_free(), tree.coords.len());
+        let mut dq = vec![vec![zero; nc]; nf];
+        let mut dv = vec![vec![zero; nc]; nf];
+        // Each pair of a joint `d` and a joint `u` at or above it.
+        for (d, jd) in self.joints.iter().enumerate() {
+            let (Some(jd), Some(f)) = (jd, tree.free_index(d)) else {
+                continue;
+            };
+            let mut up = Some(d);
+            while let Some(u) = up {
+                up = tree.links[u].parent;
+                let (Some(ju), Some(cu)) = (&self.joints[u], tree.links[u].coord) else {
+                    continue;
+                };
+                let x = Sv::dot(g, jd.alpha, ju.psi_dd);
+                let y = Sv::dot(g, jd.beta, ju.psi_d);
+                dq[f][cu] = g.add(x, y);
+                let x = Sv::dot(g, jd.alpha, ju.psi_d);
+                let x2 = g.add(x, x);
+                let y = Sv::dot(g, jd.beta, ju.s);
+                dv[f][cu] = g.add(x2, y);
+            }
+        }
+        (dq, dv)
+    }
+
+    /// `X` times [`RneaPartials::below`]'s `∂τ/∂q` and `∂τ/∂q̇`, for `x` with one column per
+    /// free coordinate, without forming those entries: row `r`, column `j` is `Zαᵣ·Ψ̈_j +
+    /// Zβᵣ·Ψ̇_j` (and `2 Zαᵣ·Ψ̇_j + Zβᵣ·S_j`) with `Zαᵣ = Σ xᵣᵢ αᵢ`, `Zβᵣ = Σ xᵣᵢ βᵢ` over
+    /// the free joints `i` at and below `j`, sums the tree accumulates inward: O(rows × links)
+    /// where forming the entries and multiplying is O(rows × links²).
+    pub fn below_times(
+        &self,
+        g: &mut Graph,
+        tree: &Tree,
+        x: &[Vec<Id>],
+    ) -> (Vec<Vec<Id>>, Vec<Vec<Id>>) {
+        let nc = tree.coords.len();
+        let zero = g.zero();
+        let mut xq = vec![vec![zero; nc]; x.len()];
+        let mut xv = vec![vec![zero; nc]; x.len()];
+        for (r, row) in x.iter().enumerate() {
+            let mut za: Vec<Sv> = (0..tree.links.len()).map(|_| Sv::zero(g)).collect();
+            let mut zb = za.clone();
+            for (l, link) in tree.links.iter().enumerate().rev() {
+                if let (Some(f), Some(j)) = (tree.free_index(l), &self.joints[l]) {
+                    let xa = Sv::scale(g, row[f], j.alpha);
+                    za[l] = Sv::add(g, za[l], xa);
+                    let xb = Sv::scale(g, row[f], j.beta);
+                    zb[l] = Sv::add(g, zb[l], xb);
+                }
+                if let (Some(c), Some(j)) = (link.coord, &self.joints[l]) {
+                    let a = Sv::dot(g, za[l], j.psi_dd);
+                    let b = Sv::dot(g, zb[l], j.psi_d);
+                    xq[r][c] = g.add(a, b);
+                    let a = Sv::dot(g, za[l], j.psi_d);
+                    let a2 = g.add(a, a);
+                    let b = Sv::dot(g, zb[l], j.s);
+                    xv[r][c] = g.add(a2, b);
+                }
+                if let Some(p) = link.parent {
+                    za[p] = Sv::add(g, za[p], za[l]);
+                    zb[p] = Sv::add(g, zb[p], zb[l]);
+                }
+            }
+        }
+        (xq, xv)
+    }
+
     /// `X ∂τ/∂q` and `X ∂τ/∂q̇` over the rows above each column's joint only (the part `dq`
     /// and `dv` leave out), for `x` with one column per free coordinate: row `r`, column `j`
     /// is `Wᵣ·G_j` with `Wᵣ = Σ xᵣᵢ Sᵢ` over the free joints `i` above `j`, a sum the tree
@@ -76,13 +154,17 @@ impl RneaPartials {
                     Some(p) => w[p],
                     None => Sv::zero(g),
                 };
-                if let (Some(c), Some((gq, gv))) = (link.coord, self.above[l]) {
-                    xq[r][c] = Sv::dot(g, above, gq);
-                    xv[r][c] = Sv::dot(g, above, gv);
+                let Some(j) = &self.joints[l] else {
+                    w.push(above);
+                    continue;
+                };
+                if let Some(c) = link.coord {
+                    xq[r][c] = Sv::dot(g, above, j.g_q);
+                    xv[r][c] = Sv::dot(g, above, j.g_v);
                 }
                 let here = match tree.free_index(l) {
                     Some(f) => {
-                        let xs = Sv::scale(g, row[f], self.axes[f]);
+                        let xs = Sv::scale(g, row[f], j.s);
                         Sv::add(g, above, xs)
                     }
                     None => above,
@@ -282,15 +364,6 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, solve: &mut Solve) -> Option<Rn
     }
 
     // Per joint (every link with a coordinate): the vectors the pair terms dot.
-    struct Joint {
-        s: Sv,
-        alpha: Sv,
-        beta: Sv,
-        psi_d: Sv,
-        psi_dd: Sv,
-        g_q: Sv,
-        g_v: Sv,
-    }
     let mut joints: Vec<Option<Joint>> = (0..n).map(|_| None).collect();
     for i in 0..n {
         if tree.links[i].coord.is_none() {
@@ -333,46 +406,11 @@ pub fn rnea_partials(g: &mut Graph, tree: &Tree, solve: &mut Solve) -> Option<Rn
         });
     }
 
-    let mut dq = vec![vec![zero; nc]; nf];
-    let mut dv = vec![vec![zero; nc]; nf];
-    // Each pair of a joint `d` and a joint `u` at or above it.
-    for d in 0..n {
-        let (Some(jd), Some(f)) = (&joints[d], tree.free_index(d)) else {
-            continue;
-        };
-        let mut up = Some(d);
-        while let Some(u) = up {
-            up = tree.links[u].parent;
-            let (Some(ju), Some(cu)) = (&joints[u], tree.links[u].coord) else {
-                continue;
-            };
-            let x = Sv::dot(g, jd.alpha, ju.psi_dd);
-            let y = Sv::dot(g, jd.beta, ju.psi_d);
-            dq[f][cu] = g.add(x, y);
-            let x = Sv::dot(g, jd.alpha, ju.psi_d);
-            let x2 = g.add(x, x);
-            let y = Sv::dot(g, jd.beta, ju.s);
-            dv[f][cu] = g.add(x2, y);
-        }
-    }
-    let mut axes = vec![Sv::zero(g); nf];
-    for (i, w) in world.iter().enumerate() {
-        if let Some(f) = tree.free_index(i) {
-            axes[f] = w.s;
-        }
-    }
-    let above = joints
-        .iter()
-        .map(|j| j.as_ref().map(|j| (j.g_q, j.g_v)))
-        .collect();
     Some(RneaPartials {
-        dq,
-        dv,
         da,
         d_base,
         applied,
-        axes,
-        above,
+        joints,
     })
 }
 
