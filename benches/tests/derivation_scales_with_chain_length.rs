@@ -1,9 +1,10 @@
 //! Derivation work grows with the chain as the recursions do, checked by counting (no
 //! timing): doubling the chain from 32 to 64 links about doubles the right-hand side and the
 //! graph of the equations (the mass matrix's `n²` entries add a little), and at most
-//! quadruples the graph with the linearization by forward mode (`n²` Jacobian entries); the
-//! analytical Jacobians apply a dense `M⁻¹` to `2n` columns, `n³` work, so they at most
-//! octuple it. A derivation without the linearization builds none of it. Before these bounds
+//! quadruples the graph with the linearization by forward mode (`n²` Jacobian entries), and so
+//! does the analytical route: its products of `M⁻¹` with the Newton–Euler partials are sums
+//! over the tree, `n²` (only the factorization and `M⁻¹` are `n³`, with a small constant). A
+//! derivation without the linearization builds none of it. Before these bounds
 //! held, the descriptor form alone was `n³` nodes and `check` of 100 links took 46 s.
 
 use gimbalgen_benches::chain::{chain_name, chain_spec_json};
@@ -65,10 +66,10 @@ fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_lineariza
     );
     let analytical = JacobianMethod::Analytical;
     let (small_a, big_a) = (size(32, analytical), size(64, analytical));
-    let cubic = ratio(small_a.linearized_nodes, big_a.linearized_nodes);
+    let analytical = ratio(small_a.linearized_nodes, big_a.linearized_nodes);
     assert!(
-        cubic <= 8.8,
-        "the analytically linearized graph grew {cubic:.2}x from 32 to 64 links"
+        analytical <= 4.4,
+        "the analytically linearized graph grew {analytical:.2}x from 32 to 64 links"
     );
     // The Jacobians are most of a long chain's graph: a derivation that builds them anyway
     // fails here.
