@@ -6,7 +6,7 @@
 //! O(n). The benchmarks' 16-link chain needs about a third of the operations this way (see
 //! `benches/` and the README for the measured counts).
 
-use super::spatial::{Inertia6, Sv};
+use super::spatial::{Inertia6, Sv, set_entry, sv_entry};
 use super::tree::Tree;
 use crate::expr::{Graph, Id};
 
@@ -50,7 +50,16 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
                 let ud = g.mul(u, inv_d);
                 let uu = Sv::scale(g, ud, u_vec);
                 let pa_c = Sv::add(g, pa[i], iac);
-                let pa_c = Sv::add(g, pa_c, uu);
+                let mut pa_c = Sv::add(g, pa_c, uu);
+                let mut ia_c = ia_c;
+                if let Some((k, sign)) = axis_entry(g, s) {
+                    // Along a coordinate axis `s = ±e_k`: the projected inertia has `Ia_c s =
+                    // U - U (sᵀU)/D = 0`, so its row and column `k` vanish, and `sᵀ pa_c = sᵀ pa +
+                    // (sᵀU) u/D = τ`. Exact zeros and `±τ` where the recursion would round to
+                    // them: the entries and everything they feed drop out of the graph.
+                    ia_c.clear_axis(g, k);
+                    set_entry(&mut pa_c, k, sign_of(g, sign, tree.gen_force[f]));
+                }
                 joints[i] = Some(Joint { u_vec, inv_d, u });
                 (ia_c, pa_c)
             }
@@ -95,4 +104,23 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
         acc.push(a);
     }
     (qdd, acc)
+}
+
+/// The entry `k` (0–5, angular first) and sign of a joint axis `s = ±e_k` (a coordinate axis,
+/// as constants); `None` for any other axis.
+fn axis_entry(g: &Graph, s: Sv) -> Option<(usize, f64)> {
+    let mut found = None;
+    for k in 0..6 {
+        match g.as_const(sv_entry(s, k))? {
+            0.0 => {}
+            v @ (1.0 | -1.0) if found.is_none() => found = Some((k, v)),
+            _ => return None,
+        }
+    }
+    found
+}
+
+/// `x` for `sign = 1`, `-x` for `sign = -1`.
+fn sign_of(g: &mut Graph, sign: f64, x: Id) -> Id {
+    if sign < 0.0 { g.neg(x) } else { x }
 }

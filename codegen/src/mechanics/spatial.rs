@@ -461,6 +461,22 @@ impl Inertia6 {
         }
     }
 
+    /// The inertia with row and column `k` of the 6×6 matrix (angular first) set to zero.
+    pub fn clear_axis(&mut self, g: &mut Graph, k: usize) {
+        let z = g.zero();
+        for j in 0..3 {
+            if k < 3 {
+                self.a[k][j] = z;
+                self.a[j][k] = z;
+                self.b[k][j] = z;
+            } else {
+                self.c[k - 3][j] = z;
+                self.c[j][k - 3] = z;
+                self.b[j][k - 3] = z;
+            }
+        }
+    }
+
     /// `I - u uᵀ k` (the articulated-inertia update with `k = 1/D`), symmetric blocks computed once.
     pub fn minus_outer(&self, g: &mut Graph, u: Sv, k: Id) -> Inertia6 {
         let uk = Sv::scale(g, k, u);
@@ -482,6 +498,20 @@ impl Inertia6 {
             }
         }
         out
+    }
+}
+
+/// Entry `k` of a spatial vector: `ang[k]` for `k < 3`, `lin[k - 3]` after.
+pub fn sv_entry(v: Sv, k: usize) -> Id {
+    if k < 3 { v.ang[k] } else { v.lin[k - 3] }
+}
+
+/// Sets entry `k` of a spatial vector (as [`sv_entry`] numbers them) to `x`.
+pub fn set_entry(v: &mut Sv, k: usize, x: Id) {
+    if k < 3 {
+        v.ang[k] = x
+    } else {
+        v.lin[k - 3] = x
     }
 }
 
