@@ -6,7 +6,7 @@
 //! O(n). The benchmarks' 16-link chain needs about a third of the operations this way (see
 //! `benches/` and the README for the measured counts).
 
-use super::spatial::{Inertia6, Sv, set_entry, sv_entry};
+use super::spatial::{Inertia6, Sv, rigid_bias_force, set_entry, sv_entry};
 use super::tree::Tree;
 use crate::expr::{Graph, Id};
 
@@ -22,8 +22,10 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
     let mut ia: Vec<Inertia6> = (0..n).map(|i| tree.inertia(g, i)).collect();
     let mut pa: Vec<Sv> = (0..n)
         .map(|i| {
-            let h = ia[i].apply(g, kin.vel[i]);
-            let p = Sv::cross_force(g, kin.vel[i], h);
+            let p = match &tree.links[i].body {
+                Some(b) => rigid_bias_force(g, b.mass, b.com, &b.inertia, kin.vel[i]),
+                None => Sv::zero(g),
+            };
             Sv::sub(g, p, tree.wrench[i])
         })
         .collect();

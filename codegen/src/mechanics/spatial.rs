@@ -501,6 +501,37 @@ impl Inertia6 {
     }
 }
 
+/// The velocity-product force `v ×f (I v)` of a rigid body of mass `m`, centre of mass `com`
+/// and inertia `ic` about it (all in this frame), moving with `v`, through the centre of mass:
+/// with the momentum `p = m (v + ω × c)`, it is `[ω × (I_c ω) + c × (ω × p); ω × p]` (`v × p`
+/// vanishes for the part of `v` along `p`, and the Jacobi identity moves the rest). For a
+/// diagonal `ic` the gyroscopic term is `(I_zz - I_yy) ω_y ω_z`, … . About half the operations
+/// of [`Inertia6::rigid`] applied and crossed.
+pub fn rigid_bias_force(g: &mut Graph, m: Id, com: V3, ic: &M3, v: Sv) -> Sv {
+    let w = v.ang;
+    let wc = v_cross(g, w, com);
+    let vc = v_add(g, v.lin, wc);
+    let p = v_scale(g, m, vc);
+    let lin = v_cross(g, w, p);
+    let diagonal = (0..3).all(|i| (0..3).all(|j| i == j || g.is_const(ic[i][j], 0.0)));
+    let gyro = if diagonal {
+        [0, 1, 2].map(|i| {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let d = g.sub(ic[k][k], ic[j][j]);
+            let ww = g.mul(w[j], w[k]);
+            g.mul(d, ww)
+        })
+    } else {
+        let l = m_vec(g, ic, w);
+        v_cross(g, w, l)
+    };
+    let cf = v_cross(g, com, lin);
+    Sv {
+        ang: v_add(g, gyro, cf),
+        lin,
+    }
+}
+
 /// Entry `k` of a spatial vector: `ang[k]` for `k < 3`, `lin[k - 3]` after.
 pub fn sv_entry(v: Sv, k: usize) -> Id {
     if k < 3 { v.ang[k] } else { v.lin[k - 3] }
