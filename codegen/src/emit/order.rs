@@ -1,16 +1,16 @@
 //! The order of a generated function's temporaries, chosen for the machine: list scheduling
 //! over the temporaries' dependencies that, among the temporaries whose operands are ready,
-//! computes next the one with the longest chain of latencies still behind it (so the
-//! out-of-order core has independent work in its window), favouring one that is the last use
-//! of its operands (so it frees registers instead of forcing spills). Timed on the 16-link
-//! chain, it beats graph order by about 7 % (graph order and a pure demand order were even).
+//! computes next the one that is the last use of the most operands (so it frees registers
+//! instead of forcing spills), then the one continuing the most recent work (an operand
+//! computed latest: short live ranges, as a depth-first order has), then the one with the
+//! longest chain of latencies still behind it (so the out-of-order core has independent work
+//! in its window). On the 16-link chain's FMA rhs this spills about 3 % fewer values than the
+//! order by latency first and runs about 3 % faster; graph order and a pure demand order spill
+//! more.
 
 use std::cmp::Reverse;
 
 use crate::expr::{Binary, Graph, Id, Node, Unary};
-
-/// How many cycles of latency one freed register is worth in the choice.
-const FREED_REGISTER_CYCLES: i64 = 10;
 
 /// `temps` (a set of nodes reachable from `roots`, in evaluation order, as
 /// `expr::schedule::temporaries` gives them) in the order described in the module doc: again
@@ -56,17 +56,16 @@ pub fn register_order(g: &Graph, roots: &[Id], temps: &[Id]) -> Vec<Id> {
         }
         deps_of[k] = deps;
     }
-    // uses of each temporary not yet scheduled
+    // uses of each temporary not yet scheduled, and where each scheduled one went (from 1)
     let mut remaining: Vec<usize> = users.iter().map(Vec::len).collect();
+    let mut position = vec![0usize; temps.len()];
     let mut ready: Vec<usize> = (0..temps.len()).filter(|&k| pending[k] == 0).collect();
     let mut out = Vec::with_capacity(temps.len());
     while !ready.is_empty() {
         let score = |k: usize| {
-            let frees = deps_of[k].iter().filter(|&&d| remaining[d] == 1).count() as i64;
-            (
-                height[temps[k].index()] as i64 + FREED_REGISTER_CYCLES * frees,
-                Reverse(k),
-            )
+            let frees = deps_of[k].iter().filter(|&&d| remaining[d] == 1).count();
+            let latest = deps_of[k].iter().map(|&d| position[d]).max().unwrap_or(0);
+            (frees, latest, height[temps[k].index()], Reverse(k))
         };
         let (at, _) = ready
             .iter()
@@ -75,6 +74,7 @@ pub fn register_order(g: &Graph, roots: &[Id], temps: &[Id]) -> Vec<Id> {
             .expect("the ready list is not empty");
         let k = ready.swap_remove(at);
         out.push(temps[k]);
+        position[k] = out.len();
         for &d in &deps_of[k] {
             remaining[d] -= 1;
         }
@@ -123,5 +123,25 @@ mod tests {
         assert_eq!(temps, [short, s, long]);
         let order = register_order(&g, &roots, &temps);
         assert_eq!(order, [s, long, short]);
+    }
+
+    #[test]
+    fn a_temporary_that_frees_an_operand_goes_before_a_longer_chain() {
+        let mut g = Graph::new();
+        let (x, y) = (g.var(0), g.var(1));
+        // `p` has the longest chain behind it (a sine); `a` is its last temporary use, with a
+        // short chain; `s` has a longer chain than `a` (a square root) and frees nothing
+        let p = g.mul(x, y);
+        let r1 = g.sin(p);
+        let a = g.add(p, y);
+        let (r2, r3) = (g.mul(a, x), g.add(a, x));
+        let s = g.unary(Unary::Sqrt, x);
+        let (r4, r5) = (g.mul(s, y), g.add(s, y));
+        let roots = [r1, r2, r3, r4, r5];
+        let temps = temporaries(&g, &roots, 6);
+        assert_eq!(temps.len(), 3);
+        assert!([p, a, s].iter().all(|t| temps.contains(t)));
+        // by latency alone `s` would come second; freeing `p` puts `a` there
+        assert_eq!(register_order(&g, &roots, &temps), [p, a, s]);
     }
 }
