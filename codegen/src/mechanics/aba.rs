@@ -31,12 +31,10 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
         .collect();
 
     // Inward pass.
-    // The outward pass's `q̈ = (u - Uᵀ a)/D`, as `u/D - (U/D)ᵀ a`: both factors come from the
-    // inward pass (`U/D` is the projection's), so it keeps one value fewer per joint and saves
-    // a product.
     struct Joint {
-        u_scaled: Sv,
-        ud: Id,
+        u_vec: Sv,
+        inv_d: Id,
+        u: Id,
     }
     let mut joints: Vec<Option<Joint>> = (0..n).map(|_| None).collect();
     for i in (0..n).rev() {
@@ -64,10 +62,7 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
                     ia_c.clear_axis(g, k);
                     set_entry(&mut pa_c, k, sign_of(g, sign, tree.gen_force[f]));
                 }
-                joints[i] = Some(Joint {
-                    u_scaled: Sv::scale(g, inv_d, u_vec),
-                    ud,
-                });
+                joints[i] = Some(Joint { u_vec, inv_d, u });
                 (ia_c, pa_c)
             }
             None => {
@@ -99,8 +94,9 @@ pub fn aba(g: &mut Graph, tree: &Tree) -> (Vec<Id>, Vec<Sv>) {
         let a = Sv::add(g, carried, kin.bias[i]);
         let a = match (&joints[i], tree.free_index(i)) {
             (Some(j), Some(f)) => {
-                let ua = Sv::dot(g, j.u_scaled, a);
-                let q = g.sub(j.ud, ua);
+                let ua = Sv::dot(g, j.u_vec, a);
+                let num = g.sub(j.u, ua);
+                let q = g.mul(num, j.inv_d);
                 qdd[f] = q;
                 let sq = Sv::scale(g, q, kin.axis[i]);
                 Sv::add(g, a, sq)
