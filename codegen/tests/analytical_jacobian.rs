@@ -221,9 +221,11 @@ fn analytical_chain_jacobians_take_fewer_operations_from_8_links_and_the_default
         (y as f64 / x as f64).log2()
     };
     let (_, a16, f16) = rows[3];
+    // Forward mode differentiates the articulated-body rhs, so it shrinks with it (about 75,000
+    // ops at 16 links once the rhs took 3,490): the analytical route stays under 3/5 of it.
     assert!(
-        2 * a16 < f16,
-        "chain_16: analytical {a16} ops is not under half of forward mode's {f16}"
+        5 * a16 < 3 * f16,
+        "chain_16: analytical {a16} ops is not under 3/5 of forward mode's {f16}"
     );
     println!(
         "growth exponent 16 → 32: analytical {:.2}, forward mode {:.2}",
