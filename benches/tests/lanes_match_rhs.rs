@@ -1,6 +1,6 @@
-//! The batched right-hand side `rhs_lanes` of every model generated with it — each shipped
-//! model and each benchmark chain — gives every lane exactly (bit for bit) what the scalar
-//! `rhs` gives that lane's state, input and parameters; a NaN or an infinity
+//! The batched right-hand side `rhs_lanes` of every model generated with it — the shipped
+//! models that have it and each benchmark chain — gives every lane exactly (bit for bit) what
+//! the scalar `rhs` gives that lane's state, input and parameters; a NaN or an infinity
 //! in one lane changes no other lane. The chains' scalar `rhs` is emitted with FMA
 //! (`Emission::Fma`, one rounding per fused `a * b ± c`) and `rhs_lanes` is not, so there the
 //! lanes agree to 1e-12 of the largest derivative, not bit for bit.
@@ -89,14 +89,20 @@ macro_rules! check_model {
 
 #[test]
 fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
-    let mut checked = 0;
-    macro_rules! shipped {
-        ($m:ident) => {
-            checked += check_model!(gimbalgen_models::$m, false)
-        };
-    }
-    gimbalgen_models::for_each_model!(shipped);
-    assert_eq!(checked, gimbalgen_models::MODELS.len());
+    check_model!(gimbalgen_models::balloon_pointing, false);
+    check_model!(gimbalgen_models::balloon_pointing_dahl, false);
+    // those two are the shipped models generated with lanes (`generated/build.rs`)
+    let with_lanes: Vec<&str> = gimbalgen_models::MODELS
+        .iter()
+        .filter(|f| {
+            let defaults = f.default_params();
+            f.instantiate_lanes([defaults.as_slice(); gimbalgen_runtime::LANES])
+                .unwrap()
+                .is_some()
+        })
+        .map(|f| f.name())
+        .collect();
+    assert_eq!(with_lanes, ["balloon_pointing", "balloon_pointing_dahl"]);
 }
 
 #[test]

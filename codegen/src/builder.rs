@@ -80,7 +80,15 @@ pub struct Builder {
     max_ops: usize,
     emission: Emission,
     cargo_output: bool,
-    lanes: bool,
+    lanes: LanesFor,
+}
+
+/// The models that get the batched right-hand side `rhs_lanes`.
+#[derive(Debug, Clone)]
+enum LanesFor {
+    All,
+    /// The modules named (none: no model).
+    Only(Vec<String>),
 }
 
 impl Default for Builder {
@@ -119,7 +127,7 @@ impl Builder {
             max_ops: crate::emit::MAX_EMIT_OPS,
             emission: Emission::Tuned,
             cargo_output: true,
-            lanes: false,
+            lanes: LanesFor::Only(Vec::new()),
         }
     }
 
@@ -188,7 +196,20 @@ impl Builder {
     /// ensembles and Monte Carlo runs use. It costs a second and third copy of the `rhs` body
     /// to compile (portable and AVX2), instantiated where it is used.
     pub fn lanes(mut self, yes: bool) -> Builder {
-        self.lanes = yes;
+        self.lanes = if yes {
+            LanesFor::All
+        } else {
+            LanesFor::Only(Vec::new())
+        };
+        self
+    }
+
+    /// Emits `rhs_lanes` (see [`Builder::lanes`]) for the named modules only: the models whose
+    /// ensembles or Monte Carlo runs use it, since its two copies of the `rhs` body can double
+    /// a module's compile time. The others run an ensemble lane by lane (their
+    /// `instantiate_lanes` gives `None`). A name no spec generates fails [`Builder::generate`].
+    pub fn lanes_for(mut self, modules: &[&str]) -> Builder {
+        self.lanes = LanesFor::Only(modules.iter().map(|m| m.to_string()).collect());
         self
     }
 
@@ -299,7 +320,10 @@ impl Builder {
                 runtime_impl: self.runtime_impl,
                 linearization: self.linearization,
                 max_ops: self.max_ops,
-                lanes: self.lanes,
+                lanes: match &self.lanes {
+                    LanesFor::All => true,
+                    LanesFor::Only(names) => names.contains(&module),
+                },
                 emission: self.emission,
             };
             let code = emit_module(&model, &opts).map_err(|e| CodegenError::InFile {
@@ -338,6 +362,15 @@ impl Builder {
                 file,
                 rhs_ops: model.rhs_ops().total(),
             });
+        }
+        if let LanesFor::Only(names) = &self.lanes
+            && let Some(name) = names.iter().find(|n| !modules.contains_key(*n))
+        {
+            let hint = gimbalgen_spec::did_you_mean(name, modules.keys().map(String::as_str));
+            return Err(CodegenError::field(
+                "lanes_for".into(),
+                format!("no spec generates module `{name}`{hint}: name a generated module"),
+            ));
         }
         index.push_str(&crate::emit::contract::registry(&idents, self.runtime_impl));
         write_if_changed(&out.join("models.rs"), &index)?;
@@ -428,6 +461,38 @@ mod tests {
         assert!(index.contains("$callback!(pendulum);\n        $callback!(r#type);"));
         assert!(!index.contains("MODELS"));
         assert!(dir.join("out/type.linearization.json").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn lanes_for_gives_rhs_lanes_to_the_named_modules_only() {
+        let dir = folder("lanes-for");
+        let spec = dir.join("pendulum.json");
+        let made = Builder::new()
+            .spec(&spec)
+            .spec_as(&spec, "batched")
+            .lanes_for(&["batched"])
+            .out_dir(dir.join("out"))
+            .cargo_output(false)
+            .generate()
+            .unwrap();
+        let code = |i: usize| std::fs::read_to_string(&made[i].file).unwrap();
+        assert!(!code(0).contains("fn rhs_lanes"));
+        assert!(!code(0).contains("SystemLanes"));
+        assert!(code(1).contains("pub fn rhs_lanes"));
+        assert!(code(1).contains("Ok(Some(Box::new(SystemLanes"));
+        let e = Builder::new()
+            .spec(&spec)
+            .lanes_for(&["pendulm"])
+            .out_dir(dir.join("out"))
+            .cargo_output(false)
+            .generate()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("lanes_for: no spec generates module `pendulm` (did you mean `pendulum`?)"),
+            "{e}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 

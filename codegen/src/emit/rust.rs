@@ -268,7 +268,9 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         },
     ));
     if opts.lanes {
-        functions.push(super::lanes::rhs_lanes(g, &bindings, l, &m.rhs));
+        // a module of its own: rustc compiles it in a codegen unit of its own, in parallel
+        let lanes = super::lanes::rhs_lanes(g, &bindings, l, &m.rhs);
+        functions.push(quote! { mod lanes { use super::*; #lanes } pub use lanes::*; });
     }
     functions.push(fun(
         "mass_matrix",
