@@ -91,7 +91,7 @@ macro_rules! check_model {
 fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
     check_model!(gimbalgen_models::balloon_pointing, false);
     check_model!(gimbalgen_models::balloon_pointing_dahl, false);
-    // those two are the shipped models generated with lanes (`generated/build.rs`)
+    // those two are the shipped models generated with lanes
     let with_lanes: Vec<&str> = gimbalgen_models::MODELS
         .iter()
         .filter(|f| {
@@ -102,7 +102,7 @@ fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
         })
         .map(|f| f.name())
         .collect();
-    assert_eq!(with_lanes, ["balloon_pointing", "balloon_pointing_dahl"]);
+    assert_eq!(with_lanes, gimbalgen_models::LANES_MODELS);
 }
 
 #[test]

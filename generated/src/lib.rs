@@ -19,4 +19,7 @@
 //! are in `gimbalgen-sim`.
 #![warn(missing_docs)]
 
+mod lanes_models;
+pub use lanes_models::LANES_MODELS;
+
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -136,7 +136,7 @@ fn regenerating_a_module_is_byte_identical() {
     let dir = std::env::temp_dir().join(format!("gimbalgen-style-{}", std::process::id()));
     let made = Builder::new()
         .spec_dir(SPECS)
-        .lanes(true)
+        .lanes_for(gimbalgen_models::LANES_MODELS)
         .out_dir(&dir)
         .cargo_output(false)
         .generate()
