@@ -1,5 +1,5 @@
 //! The batched right-hand side `rhs_lanes` of every model generated with it — each shipped
-//! model (`Emission::Tuned`: library sines lane by lane) and each benchmark chain
+//! model that has it (`gimbalgen_models::LANES_MODELS`, `Emission::Tuned`: library sines lane by lane) and each benchmark chain
 //! (`Emission::Fma`: on a CPU with FMA and AVX2 `rhs` runs `rhs_fma` and `rhs_lanes` its
 //! fused copy with the vectorized `sin_lanes`, `cos_lanes`) — gives every lane exactly (bit for
 //! bit) what the scalar `rhs` gives that lane's state, input and parameters; a NaN or an
@@ -82,14 +82,20 @@ macro_rules! check_model {
 
 #[test]
 fn every_shipped_models_lanes_equal_its_scalar_rhs_bit_for_bit() {
-    let mut checked = 0;
-    macro_rules! shipped {
-        ($m:ident) => {
-            checked += check_model!(gimbalgen_models::$m)
-        };
-    }
-    gimbalgen_models::for_each_model!(shipped);
-    assert_eq!(checked, gimbalgen_models::MODELS.len());
+    check_model!(gimbalgen_models::balloon_pointing);
+    check_model!(gimbalgen_models::balloon_pointing_dahl);
+    // those two are the shipped models generated with lanes
+    let with_lanes: Vec<&str> = gimbalgen_models::MODELS
+        .iter()
+        .filter(|f| {
+            let defaults = f.default_params();
+            f.instantiate_lanes([defaults.as_slice(); gimbalgen_runtime::LANES])
+                .unwrap()
+                .is_some()
+        })
+        .map(|f| f.name())
+        .collect();
+    assert_eq!(with_lanes, gimbalgen_models::LANES_MODELS);
 }
 
 #[test]
