@@ -22,6 +22,8 @@ pub struct Evaluator {
     jacobians: Tape,
     output_jacobians: Tape,
     descriptor: Tape,
+    /// The loop stage's mass matrix and right-hand sides ([`crate::solve_stage`]).
+    stage: Tape,
 }
 
 /// Scratch memory for evaluator calls: one slot array per function. Make one per thread with
@@ -33,6 +35,8 @@ pub struct Workspace {
     entries: Vec<f64>,
     /// `A` and `B` for the descriptor form's products.
     jacobians: (Vec<f64>, Vec<f64>),
+    /// The loop stage's work slots and values.
+    stage: (Vec<f64>, Vec<f64>),
 }
 
 #[derive(Clone, Copy)]
@@ -75,6 +79,14 @@ impl Evaluator {
             jacobians: Tape::compile(g, &entries(&[&model.jac_a, &model.jac_b])),
             output_jacobians: Tape::compile(g, &entries(&[&model.jac_c, &model.jac_d])),
             descriptor: Tape::compile(g, &entries(&[&model.desc_m])),
+            stage: Tape::compile(
+                g,
+                &model
+                    .solve_stage
+                    .as_ref()
+                    .map(|s| s.roots())
+                    .unwrap_or_default(),
+            ),
             model,
         }
     }
@@ -110,12 +122,22 @@ impl Evaluator {
             work: self.tapes().map(|t| t.workspace()),
             entries: Vec::new(),
             jacobians: (Vec::new(), Vec::new()),
+            stage: (self.stage.workspace(), Vec::new()),
         }
     }
 
     fn run(&self, f: Func, t: f64, x: &[f64], u: &[f64], out: &mut [f64], ws: &mut Workspace) {
         let tape = self.tapes()[f as usize];
         self.model.layout.pack(t, x, u, &self.params, &mut ws.vars);
+        if let (Func::Jacobians, Some(stage)) = (f, &self.model.solve_stage) {
+            // the placeholders of the loop stage: its solution, after the layout's variables
+            let (work, values) = &mut ws.stage;
+            values.resize(stage.mass.len() + stage.rhs.len(), 0.0);
+            self.stage.eval(&ws.vars, values, work);
+            let solution = stage.solve(values);
+            ws.vars.resize(stage.base as usize, 0.0);
+            ws.vars.extend(solution);
+        }
         tape.eval(&ws.vars, out, &mut ws.work[f as usize]);
     }
 

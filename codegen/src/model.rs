@@ -16,6 +16,7 @@ use crate::mechanics::spatial::{V3, v_add, v_const, v_cross, v_dot};
 use crate::mechanics::tree::Motion;
 use crate::mechanics::{aba::aba, crba::mass_matrix, energy, rnea::forcing};
 use crate::requirements::ParamRequirement;
+use crate::solve_stage::{JacobianSolve, SolveStage};
 
 /// A model with its equations derived.
 #[derive(Debug, Clone)]
@@ -49,6 +50,9 @@ pub struct DerivedModel {
     pub jac_b: Vec<Entry>,
     /// How `A` and `B` were derived (forward mode when the analytical route does not apply).
     pub jacobian_method: JacobianMethod,
+    /// The loop stage of the analytical route ([`crate::solve_stage`]), when it took one: the
+    /// speeds' rows of `A` and `B` are then its placeholders.
+    pub solve_stage: Option<SolveStage>,
     /// `C = ∂h/∂x`.
     pub jac_c: Vec<Entry>,
     /// `D = ∂h/∂u`.
@@ -227,6 +231,7 @@ impl DerivedModel {
             jac_a: Vec::new(),
             jac_b: Vec::new(),
             jacobian_method: JacobianMethod::default(),
+            solve_stage: None,
             jac_c: Vec::new(),
             jac_d: Vec::new(),
             desc_m: Vec::new(),
@@ -249,6 +254,11 @@ impl DerivedModel {
     /// Adds the linearization, once: the Jacobians `A, B` by `method`, `C, D` by
     /// differentiating the outputs, and the descriptor form.
     pub fn linearize_with(&mut self, method: JacobianMethod) {
+        self.linearize_solving(method, JacobianSolve::default());
+    }
+
+    /// [`DerivedModel::linearize_with`], the analytical route solving `M⁻¹` as `solve` says.
+    pub fn linearize_solving(&mut self, method: JacobianMethod, solve: JacobianSolve) {
         let Some(recursion) = self.recursion.take() else {
             return;
         };
@@ -260,7 +270,12 @@ impl DerivedModel {
         let input_vars: Vec<u32> = (0..layout.inputs.len())
             .map(|i| layout.input_var(i))
             .collect();
-        (self.jac_a, self.jac_b, self.jacobian_method) = state_input_jacobians(
+        (
+            self.jac_a,
+            self.jac_b,
+            self.jacobian_method,
+            self.solve_stage,
+        ) = state_input_jacobians(
             graph,
             &recursion,
             layout,
@@ -268,6 +283,7 @@ impl DerivedModel {
             &state_vars,
             &input_vars,
             method,
+            solve,
         );
         self.jac_c = graph.jacobian(&self.output_exprs, &state_vars);
         self.jac_d = graph.jacobian(&self.output_exprs, &input_vars);

@@ -113,6 +113,7 @@ fn check_size(m: &DerivedModel, opts: &EmitOptions) -> Result<(), CodegenError> 
         + ops(&[m.energy]);
     let linearization = if opts.linearization {
         ops(&entries(&[&m.jac_a, &m.jac_b]))
+            + m.solve_stage.as_ref().map_or(0, |s| ops(&s.roots()))
             + ops(&entries(&[&m.jac_c, &m.jac_d]))
             + ops(&entries(&[&m.desc_m]))
     } else {
@@ -321,14 +322,17 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
         let si = (ns_.clone(), ni_.clone());
         let os = (no_.clone(), ns_.clone());
         let oi = (no_, ni_);
-        functions.push(dense_function(
-            g,
-            &bindings,
-            "jacobians",
-            " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
-            &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
-            opts.emission,
-        ));
+        functions.push(match &m.solve_stage {
+            Some(stage) => super::solve_stage::jacobians(m, stage, &bindings, opts.emission),
+            None => dense_function(
+                g,
+                &bindings,
+                "jacobians",
+                " The exact Jacobians `A = ∂f/∂x` and `B = ∂f/∂u` at `(t, x, u)`: only the structurally\n nonzero entries ([`A_SPARSITY`], [`B_SPARSITY`]) are computed; the rest are set to 0.",
+                &[("a", &m.jac_a, st.clone()), ("b", &m.jac_b, si.clone())],
+                opts.emission,
+            ),
+        });
         functions.push(dense_function(
             g,
             &bindings,
@@ -411,6 +415,7 @@ fn module_tokens(m: &DerivedModel, opts: &EmitOptions) -> TokenStream {
     let jacobian_exprs: Vec<Id> = [&m.jac_a, &m.jac_b, &m.jac_c, &m.jac_d, &m.desc_m]
         .iter()
         .flat_map(|entries| DerivedModel::entry_exprs(entries))
+        .chain(m.solve_stage.iter().flat_map(|s| s.roots()))
         .collect();
     // The parameter check comes with the runtime implementation (it returns a runtime error).
     let margins = if opts.runtime_impl {

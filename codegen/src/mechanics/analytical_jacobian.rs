@@ -35,6 +35,7 @@ use super::rnea_derivatives::rnea_partials;
 use super::tree::{Motion, Tree};
 use crate::expr::{Entry, Graph, Id, Node, OpCount};
 use crate::layout::{Layout, VarKind};
+use crate::solve_stage::{JacobianSolve, SolveStage};
 
 /// How the linearization's `A` and `B` are derived.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -67,8 +68,10 @@ pub struct Recursion {
     pub rates: HashMap<u32, Id>,
 }
 
-/// `A` and `B` of `rhs` (in terms of the states), by `method`, and the method that was used
-/// (`Analytical` or `ForwardMode`).
+/// `A` and `B` of `rhs` (in terms of the states), by `method`, the method that was used
+/// (`Analytical` or `ForwardMode`), and the loop stage the analytical route took when `solve`
+/// asks for it ([`crate::solve_stage`]).
+#[allow(clippy::too_many_arguments)]
 pub fn state_input_jacobians(
     g: &mut Graph,
     recursion: &Recursion,
@@ -77,25 +80,36 @@ pub fn state_input_jacobians(
     state_vars: &[u32],
     input_vars: &[u32],
     method: JacobianMethod,
-) -> (Vec<Entry>, Vec<Entry>, JacobianMethod) {
+    solve: JacobianSolve,
+) -> (Vec<Entry>, Vec<Entry>, JacobianMethod, Option<SolveStage>) {
     let vars: Vec<u32> = state_vars.iter().chain(input_vars).copied().collect();
     let forward = |g: &mut Graph| {
         let a = g.jacobian(rhs, state_vars);
         let b = g.jacobian(rhs, input_vars);
-        (a, b, JacobianMethod::ForwardMode)
+        (a, b, JacobianMethod::ForwardMode, None)
     };
-    let seeds = match method {
-        JacobianMethod::Fewest | JacobianMethod::Analytical => {
-            acceleration_seeds(g, recursion, layout, &vars)
-        }
-        JacobianMethod::ForwardMode => None,
+    let analytical = matches!(method, JacobianMethod::Fewest | JacobianMethod::Analytical);
+    let loops = solve.loops(recursion.tree.n_free());
+    let seeds = |g: &mut Graph, loops: bool| {
+        analytical
+            .then(|| acceleration_seeds(g, recursion, layout, &vars, loops))
+            .flatten()
     };
-    let Some(seeds) = seeds else {
+    let Some((seeds_, mut stage)) = seeds(g, loops) else {
         return forward(g);
     };
+    let mut entries = g.jacobian_seeded(rhs, &vars, &seeds_);
+    if let Some(st) = &stage
+        && !st.separates(g, &entries)
+    {
+        // a row mixes the solution into other terms: the straight-line inverse instead
+        let (seeds_, _) = seeds(g, false).expect("the route applied the first time");
+        entries = g.jacobian_seeded(rhs, &vars, &seeds_);
+        stage = None;
+    }
     let ns = state_vars.len();
     let (mut a, mut b) = (Vec::new(), Vec::new());
-    for (i, j, e) in g.jacobian_seeded(rhs, &vars, &seeds) {
+    for (i, j, e) in entries {
         if j < ns {
             a.push((i, j, e));
         } else {
@@ -108,22 +122,24 @@ pub fn state_input_jacobians(
             let roots: Vec<Id> = a.iter().chain(b).map(|e| e.2).collect();
             OpCount::of(g, &roots).total()
         };
-        let (fa, fb, m) = forward(g);
+        let (fa, fb, m, _) = forward(g);
         if ops(g, &fa, &fb) < ops(g, &a, &b) {
-            return (fa, fb, m);
+            return (fa, fb, m, None);
         }
     }
-    (a, b, JacobianMethod::Analytical)
+    (a, b, JacobianMethod::Analytical, stage)
 }
 
 /// Each free acceleration node of the right-hand side with its derivative by each of `vars`,
-/// or `None` when the model is outside the route (see the module doc).
+/// or `None` when the model is outside the route (see the module doc); with `loops`, the
+/// derivatives are the placeholders of the returned loop stage.
 fn acceleration_seeds(
     g: &mut Graph,
     recursion: &Recursion,
     layout: &Layout,
     vars: &[u32],
-) -> Option<Vec<(Id, Vec<Id>)>> {
+    loops: bool,
+) -> Option<(Vec<(Id, Vec<Id>)>, Option<SolveStage>)> {
     let Recursion { tree, qdd, rates } = recursion;
     let nf = tree.n_free();
     if !geometry_is_fixed(g, tree, layout) {
@@ -174,7 +190,8 @@ fn acceleration_seeds(
         .iter()
         .map(|row| free_coord.iter().map(|&c| row[c]).collect())
         .collect();
-    let inverse = Ltdl::factor(g, &mass, &parts.free_parent)?.inverse(g);
+    let factor = Ltdl::factor(g, &mass, &parts.free_parent)?;
+    let inverse = if loops { Vec::new() } else { factor.inverse(g) };
 
     let dense = |g: &mut Graph, fs: &[Id]| {
         let mut m = vec![vec![g.zero(); vars.len()]; fs.len()];
@@ -187,6 +204,7 @@ fn acceleration_seeds(
     let d_motion = dense(g, &motion);
 
     let mut columns: Vec<Vec<Id>> = vec![Vec::with_capacity(vars.len()); nf];
+    let mut rhs_columns: Vec<Vec<Id>> = Vec::new();
     for c in 0..vars.len() {
         let b: Vec<Id> = (0..nf)
             .map(|k| {
@@ -203,11 +221,44 @@ fn acceleration_seeds(
                 g.sub(d_applied[k][c], t)
             })
             .collect();
+        if loops {
+            rhs_columns.push(b);
+            continue;
+        }
         for (col, row) in columns.iter_mut().zip(&inverse) {
             let pairs: Vec<(Id, Id)> = row.iter().copied().zip(b.iter().copied()).collect();
             col.push(g.dot(&pairs));
         }
     }
+    let stage = loops.then(|| {
+        let nv = vars.len();
+        let base = (layout.n_vars() + nf) as u32;
+        // a column of zero right-hand sides solves to zeros: no placeholders there
+        let zero_column: Vec<bool> = rhs_columns
+            .iter()
+            .map(|b| b.iter().all(|&e| g.is_const(e, 0.0)))
+            .collect();
+        for (k, col) in columns.iter_mut().enumerate() {
+            *col = (0..nv)
+                .map(|c| match zero_column[c] {
+                    true => g.zero(),
+                    false => g.var(base + (k * nv + c) as u32),
+                })
+                .collect();
+        }
+        SolveStage {
+            free: nf,
+            columns: nv,
+            base,
+            mass: (0..nf)
+                .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                .map(|(i, j)| mass[i][j])
+                .collect(),
+            rhs: (0..nf)
+                .flat_map(|k| rhs_columns.iter().map(move |b| b[k]))
+                .collect(),
+        }
+    });
     let mut seeds: Vec<(Id, Vec<Id>)> = Vec::with_capacity(nf);
     for (&node, col) in accel.iter().zip(columns) {
         let seeded = matches!(g.node(node), Node::Const(_) | Node::Var(_))
@@ -216,7 +267,7 @@ fn acceleration_seeds(
             seeds.push((node, col));
         }
     }
-    Some(seeds)
+    Some((seeds, stage))
 }
 
 /// True when the tree's geometry and inertias depend on time and parameters only, and each
