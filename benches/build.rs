@@ -8,7 +8,7 @@ mod chain;
 
 use std::path::{Path, PathBuf};
 
-use gimbalgen_codegen::JacobianMethod;
+use gimbalgen_codegen::{JacobianMethod, JacobianSolve};
 
 fn main() {
     if let Err(message) = run() {
@@ -79,6 +79,25 @@ fn run() -> Result<(), String> {
                 made.module
             ));
         }
+    }
+    // The 8-link chain once more with its analytical Jacobians' loop stage forced on
+    // (`chain_8_loop`), which a test holds against the straight-line `chain_8_analytical`.
+    let name = chain::chain_name(8);
+    let made = gimbalgen_codegen::Builder::new()
+        .out_dir(out.join("loop"))
+        .jacobian_method(JacobianMethod::Analytical)
+        .jacobian_solve(JacobianSolve::Loop)
+        .runtime_impl(false)
+        .cargo_output(false)
+        .spec_as(chains.join(format!("{name}.json")), &format!("{name}_loop"))
+        .generate()
+        .map_err(|e| e.to_string())?;
+    for m in made {
+        index.push_str(&format!(
+            "#[path = {:?}]\npub mod {};\n",
+            m.file.display().to_string(),
+            m.module
+        ));
     }
     write_if_changed(&out.join("models.rs"), &index)?;
 

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use crate::emit::{Emission, EmitOptions, emit_module};
 use crate::error::CodegenError;
 use crate::model::{DerivedModel, JacobianMethod};
+use crate::solve_stage::JacobianSolve;
 
 /// Generates model modules from spec files, for a crate's `build.rs`.
 ///
@@ -77,6 +78,7 @@ pub struct Builder {
     runtime_impl: bool,
     linearization: bool,
     jacobian_method: JacobianMethod,
+    jacobian_solve: JacobianSolve,
     max_ops: usize,
     emission: Emission,
     cargo_output: bool,
@@ -116,6 +118,7 @@ impl Builder {
             runtime_impl: true,
             linearization: true,
             jacobian_method: JacobianMethod::default(),
+            jacobian_solve: JacobianSolve::default(),
             max_ops: crate::emit::MAX_EMIT_OPS,
             emission: Emission::Tuned,
             cargo_output: true,
@@ -171,6 +174,13 @@ impl Builder {
     /// where that takes fewer operations).
     pub fn jacobian_method(mut self, method: JacobianMethod) -> Builder {
         self.jacobian_method = method;
+        self
+    }
+
+    /// How the analytical route solves `M⁻¹` (default [`JacobianSolve::Auto`]: in a loop from
+    /// [`crate::solve_stage::LOOP_STAGE_FREE`] free coordinates on).
+    pub fn jacobian_solve(mut self, solve: JacobianSolve) -> Builder {
+        self.jacobian_solve = solve;
         self
     }
 
@@ -279,11 +289,12 @@ impl Builder {
                     first.display()
                 )));
             }
-            let derived = if self.linearization {
-                DerivedModel::derive_with(&spec, self.jacobian_method)
-            } else {
-                DerivedModel::derive_equations(&spec)
-            };
+            let derived = DerivedModel::derive_equations(&spec).map(|mut m| {
+                if self.linearization {
+                    m.linearize_solving(self.jacobian_method, self.jacobian_solve);
+                }
+                m
+            });
             let model = derived.map_err(|e| CodegenError::InFile {
                 file: path.clone(),
                 source: Box::new(e),

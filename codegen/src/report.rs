@@ -176,6 +176,17 @@ impl EquationsReport {
             name: c.clone(),
             rate: true,
         }));
+        // The loop stage's placeholders ([`crate::solve_stage`]): entry (k, c) of M⁻¹ R.
+        if let Some(stage) = &model.solve_stage {
+            symbols.resize_with(stage.base as usize, || Symbol {
+                name: "?".into(),
+                rate: false,
+            });
+            symbols.extend((0..stage.free * stage.columns).map(|e| Symbol {
+                name: format!("Minv_R_{}_{}", e / stage.columns, e % stage.columns),
+                rate: false,
+            }));
+        }
 
         let mut sections = vec![kinematics(model, &mut graph)];
         let names = |list: &[Signal]| list.iter().map(|s| s.name.clone()).collect::<Vec<_>>();

@@ -126,7 +126,7 @@ pub fn jacobians(
         }
 
         /// The rows of `M⁻¹ R` in [`jacobians`] and the rows of `A` and `B` they are.
-        const JACOBIAN_SOLVED_ROWS: [(usize, usize); #n_solved] = [#((#ks, #is)),*];
+        pub const JACOBIAN_SOLVED_ROWS: [(usize, usize); #n_solved] = [#((#ks, #is)),*];
 
         #terms
         #(#solve)*
