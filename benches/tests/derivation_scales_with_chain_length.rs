@@ -2,12 +2,15 @@
 //! timing): doubling the chain from 32 to 64 links about doubles the right-hand side and the
 //! graph of the equations (the mass matrix's `n²` entries add a little), and at most
 //! quadruples the graph with the linearization by forward mode (`n²` Jacobian entries); the
-//! analytical Jacobians apply a dense `M⁻¹` to `2n` columns, `n³` work, so they at most
-//! octuple it. A derivation without the linearization builds none of it. Before these bounds
+//! analytical Jacobians applied straight-line (a dense `M⁻¹` on `2n` columns, `n³` work) at
+//! most octuple it, and with their loop stage (the default from 24 links: the solve is a loop
+//! at run time, the graph has the `n²` right-hand sides) at most quadruple it. A derivation without the linearization builds none of it. Before these bounds
 //! held, the descriptor form alone was `n³` nodes and `check` of 100 links took 46 s.
 
 use gimbalgen_benches::chain::{chain_name, chain_spec_json};
-use gimbalgen_codegen::{CodegenError, DerivedModel, EmitOptions, JacobianMethod, emit_module};
+use gimbalgen_codegen::{
+    CodegenError, DerivedModel, EmitOptions, JacobianMethod, JacobianSolve, emit_module,
+};
 use gimbalgen_spec::Spec;
 
 fn chain(n: usize) -> Spec {
@@ -22,22 +25,25 @@ struct Size {
     linearized_nodes: usize,
 }
 
-fn size(n: usize, method: JacobianMethod) -> Size {
+fn size(n: usize, method: JacobianMethod, solve: JacobianSolve) -> Size {
     let spec = chain(n);
     let mut model =
         DerivedModel::derive_equations(&spec).unwrap_or_else(|e| panic!("{}: {e}", chain_name(n)));
     assert!(!model.is_linearized() && model.jac_a.is_empty() && model.desc_m.is_empty());
     let equation_nodes = model.graph.len();
-    model.linearize_with(method);
+    model.linearize_solving(method, solve);
     assert!(model.is_linearized() && !model.jac_a.is_empty());
     assert_eq!(model.jacobian_method, method);
+    // the stage is taken where asked for (forward mode has none)
+    let staged = method == JacobianMethod::Analytical && solve != JacobianSolve::StraightLine;
+    assert_eq!(model.solve_stage.is_some(), staged);
     let size = Size {
         rhs_ops: model.rhs_ops().total(),
         equation_nodes,
         linearized_nodes: model.graph.len(),
     };
     println!(
-        "{}: rhs {} ops, graph {} nodes, {} with the linearization ({method:?})",
+        "{}: rhs {} ops, graph {} nodes, {} with the linearization ({method:?}, {solve:?})",
         chain_name(n),
         size.rhs_ops,
         size.equation_nodes,
@@ -49,7 +55,10 @@ fn size(n: usize, method: JacobianMethod) -> Size {
 #[test]
 fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_linearization() {
     let forward = JacobianMethod::ForwardMode;
-    let (small, big) = (size(32, forward), size(64, forward));
+    let (small, big) = (
+        size(32, forward, JacobianSolve::Auto),
+        size(64, forward, JacobianSolve::Auto),
+    );
     let ratio = |a: usize, b: usize| b as f64 / a as f64;
     let rhs = ratio(small.rhs_ops, big.rhs_ops);
     assert!(rhs <= 2.2, "rhs ops grew {rhs:.2}x from 32 to 64 links");
@@ -64,11 +73,22 @@ fn doubling_the_chain_at_most_doubles_the_equations_and_quadruples_the_lineariza
         "the linearized graph grew {linearized:.2}x from 32 to 64 links"
     );
     let analytical = JacobianMethod::Analytical;
-    let (small_a, big_a) = (size(32, analytical), size(64, analytical));
+    let straight = JacobianSolve::StraightLine;
+    let (small_a, big_a) = (
+        size(32, analytical, straight),
+        size(64, analytical, straight),
+    );
     let cubic = ratio(small_a.linearized_nodes, big_a.linearized_nodes);
     assert!(
         cubic <= 8.8,
         "the analytically linearized graph grew {cubic:.2}x from 32 to 64 links"
+    );
+    let looped = JacobianSolve::Auto;
+    let (small_l, big_l) = (size(32, analytical, looped), size(64, analytical, looped));
+    let square = ratio(small_l.linearized_nodes, big_l.linearized_nodes);
+    assert!(
+        square <= 4.4,
+        "the graph with the analytical Jacobians' loop stage grew {square:.2}x from 32 to 64 links"
     );
     // The Jacobians are most of a long chain's graph: a derivation that builds them anyway
     // fails here.

@@ -3,8 +3,8 @@
 //! the memory).
 //!
 //! `cargo run --release -p gimbalgen-codegen --example generate_timed -- SPEC OUT.rs
-//! analytical|forward|none [straight]` (`none`: without the linearization; `straight`: the
-//! analytical route's `M⁻¹` straight-line at any size). The module is written without the
+//! analytical|forward|none [straight|loop]` (`none`: without the linearization; `straight`, `loop`:
+//! the analytical route's `M⁻¹` straight-line or in the loop stage at any size). The module is written without the
 //! runtime's `Model` impl, so it compiles in a crate of its own.
 
 use std::time::Instant;
@@ -16,9 +16,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (spec, out, method, solve) = match args.as_slice() {
         [s, o, m] => (s, o, m, JacobianSolve::Auto),
         [s, o, m, x] if x == "straight" => (s, o, m, JacobianSolve::StraightLine),
+        [s, o, m, x] if x == "loop" => (s, o, m, JacobianSolve::Loop),
         _ => {
             return Err(
-                "usage: generate_timed SPEC OUT.rs analytical|forward|none [straight]".into(),
+                "usage: generate_timed SPEC OUT.rs analytical|forward|none [straight|loop]".into(),
             );
         }
     };
