@@ -25,6 +25,30 @@ const PART_TEMPS: usize = 1500;
 /// that the parts spread over rustc's threads.
 const TUNED_PART_TEMPS: usize = 600;
 
+/// Outputs beyond this count (in a function split into parts) are assigned by part functions
+/// too.
+const MAX_LET_OUTPUTS: usize = 2000;
+/// Outputs per such part.
+const PART_OUTPUTS: usize = 1000;
+
+/// The names of the parameters `out` declares (`a: &mut [..], b: &mut [..]` gives `a`, `b`):
+/// the first identifier of each top-level comma-separated piece.
+fn arg_names(out: &TokenStream) -> Vec<proc_macro2::Ident> {
+    let mut names = Vec::new();
+    let mut fresh = true;
+    for tree in out.clone() {
+        match tree {
+            proc_macro2::TokenTree::Punct(p) if p.as_char() == ',' => fresh = true,
+            proc_macro2::TokenTree::Ident(id) if fresh => {
+                names.push(id);
+                fresh = false;
+            }
+            _ => fresh = false,
+        }
+    }
+    names
+}
+
 /// One generated function over `(t, x, u, p)`.
 pub struct FnSpec<'a> {
     /// The function's name.
@@ -71,7 +95,7 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
     let name = format_ident!("{}", f.name);
     let doc = f.doc;
     let prelude = f.prelude;
-    let sig_out = f.out.map(|o| quote! { , #o });
+    let sig_out = f.out.as_ref().map(|o| quote! { , #o });
     let ret = if sig_out.is_none() {
         quote! { -> f64 }
     } else {
@@ -194,9 +218,45 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
             },
             fma: false,
         };
-        let (allow, inputs) = head(&sch.values);
-        let end = finish(&syntax);
-        let (items, calls, n) = (&parts.items, &parts.calls, int(parts.slots));
+        let n = int(parts.slots);
+        let (mut items, mut calls) = (parts.items, parts.calls);
+        let (allow, inputs, end) = match (&f.out, sch.values.len() > MAX_LET_OUTPUTS) {
+            // very many outputs (a long chain's Jacobians): their assignments in parts too, so
+            // no function of the module holds tens of thousands of statements
+            (Some(out), true) => {
+                let args = arg_names(out);
+                for (pi, chunk) in sch.values.chunks(PART_OUTPUTS).enumerate() {
+                    let module = format_ident!("{}_out{}", f.name, pi);
+                    let (allow, inputs) = head(chunk);
+                    let sets = chunk.iter().enumerate().map(|(k, v)| {
+                        let d = (f.dest)(pi * PART_OUTPUTS + k);
+                        let v = print(&syntax, v).text;
+                        quote! { #d = #v; }
+                    });
+                    let pdoc =
+                        format!(" Outputs {}.. of [`super::{}`].", pi * PART_OUTPUTS, f.name);
+                    items.push(quote! {
+                        mod #module {
+                            use super::*;
+                            #[doc = #pdoc]
+                            #[inline(never)]
+                            #allow
+                            pub(super) fn store(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &[f64; #n] #sig_out) {
+                                #inputs
+                                #(#sets)*
+                            }
+                        }
+                    });
+                    calls.push(quote! { #module::store(t, x, u, p, &w, #(#args),*); });
+                }
+                let (allow, _) = head(&[]);
+                (allow, quote! {}, quote! {})
+            }
+            _ => {
+                let (allow, inputs) = head(&sch.values);
+                (allow, inputs, finish(&syntax))
+            }
+        };
         return quote! {
             #[doc = #doc]
             #allow

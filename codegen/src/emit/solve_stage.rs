@@ -72,7 +72,7 @@ pub fn jacobians(
             ),
             out: Some(quote! {
                 a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; N_INPUTS]; N_STATES],
-                packed: &mut [f64], solution: &mut [f64]
+                packed: &mut [f64; #np], solution: &mut [f64; #nr]
             }),
             prelude: quote! {
                 *a = [[0.0; N_STATES]; N_STATES];
@@ -106,8 +106,9 @@ pub fn jacobians(
             a: &mut [[f64; N_STATES]; N_STATES],
             b: &mut [[f64; N_INPUTS]; N_STATES],
         ) {
-            let mut packed = vec![0.0; #np];
-            let mut solution = vec![0.0; #nr];
+            // on the heap: a long chain's arrays would crowd a thread's stack
+            let mut packed: Box<[f64; #np]> = vec![0.0; #np].try_into().expect("a vector of the length");
+            let mut solution: Box<[f64; #nr]> = vec![0.0; #nr].try_into().expect("a vector of the length");
             jacobian_terms(t, x, u, p, a, b, &mut packed, &mut solution);
             let mut mass = vec![0.0; #nm];
             let mut at = 0;
@@ -117,7 +118,7 @@ pub fn jacobians(
                     at += 1;
                 }
             }
-            ldlt_solve(#n, &mut mass, #nc, &mut solution);
+            ldlt_solve(#n, &mut mass, #nc, &mut solution[..]);
             for &(k, i) in &JACOBIAN_SOLVED_ROWS {
                 let row = &solution[k * #nc..(k + 1) * #nc];
                 a[i].copy_from_slice(&row[..#ns_]);
