@@ -392,3 +392,18 @@ pub fn fma_trig_items(g: &Graph, roots: &[Id]) -> TokenStream {
     });
     quote! { #(#[cfg(target_arch = "x86_64")] #items)* }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_output_parameters_are_named_by_their_first_identifiers() {
+        let out = quote! {
+            a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; 3]; 2], packed: &mut [f64; 12]
+        };
+        let names: Vec<String> = arg_names(&out).iter().map(|i| i.to_string()).collect();
+        assert_eq!(names, ["a", "b", "packed"]);
+        assert!(arg_names(&quote! {}).is_empty());
+    }
+}
