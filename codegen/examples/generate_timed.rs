@@ -3,9 +3,9 @@
 //! the memory).
 //!
 //! `cargo run --release -p gimbalgen-codegen --example generate_timed -- SPEC OUT.rs
-//! analytical|forward|none [straight|loop]` (`none`: without the linearization; `straight`, `loop`:
-//! the analytical route's `M⁻¹` straight-line or in the loop stage at any size). The module is written without the
-//! runtime's `Model` impl, so it compiles in a crate of its own.
+//! analytical|forward|none [straight|loop]` (`none`: without the linearization; `straight`,
+//! `loop`: the analytical route's `M⁻¹` straight-line or in the loop stage at any size). The
+//! module is written without the runtime's `Model` impl, so it compiles in a crate of its own.
 
 use std::time::Instant;
 

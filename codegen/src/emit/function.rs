@@ -241,6 +241,7 @@ pub fn function(g: &Graph, b: &Bindings, f: FnSpec) -> TokenStream {
                             #[doc = #pdoc]
                             #[inline(never)]
                             #allow
+                            #[allow(clippy::too_many_arguments)]
                             pub(super) fn store(t: f64, x: &[f64; N_STATES], u: &[f64; N_INPUTS], p: &Params, w: &[f64; #n] #sig_out) {
                                 #inputs
                                 #(#sets)*
@@ -400,10 +401,10 @@ mod tests {
     #[test]
     fn the_output_parameters_are_named_by_their_first_identifiers() {
         let out = quote! {
-            a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; 3]; 2], packed: &mut [f64; 12]
+            a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; 3]; 2], terms: &mut [f64; 12]
         };
         let names: Vec<String> = arg_names(&out).iter().map(|i| i.to_string()).collect();
-        assert_eq!(names, ["a", "b", "packed"]);
+        assert_eq!(names, ["a", "b", "terms"]);
         assert!(arg_names(&quote! {}).is_empty());
     }
 }

@@ -3,8 +3,8 @@
 //! functions in [`function`], their named inputs in [`bindings`], the order of their `let`s in
 //! [`order`], a long one's parts in [`parts`], the batched `rhs_lanes` in [`lanes`], Rust syntax
 //! in [`body`], its contract with the runtime and the registry in [`contract`], its parameter
-//! check in [`requirements`], the Jacobians' loop stage in [`solve_stage`]), and the equations report as Markdown ([`markdown`]) or LaTeX
-//! ([`latex`]). [`mod@print`] is the walk they share, [`section`] a report section's printing,
+//! check in [`requirements`], the Jacobians' loop stage in [`solve_stage`]), and the
+//! equations report as Markdown ([`markdown`]) or LaTeX ([`latex`]). [`mod@print`] is the walk they share, [`section`] a report section's printing,
 //! [`number`] the report's numbers.
 
 pub mod bindings;

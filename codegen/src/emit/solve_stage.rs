@@ -27,15 +27,11 @@ pub fn jacobians(
     // rows of the solution and the rows of A and B they fill; the other entries straight-line
     let mut solved: Vec<(usize, usize)> = Vec::new();
     let mut roots: Vec<Id> = stage.roots();
-    let mut dest: Vec<TokenStream> = (0..stage.mass.len())
+    let mut dest: Vec<TokenStream> = (0..roots.len())
         .map(|k| {
             let k = int(k);
-            quote! { packed[#k] }
+            quote! { terms[#k] }
         })
-        .chain((0..stage.rhs.len()).map(|k| {
-            let k = int(k);
-            quote! { solution[#k] }
-        }))
         .collect();
     for (name, entries, offset) in [("a", &m.jac_a, 0), ("b", &m.jac_b, ns)] {
         let id = quote::format_ident!("{}", name);
@@ -57,10 +53,10 @@ pub fn jacobians(
         }
     }
     let ops = OpCount::of(g, &roots);
-    let (nm, np, nr) = (
+    let (nm, np, nt) = (
         int(stage.free * stage.free),
         int(stage.mass.len()),
-        int(stage.rhs.len()),
+        int(stage.mass.len() + stage.rhs.len()),
     );
     let terms = function(
         g,
@@ -68,11 +64,11 @@ pub fn jacobians(
         FnSpec {
             name: "jacobian_terms",
             doc: format!(
-                " The straight-line part of [`jacobians`]: the mass matrix's lower triangle (row by\n row, into `packed`), the right-hand sides `R` whose `M⁻¹ R` are the free accelerations'\n rows of `A` and `B` (row-major, into `solution`), and the other entries of `A` and `B`\n (the rest set to 0).\n\n Cost: {ops}."
+                " The straight-line part of [`jacobians`]: the mass matrix's lower triangle (row by\n row), then the right-hand sides `R` whose `M⁻¹ R` are the free accelerations' rows of\n `A` and `B` (row-major), into `terms`; and the other entries of `A` and `B`\n (the rest set to 0).\n\n Cost: {ops}."
             ),
             out: Some(quote! {
                 a: &mut [[f64; N_STATES]; N_STATES], b: &mut [[f64; N_INPUTS]; N_STATES],
-                packed: &mut [f64; #np], solution: &mut [f64; #nr]
+                terms: &mut [f64; #nt]
             }),
             prelude: quote! {
                 *a = [[0.0; N_STATES]; N_STATES];
@@ -84,7 +80,7 @@ pub fn jacobians(
             fma: None,
         },
     );
-    // `mass` holds the lower triangle packed; the solve reads it square
+    // `terms` begins with the lower triangle, packed; the solve reads it square
     let n = int(stage.free);
     let nc = int(stage.columns);
     let ns_ = int(ns);
@@ -107,18 +103,18 @@ pub fn jacobians(
             b: &mut [[f64; N_INPUTS]; N_STATES],
         ) {
             // on the heap: a long chain's arrays would crowd a thread's stack
-            let mut packed: Box<[f64; #np]> = vec![0.0; #np].try_into().expect("a vector of the length");
-            let mut solution: Box<[f64; #nr]> = vec![0.0; #nr].try_into().expect("a vector of the length");
-            jacobian_terms(t, x, u, p, a, b, &mut packed, &mut solution);
+            let mut terms: Box<[f64; #nt]> = vec![0.0; #nt].try_into().expect("a vector of the length");
+            jacobian_terms(t, x, u, p, a, b, &mut terms);
             let mut mass = vec![0.0; #nm];
             let mut at = 0;
             for i in 0..#n {
                 for j in 0..=i {
-                    mass[i * #n + j] = packed[at];
+                    mass[i * #n + j] = terms[at];
                     at += 1;
                 }
             }
-            ldlt_solve(#n, &mut mass, #nc, &mut solution[..]);
+            let solution = &mut terms[#np..];
+            ldlt_solve(#n, &mut mass, #nc, solution);
             for &(k, i) in &JACOBIAN_SOLVED_ROWS {
                 let row = &solution[k * #nc..(k + 1) * #nc];
                 a[i].copy_from_slice(&row[..#ns_]);

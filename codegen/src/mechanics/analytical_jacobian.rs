@@ -130,6 +130,9 @@ pub fn state_input_jacobians(
     (a, b, JacobianMethod::Analytical, stage)
 }
 
+/// Free acceleration nodes, each with its derivatives by the variables.
+type Seeds = Vec<(Id, Vec<Id>)>;
+
 /// Each free acceleration node of the right-hand side with its derivative by each of `vars`,
 /// or `None` when the model is outside the route (see the module doc); with `loops`, the
 /// derivatives are the placeholders of the returned loop stage.
@@ -139,7 +142,7 @@ fn acceleration_seeds(
     layout: &Layout,
     vars: &[u32],
     loops: bool,
-) -> Option<(Vec<(Id, Vec<Id>)>, Option<SolveStage>)> {
+) -> Option<(Seeds, Option<SolveStage>)> {
     let Recursion { tree, qdd, rates } = recursion;
     let nf = tree.n_free();
     if !geometry_is_fixed(g, tree, layout) {
