@@ -94,16 +94,19 @@ fn gimbalgen_in_2_gb(dir: &std::path::Path, args: &str) -> (Option<i32>, String)
 fn a_model_too_large_to_generate_stops_early_naming_its_size_and_what_to_do() {
     use gimbalgen_benches::chain::chain_spec_json;
     let dir = temp_dir("generate-too-large");
-    // 56 links: past the limit with the linearization (40 links fit since the Jacobians are
-    // analytical)
+    // 56 links: past a limit of 100,000 with the linearization (the default 500,000 holds it
+    // since the analytical Jacobians' solve is a loop from 24 links)
     std::fs::write(dir.join("chain_56.json"), chain_spec_json(56)).unwrap();
     let started = std::time::Instant::now();
-    let (code, stderr) = gimbalgen_in_2_gb(&dir, "generate chain_56.json -o chain_56.rs");
+    let (code, stderr) = gimbalgen_in_2_gb(
+        &dir,
+        "generate chain_56.json -o chain_56.rs --max-ops 100000",
+    );
     assert_eq!(code, Some(1), "{stderr}");
     assert!(
         stderr
             .starts_with("error: chain_56.json: model `chain_56`: the generated code would have ")
-            && stderr.contains("of them the linearization), more than the limit of 500000")
+            && stderr.contains("of them the linearization), more than the limit of 100000")
             && stderr.contains("--no-linearization")
             && !stderr.contains("panicked"),
         "{stderr}"

@@ -8,22 +8,16 @@
 //!
 //! `∂q̈/∂x = M⁻¹ (dQ/dx − ∂τ/∂q · ∂q/∂x − ∂τ/∂q̇ · ∂q̇/∂x)`,
 //!
-//! at `q̈ = M⁻¹ (Q − τ(q, q̇, 0))` (the articulated-body result's value, by solves with the
-//! same factorization, so the Jacobians' code needs no articulated-body recursion), `q̇` the rates
-//! the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small expressions),
-//! and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
-//! actuator's, then cost nothing). `M⁻¹` never multiplies a dense `∂τ/∂q` or `∂τ/∂q̇`: their
-//! entries above each column's joint are `Sᵢ·G_j`, so `M⁻¹` times them is `Wᵣ·G_j` with `Wᵣ`
-//! a sum of the axes `Sᵢ` weighted by row `r` of `M⁻¹`, accumulated outward; the entries at
-//! and below it are dots of per-joint vectors, formed and multiplied for a short chain, and
-//! for a long one summed inward the same way (see [`RneaPartials`](super::rnea_derivatives::RneaPartials)).
-//! So the products are O(n²) and only the factorization and `M⁻¹` are O(n³) (a third of a
-//! dense inverse's work each), where forward mode through the recursion is O(n) per state
-//! with a large constant. Those columns then seed forward mode over the right-hand side
-//! ([`Graph::jacobian_seeded`]): the acceleration nodes' derivatives are given, so every other
-//! row — coordinate rates, the balloon's body-rate speeds (`ω·e` of the outward pass's
-//! accelerations), Dahl and LuGre states — is differentiated exactly by the ordinary chain
-//! rule, without entering the articulated-body recursion.
+//! at `q̈` the articulated-body result already in the graph (shared with the right-hand side),
+//! `q̇` the rates the speed states give (`∂q̇/∂x` and `dQ/dx` by forward mode over those small
+//! expressions), and `M⁻¹` formed once from the [`Ltdl`] factorization (sparse columns, such as an
+//! actuator's, then cost nothing). Those columns
+//! then seed forward mode over the right-hand side ([`Graph::jacobian_seeded`]): the
+//! acceleration nodes' derivatives are given, so every other row — coordinate rates, the
+//! balloon's body-rate speeds (`ω·e` of the outward pass's accelerations), Dahl and LuGre
+//! states — is differentiated exactly by the ordinary chain rule, without entering the
+//! articulated-body recursion. The cost is O(n²) entries plus the dense solves, where forward
+//! mode through the recursion is O(n) per state with a large constant.
 //!
 //! Prescribed and locked coordinates and the base's acceleration may depend on anything (the
 //! azimuth–elevation gimbal's roll is an input): their columns of the partials carry the chain
@@ -41,6 +35,7 @@ use super::rnea_derivatives::rnea_partials;
 use super::tree::{Motion, Tree};
 use crate::expr::{Entry, Graph, Id, Node, OpCount};
 use crate::layout::{Layout, VarKind};
+use crate::solve_stage::{JacobianSolve, SolveStage};
 
 /// How the linearization's `A` and `B` are derived.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,8 +68,10 @@ pub struct Recursion {
     pub rates: HashMap<u32, Id>,
 }
 
-/// `A` and `B` of `rhs` (in terms of the states), by `method`, and the method that was used
-/// (`Analytical` or `ForwardMode`).
+/// `A` and `B` of `rhs` (in terms of the states), by `method`, the method that was used
+/// (`Analytical` or `ForwardMode`), and the loop stage the analytical route took when `solve`
+/// asks for it ([`crate::solve_stage`]).
+#[allow(clippy::too_many_arguments)]
 pub fn state_input_jacobians(
     g: &mut Graph,
     recursion: &Recursion,
@@ -83,25 +80,36 @@ pub fn state_input_jacobians(
     state_vars: &[u32],
     input_vars: &[u32],
     method: JacobianMethod,
-) -> (Vec<Entry>, Vec<Entry>, JacobianMethod) {
+    solve: JacobianSolve,
+) -> (Vec<Entry>, Vec<Entry>, JacobianMethod, Option<SolveStage>) {
     let vars: Vec<u32> = state_vars.iter().chain(input_vars).copied().collect();
     let forward = |g: &mut Graph| {
         let a = g.jacobian(rhs, state_vars);
         let b = g.jacobian(rhs, input_vars);
-        (a, b, JacobianMethod::ForwardMode)
+        (a, b, JacobianMethod::ForwardMode, None)
     };
-    let seeds = match method {
-        JacobianMethod::Fewest | JacobianMethod::Analytical => {
-            acceleration_seeds(g, recursion, layout, &vars)
-        }
-        JacobianMethod::ForwardMode => None,
+    let analytical = matches!(method, JacobianMethod::Fewest | JacobianMethod::Analytical);
+    let loops = solve.loops(recursion.tree.n_free());
+    let seeds = |g: &mut Graph, loops: bool| {
+        analytical
+            .then(|| acceleration_seeds(g, recursion, layout, &vars, loops))
+            .flatten()
     };
-    let Some(seeds) = seeds else {
+    let Some((seeds_, mut stage)) = seeds(g, loops) else {
         return forward(g);
     };
+    let mut entries = g.jacobian_seeded(rhs, &vars, &seeds_);
+    if let Some(st) = &stage
+        && !st.separates(g, &entries)
+    {
+        // a row mixes the solution into other terms: the straight-line inverse instead
+        let (seeds_, _) = seeds(g, false).expect("the route applied the first time");
+        entries = g.jacobian_seeded(rhs, &vars, &seeds_);
+        stage = None;
+    }
     let ns = state_vars.len();
     let (mut a, mut b) = (Vec::new(), Vec::new());
-    for (i, j, e) in g.jacobian_seeded(rhs, &vars, &seeds) {
+    for (i, j, e) in entries {
         if j < ns {
             a.push((i, j, e));
         } else {
@@ -114,22 +122,27 @@ pub fn state_input_jacobians(
             let roots: Vec<Id> = a.iter().chain(b).map(|e| e.2).collect();
             OpCount::of(g, &roots).total()
         };
-        let (fa, fb, m) = forward(g);
+        let (fa, fb, m, _) = forward(g);
         if ops(g, &fa, &fb) < ops(g, &a, &b) {
-            return (fa, fb, m);
+            return (fa, fb, m, None);
         }
     }
-    (a, b, JacobianMethod::Analytical)
+    (a, b, JacobianMethod::Analytical, stage)
 }
 
+/// Free acceleration nodes, each with its derivatives by the variables.
+type Seeds = Vec<(Id, Vec<Id>)>;
+
 /// Each free acceleration node of the right-hand side with its derivative by each of `vars`,
-/// or `None` when the model is outside the route (see the module doc).
+/// or `None` when the model is outside the route (see the module doc); with `loops`, the
+/// derivatives are the placeholders of the returned loop stage.
 fn acceleration_seeds(
     g: &mut Graph,
     recursion: &Recursion,
     layout: &Layout,
     vars: &[u32],
-) -> Option<Vec<(Id, Vec<Id>)>> {
+    loops: bool,
+) -> Option<(Seeds, Option<SolveStage>)> {
     let Recursion { tree, qdd, rates } = recursion;
     let nf = tree.n_free();
     if !geometry_is_fixed(g, tree, layout) {
@@ -141,7 +154,9 @@ fn acceleration_seeds(
     let mut inverse: Vec<Vec<Id>> = Vec::new();
     let mut solve = |g: &mut Graph, mass: &[Vec<Id>], parent: &[Option<usize>], r: &[Id]| {
         let factors = Ltdl::factor(g, mass, parent)?;
-        inverse = factors.inverse(g);
+        if !loops {
+            inverse = factors.inverse(g);
+        }
         Some(factors.solve(g, r))
     };
     let parts = rnea_partials(g, tree, &mut solve)?;
@@ -149,8 +164,31 @@ fn acceleration_seeds(
     // `M⁻¹ ∂τ/∂q` and `M⁻¹ ∂τ/∂q̇` over the rows above each column's joint by the outward
     // sums; over the rows at and below it, as entries the columns' `M⁻¹ b` multiplies, or by
     // the inward sums, whichever [`entries_below_pay`] estimates the fewer operations.
-    let (mut summed_q, mut summed_v) = parts.above_times(g, tree, &inverse);
-    let (dq, dv) = if entries_below_pay(tree) {
+    // With the loop stage, the whole entries (`M⁻¹` stays out of the graph): the rows above
+    // each column's joint are the outward sums of the identity.
+    let (mut summed_q, mut summed_v, (dq, dv)) = if loops {
+        let (zero, one) = (g.zero(), g.one());
+        let identity: Vec<Vec<Id>> = (0..nf)
+            .map(|r| (0..nf).map(|c| if r == c { one } else { zero }).collect())
+            .collect();
+        let (above_q, above_v) = parts.above_times(g, tree, &identity);
+        let (mut dq, mut dv) = parts.below(g, tree);
+        for (whole, above) in [(&mut dq, above_q), (&mut dv, above_v)] {
+            for (row, add) in whole.iter_mut().zip(above) {
+                for (e, a) in row.iter_mut().zip(add) {
+                    *e = g.add(*e, a);
+                }
+            }
+        }
+        let nc = tree.coords.len();
+        (vec![vec![zero; nc]; nf], vec![vec![zero; nc]; nf], (dq, dv))
+    } else {
+        let (q, v) = parts.above_times(g, tree, &inverse);
+        (q, v, (Vec::new(), Vec::new()))
+    };
+    let (dq, dv) = if loops {
+        (dq, dv)
+    } else if entries_below_pay(tree) {
         parts.below(g, tree)
     } else {
         let (below_q, below_v) = parts.below_times(g, tree, &inverse);
@@ -184,6 +222,7 @@ fn acceleration_seeds(
         .chain(qdd.iter().copied())
         .chain(motion.iter().copied())
         .collect();
+    let inverse_len = inverse.len() * nf;
     let mut sub = g.substitute(&flat, rates).into_iter();
     let mut take = |k: usize| sub.by_ref().take(k).collect::<Vec<Id>>();
     let rows =
@@ -193,7 +232,7 @@ fn acceleration_seeds(
     let da = rows(take(nf * nc), nc);
     let summed_q = rows(take(nf * nc), nc);
     let summed_v = rows(take(nf * nc), nc);
-    let inverse = rows(take(nf * nf), nf);
+    let inverse = rows(take(inverse_len), nf);
     let d_base = rows(take(nf * 3), 3);
     let applied = take(nf);
     let accel = take(nf);
@@ -210,6 +249,7 @@ fn acceleration_seeds(
     let d_motion = dense(g, &motion);
 
     let mut columns: Vec<Vec<Id>> = vec![Vec::with_capacity(vars.len()); nf];
+    let mut rhs_columns: Vec<Vec<Id>> = Vec::new();
     for c in 0..vars.len() {
         let b: Vec<Id> = (0..nf)
             .map(|k| {
@@ -226,6 +266,10 @@ fn acceleration_seeds(
                 g.sub(d_applied[k][c], t)
             })
             .collect();
+        if loops {
+            rhs_columns.push(b);
+            continue;
+        }
         for (r, (col, row)) in columns.iter_mut().zip(&inverse).enumerate() {
             let pairs: Vec<(Id, Id)> = row.iter().copied().zip(b.iter().copied()).collect();
             let below = g.dot(&pairs);
@@ -241,6 +285,46 @@ fn acceleration_seeds(
             col.push(g.sub(below, above));
         }
     }
+    // The mass matrix: the acceleration partials on the free columns, in free order.
+    let mut free_coord = vec![0; nf];
+    for (c, coord) in tree.coords.iter().enumerate() {
+        if let Motion::Free { index } = coord.motion {
+            free_coord[index] = c;
+        }
+    }
+    let mass: Vec<Vec<Id>> = da
+        .iter()
+        .map(|row| free_coord.iter().map(|&c| row[c]).collect())
+        .collect();
+    let stage = loops.then(|| {
+        let nv = vars.len();
+        let base = (layout.n_vars() + nf) as u32;
+        // a column of zero right-hand sides solves to zeros: no placeholders there
+        let zero_column: Vec<bool> = rhs_columns
+            .iter()
+            .map(|b| b.iter().all(|&e| g.is_const(e, 0.0)))
+            .collect();
+        for (k, col) in columns.iter_mut().enumerate() {
+            *col = (0..nv)
+                .map(|c| match zero_column[c] {
+                    true => g.zero(),
+                    false => g.var(base + (k * nv + c) as u32),
+                })
+                .collect();
+        }
+        SolveStage {
+            free: nf,
+            columns: nv,
+            base,
+            mass: (0..nf)
+                .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                .map(|(i, j)| mass[i][j])
+                .collect(),
+            rhs: (0..nf)
+                .flat_map(|k| rhs_columns.iter().map(move |b| b[k]))
+                .collect(),
+        }
+    });
     let mut seeds: Vec<(Id, Vec<Id>)> = Vec::with_capacity(nf);
     for (&node, col) in accel.iter().zip(columns) {
         let seeded = matches!(g.node(node), Node::Const(_) | Node::Var(_))
@@ -249,7 +333,7 @@ fn acceleration_seeds(
             seeds.push((node, col));
         }
     }
-    Some(seeds)
+    Some((seeds, stage))
 }
 
 /// Whether forming the Newton–Euler partials' entries at and below each joint and letting the
