@@ -9,7 +9,7 @@ mod common;
 mod chain;
 
 use gimbalgen_codegen::expr::OpCount;
-use gimbalgen_codegen::{DerivedModel, Evaluator, JacobianMethod};
+use gimbalgen_codegen::{DerivedModel, Evaluator, JacobianMethod, JacobianSolve};
 use gimbalgen_spec::Spec;
 
 use common::{Rng, shipped_specs};
@@ -120,7 +120,7 @@ fn worst(got: &[f64], want: &[f64], scale: f64) -> (f64, usize) {
 fn analytical_jacobians_equal_forward_mode_and_finite_differences() {
     let mut rng = Rng::new(11);
     for (name, spec) in specs() {
-        check(&name, &spec, &mut rng);
+        check(&name, &spec, JacobianSolve::Auto, &mut rng);
     }
 }
 
@@ -130,14 +130,19 @@ fn analytical_jacobians_equal_forward_mode_and_finite_differences() {
 fn long_chain_jacobians_by_the_tree_sums_equal_forward_mode_and_finite_differences() {
     let spec =
         gimbalgen_spec::from_str(&chain::chain_spec_json(32), &chain::chain_name(32)).unwrap();
-    check(&chain::chain_name(32), &spec, &mut Rng::new(32));
+    // straight-line (the inward tree sums pay at 32 links) and with the loop stage (the
+    // default there)
+    for solve in [JacobianSolve::StraightLine, JacobianSolve::Auto] {
+        check(&chain::chain_name(32), &spec, solve, &mut Rng::new(32));
+    }
 }
 
-/// The analytical `A`, `B` of `spec` against forward mode and finite differences at three
-/// random points.
-fn check(name: &str, spec: &Spec, rng: &mut Rng) {
+/// The analytical `A`, `B` of `spec` (its `M⁻¹` applied as `solve` says) against forward mode
+/// and finite differences at three random points.
+fn check(name: &str, spec: &Spec, solve: JacobianSolve, rng: &mut Rng) {
     {
-        let analytical = DerivedModel::derive_with(spec, JacobianMethod::Analytical).unwrap();
+        let mut analytical = DerivedModel::derive_equations(spec).unwrap();
+        analytical.linearize_solving(JacobianMethod::Analytical, solve);
         assert_eq!(
             analytical.jacobian_method,
             JacobianMethod::Analytical,
