@@ -197,7 +197,8 @@ fn pairs(v: &Value) -> Vec<Complex<f64>> {
 }
 
 /// The largest distance from each of `ours` to its nearest unused one of `theirs`, relative to
-/// `max(|theirs|, floor)`; the lists must be as long.
+/// `max(|theirs|, floor)` (a tenth of that for a root of a close pair); the lists must be as
+/// long.
 fn worst_match(ours: &[Complex<f64>], theirs: &[Complex<f64>], floor: f64) -> f64 {
     assert_eq!(ours.len(), theirs.len(), "{ours:?}\nvs\n{theirs:?}");
     let mut used = vec![false; theirs.len()];
@@ -211,7 +212,17 @@ fn worst_match(ours: &[Complex<f64>], theirs: &[Complex<f64>], floor: f64) -> f6
             .min_by(|p, q| p.1.total_cmp(&q.1))
             .unwrap();
         used[k] = true;
-        worst = worst.max(d / theirs[k].norm().max(floor));
+        // A root with another within 1e-4 of its size is a split double root: a rounding δ in
+        // the matrices moves it by about √δ, so it is known to √ε ≈ 1.5e-8 where a simple
+        // root is known to about ε; its error counts a tenth (micom's two equal 1000 rad/s
+        // gyro filters give the zeros -1000 ± 1.6e-5j).
+        let size = theirs[k].norm().max(floor);
+        let double = theirs
+            .iter()
+            .enumerate()
+            .any(|(j, w)| j != k && (w - theirs[k]).norm() < 1e-4 * size);
+        let weight = if double { 0.1 } else { 1.0 };
+        worst = worst.max(weight * d / size);
     }
     worst
 }

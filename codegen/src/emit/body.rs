@@ -31,6 +31,28 @@ impl RustSyntax<'_> {
             fma: false,
         }
     }
+}
+
+impl Fusing for RustSyntax<'_> {
+    fn number(&self, v: f64) -> TokenStream {
+        float(v)
+    }
+
+    fn mul_add(&self, [a, b, c]: [TokenStream; 3]) -> TokenStream {
+        quote! { f64::mul_add(#a, #b, #c) }
+    }
+}
+
+/// A notation that writes `a * b ± c` as one fused multiply–add (the scalar printer's
+/// `f64::mul_add`, the lanes' `Lanes::mul_add`): which operand is the product and which sign
+/// goes where is the same for every such notation, only a number's and the call's tokens
+/// differ.
+pub(super) trait Fusing: Notation<Text = TokenStream> {
+    /// Number `v`'s tokens.
+    fn number(&self, v: f64) -> TokenStream;
+
+    /// The fused call of operands `a`, `b`, `c`.
+    fn mul_add(&self, operands: [TokenStream; 3]) -> TokenStream;
 
     /// `term` printed at least as tight as `min` (parenthesized otherwise).
     fn tight(&self, term: &Term, min: Prec) -> TokenStream {
@@ -46,7 +68,7 @@ impl RustSyntax<'_> {
     /// `-term` printed as an argument: a negated number, the operand of a negation, or `-t`.
     fn negated(&self, term: &Term) -> TokenStream {
         match term {
-            Term::Num(v) => float(-v),
+            Term::Num(v) => self.number(-v),
             Term::Neg(a) => self.tight(a, Prec::Sum),
             _ => {
                 let t = self.tight(term, Prec::Unary);
@@ -55,28 +77,27 @@ impl RustSyntax<'_> {
         }
     }
 
-    /// `term` as one `f64::mul_add(a, b, c)` when it is a sum or difference with a product
-    /// operand.
+    /// `term` as one fused call when it is a sum or difference with a product operand.
     fn fused(&self, term: &Term) -> Option<TokenStream> {
         let product = |t: &Term| match t {
             Term::Mul(a, b) => Some((a.clone(), b.clone())),
             _ => None,
         };
         let arg = |t: &Term| self.tight(t, Prec::Sum);
-        let (a, b, c) = match term {
+        let operands = match term {
             Term::Add(l, r) => match (product(r), product(l)) {
-                (Some((a, b)), _) => (arg(&a), arg(&b), arg(l)),
-                (None, Some((a, b))) => (arg(&a), arg(&b), arg(r)),
+                (Some((a, b)), _) => [arg(&a), arg(&b), arg(l)],
+                (None, Some((a, b))) => [arg(&a), arg(&b), arg(r)],
                 _ => return None,
             },
             Term::Sub(l, r) => match (product(l), product(r)) {
-                (Some((a, b)), _) => (arg(&a), arg(&b), self.negated(r)),
-                (None, Some((a, b))) => (self.negated(&a), arg(&b), arg(l)),
+                (Some((a, b)), _) => [arg(&a), arg(&b), self.negated(r)],
+                (None, Some((a, b))) => [self.negated(&a), arg(&b), arg(l)],
                 _ => return None,
             },
             _ => return None,
         };
-        Some(quote! { f64::mul_add(#a, #b, #c) })
+        Some(self.mul_add(operands))
     }
 }
 

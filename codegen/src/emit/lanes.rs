@@ -25,7 +25,7 @@ use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use super::bindings::Bindings;
-use super::body::{RustSyntax, float, temp_ident};
+use super::body::{Fusing, RustSyntax, float, temp_ident};
 use super::emission::Emission;
 use super::function::{MAX_LET_TEMPS, fma_trig_items};
 use super::order::register_order;
@@ -44,55 +44,14 @@ struct LaneSyntax<'a> {
     fma: bool,
 }
 
-impl LaneSyntax<'_> {
-    /// `term` printed at least as tight as `min` (parenthesized otherwise).
-    fn tight(&self, term: &Term, min: Prec) -> TokenStream {
-        let o = print(self, term);
-        let t = o.text;
-        if o.prec >= min {
-            t
-        } else {
-            quote! { (#t) }
-        }
+impl Fusing for LaneSyntax<'_> {
+    fn number(&self, v: f64) -> TokenStream {
+        let v = float(v);
+        quote! { Lanes::splat(#v) }
     }
 
-    /// `-term` as an argument, as the scalar printer writes it.
-    fn negated(&self, term: &Term) -> TokenStream {
-        match term {
-            Term::Num(v) => {
-                let v = float(-v);
-                quote! { Lanes::splat(#v) }
-            }
-            Term::Neg(a) => self.tight(a, Prec::Sum),
-            _ => {
-                let t = self.tight(term, Prec::Unary);
-                quote! { -#t }
-            }
-        }
-    }
-
-    /// `term` as one `Lanes::mul_add(a, b, c)` where the scalar printer writes one
-    /// `f64::mul_add(a, b, c)`.
-    fn fused(&self, term: &Term) -> Option<TokenStream> {
-        let product = |t: &Term| match t {
-            Term::Mul(a, b) => Some((a.clone(), b.clone())),
-            _ => None,
-        };
-        let arg = |t: &Term| self.tight(t, Prec::Sum);
-        let (a, b, c) = match term {
-            Term::Add(l, r) => match (product(r), product(l)) {
-                (Some((a, b)), _) => (arg(&a), arg(&b), arg(l)),
-                (None, Some((a, b))) => (arg(&a), arg(&b), arg(r)),
-                _ => return None,
-            },
-            Term::Sub(l, r) => match (product(l), product(r)) {
-                (Some((a, b)), _) => (arg(&a), arg(&b), self.negated(r)),
-                (None, Some((a, b))) => (self.negated(&a), arg(&b), arg(l)),
-                _ => return None,
-            },
-            _ => return None,
-        };
-        Some(quote! { Lanes::mul_add(#a, #b, #c) })
+    fn mul_add(&self, [a, b, c]: [TokenStream; 3]) -> TokenStream {
+        quote! { Lanes::mul_add(#a, #b, #c) }
     }
 }
 
