@@ -197,13 +197,18 @@ fn check(name: &str, spec: &Spec, solve: JacobianSolve, rng: &mut Rng) {
 }
 
 /// Operations of the full `A`, `B` (everything the `jacobians` function evaluates).
+/// The operations of `A`, `B`, with a loop stage's straight-line part (its mass matrix and
+/// right-hand sides; the solve loop's flops, about n³/3 + 2n³, are not counted).
 fn jacobian_ops(model: &DerivedModel) -> usize {
-    let roots: Vec<_> = model
+    let mut roots: Vec<_> = model
         .jac_a
         .iter()
         .chain(&model.jac_b)
         .map(|e| e.2)
         .collect();
+    if let Some(stage) = &model.solve_stage {
+        roots.extend(stage.roots());
+    }
     OpCount::of(&model.graph, &roots).total()
 }
 
