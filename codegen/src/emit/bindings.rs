@@ -71,6 +71,7 @@ const RESERVED: &[&str] = &[
     "C_SPARSITY",
     "D_SPARSITY",
     "JACOBIAN_SOLVED_ROWS",
+    "JACOBIAN_SCRATCH",
     "GENERATOR_VERSION",
     "SPEC_DIGEST",
     "SPEC_FILE",

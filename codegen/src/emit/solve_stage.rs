@@ -102,24 +102,36 @@ pub fn jacobians(
             a: &mut [[f64; N_STATES]; N_STATES],
             b: &mut [[f64; N_INPUTS]; N_STATES],
         ) {
-            // on the heap: a long chain's arrays would crowd a thread's stack
-            let mut terms: Box<[f64; #nt]> = vec![0.0; #nt].try_into().expect("a vector of the length");
-            jacobian_terms(t, x, u, p, a, b, &mut terms);
-            let mut mass = vec![0.0; #nm];
-            let mut at = 0;
-            for i in 0..#n {
-                for j in 0..=i {
-                    mass[i * #n + j] = terms[at];
-                    at += 1;
+            JACOBIAN_SCRATCH.with_borrow_mut(|scratch| {
+                scratch.clear();
+                scratch.resize(#nt + #nm, 0.0);
+                let (terms, mass) = scratch
+                    .split_first_chunk_mut::<#nt>()
+                    .expect("the scratch holds the terms");
+                jacobian_terms(t, x, u, p, a, b, terms);
+                let mut at = 0;
+                for i in 0..#n {
+                    for j in 0..=i {
+                        mass[i * #n + j] = terms[at];
+                        at += 1;
+                    }
                 }
-            }
-            let solution = &mut terms[#np..];
-            ldlt_solve(#n, &mut mass, #nc, solution);
-            for &(k, i) in &JACOBIAN_SOLVED_ROWS {
-                let row = &solution[k * #nc..(k + 1) * #nc];
-                a[i].copy_from_slice(&row[..#ns_]);
-                b[i].copy_from_slice(&row[#ns_..]);
-            }
+                let solution = &mut terms[#np..];
+                ldlt_solve(#n, mass, #nc, solution);
+                for &(k, i) in &JACOBIAN_SOLVED_ROWS {
+                    let row = &solution[k * #nc..(k + 1) * #nc];
+                    a[i].copy_from_slice(&row[..#ns_]);
+                    b[i].copy_from_slice(&row[#ns_..]);
+                }
+            });
+        }
+
+        thread_local! {
+            /// [`jacobians`]' working arrays (the terms, then the square mass matrix), allocated
+            /// at a thread's first call and reused after, so later calls do not allocate: on the
+            /// stack, a long chain's would crowd a thread's.
+            static JACOBIAN_SCRATCH: std::cell::RefCell<Vec<f64>> =
+                const { std::cell::RefCell::new(Vec::new()) };
         }
 
         /// The rows of `M⁻¹ R` in [`jacobians`] and the rows of `A` and `B` they are.
