@@ -5,7 +5,9 @@
 //!   turns NaN, the Riccati equation);
 //! * [`rng`]: [`Rng`], a small deterministic generator (xorshift64*) for random operating
 //!   points that are the same on every machine;
-//! * [`fuzz`]: an in-process mutation fuzzer for JSON inputs ([`fuzz::campaign`]).
+//! * [`fuzz`]: an in-process mutation fuzzer for JSON inputs ([`fuzz::campaign`]);
+//! * [`alloc`]: [`alloc::CountingAllocator`], a global allocator counting per thread, for
+//!   allocation-free checks.
 #![warn(missing_docs)]
 
 /// The naming methods of a test [`Model`](gimbalgen_runtime::Model) implementation — `name`,
@@ -41,6 +43,7 @@ macro_rules! model_signals {
     };
 }
 
+pub mod alloc;
 pub mod fuzz;
 pub mod models;
 pub mod rng;
