@@ -119,27 +119,7 @@ mod tests {
     struct Growth(f64);
 
     impl Model for Growth {
-        fn name(&self) -> &str {
-            "growth"
-        }
-        fn n_states(&self) -> usize {
-            1
-        }
-        fn n_inputs(&self) -> usize {
-            2
-        }
-        fn n_outputs(&self) -> usize {
-            1
-        }
-        fn state_name(&self, _: usize) -> &str {
-            "x"
-        }
-        fn input_name(&self, i: usize) -> &str {
-            ["u", "d"][i]
-        }
-        fn output_name(&self, _: usize) -> &str {
-            "y"
-        }
+        gimbalgen_test_support::model_signals!("growth", states: ["x"], inputs: ["u", "d"], outputs: ["y"]);
         fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xdot: &mut [f64]) {
             xdot[0] = self.0 * x[0] + u[0] + u[1];
         }
